@@ -1,0 +1,5 @@
+import sys
+
+from btverify.cli import main
+
+sys.exit(main())

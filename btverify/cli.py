@@ -1,0 +1,60 @@
+"""The `btverify` command line: a dispatcher over `btverify.commands.*`.
+
+Each subcommand module exposes `HELP` (one line), `add_arguments(parser)` and
+`run(args) -> int`. This module owns only what is common to all of them: argument
+parsing, turning an `InputError` into `file:line:col: error: ...` with exit code 2,
+and an `InternalError` into exit code 4. Exit codes (DESIGN.md): 0 all hold / clean,
+1 a violation / error findings, 2 bad input or usage, 3 inconclusive, 4 internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from btverify import __version__
+from btverify.errors import InputError, InternalError
+
+SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show")
+
+EXIT_INPUT_ERROR = 2
+EXIT_INTERNAL_ERROR = 4
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse exits with 2 on a usage error, which is our 'bad input' code."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="btverify",
+                     description="Prove properties of BehaviorTree.CPP behaviour trees.")
+    parser.add_argument("--version", action="version", version=f"btverify {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in SUBCOMMANDS:
+        module = importlib.import_module(f"btverify.commands.{name}")
+        command = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_arguments(command)
+        command.set_defaults(handler=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except InputError as error:
+        print(str(error), file=sys.stderr)
+        return EXIT_INPUT_ERROR
+    except InternalError as error:
+        print(f"btverify: internal error: {error}", file=sys.stderr)
+        print("  this is a btverify bug; please report it with the files involved",
+              file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
+    except KeyboardInterrupt:
+        print("btverify: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
