@@ -1,0 +1,125 @@
+"""Model-checking engines and the queries they answer.
+
+An engine takes a query over a `TransitionSystem` and returns an `EngineResult`. Two
+kinds of query cover every property the property language produces:
+
+`SafetyQuery(system, bad, monitor, monitor_init, monitor_next)`
+    Is a state where `bad` holds reachable? `bad` is an expression over the system's
+    state variables and the monitor variables. The monitor variables (`StateVar`s) are
+    extra state the property needs (past-time operators, bounded counters): each has a
+    constant `monitor_init` value (its value before the first tick) and a
+    `monitor_next` expression over the system's state variables *after* the tick and the
+    monitor variables *before* it. `bad` is checked after every tick, on the new system
+    state and the new monitor values; the state before the first tick is not checked.
+    The answer is a shortest counterexample (fewest ticks).
+
+`BuchiQuery(system, automaton)`
+    Does the system have an infinite run accepted by `automaton`, a generalized Büchi
+    automaton (`Automaton`) over the system's states? The automaton reads, at position
+    i, the state after tick i+1: it starts in one of `initial` before the first tick and
+    takes an edge `(src, guard, dst)` whose guard holds in the new state at every tick.
+    A run is accepted when it visits some state of every set in `accepting` infinitely
+    often (no sets: every infinite run is accepted). Properties are checked by
+    searching the product of the system with the automaton of the negated property and
+    the fairness assumptions; an accepted run is a violation.
+
+`EngineResult`
+    `verdict` (HOLDS, VIOLATED, UNKNOWN), `trace` for VIOLATED: one `Step` per tick,
+    `Step.inputs` the input values chosen in that tick and `Step.state` the state after
+    it (names -> bool/int/enum string, over the full system, sliced variables included);
+    `trace_init` the state before the first tick. A lasso (`loop_start` not None) means the
+    run `trace[0:loop_start]` followed by `trace[loop_start:]` repeated forever: the tick
+    after the last step leads back to the state of `trace[loop_start]`. `reason` says why
+    a verdict is UNKNOWN and what was covered.
+
+`Limits(max_states, timeout_s)` bound a search: reaching one gives UNKNOWN, never HOLDS.
+`progress(states, depth, rate)`, if given, is called about once a second during long
+searches.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
+
+from btverify.ir.expr import Expr
+from btverify.ir.system import StateVar, TransitionSystem
+
+
+class Verdict(enum.Enum):
+    HOLDS = "HOLDS"
+    VIOLATED = "VIOLATED"
+    UNKNOWN = "UNKNOWN"
+
+
+@dataclass(frozen=True)
+class SafetyQuery:
+    system: TransitionSystem
+    bad: Expr
+    monitor: tuple[StateVar, ...] = ()
+    monitor_init: Mapping[str, Expr] = field(default_factory=dict)
+    monitor_next: Mapping[str, Expr] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Automaton:
+    """A generalized Büchi automaton whose edge guards are expressions over the state
+    variables of the system it is composed with. States are any hashable labels."""
+
+    states: tuple
+    initial: tuple
+    edges: tuple[tuple[object, Expr, object], ...]
+    accepting: tuple[frozenset, ...] = ()
+
+
+@dataclass(frozen=True)
+class BuchiQuery:
+    system: TransitionSystem
+    automaton: Automaton
+
+
+Query = SafetyQuery | BuchiQuery
+
+
+@dataclass(frozen=True, slots=True)
+class Limits:
+    """`max_states`: stop after exploring that many (product) states; `timeout_s`: stop
+    after that many seconds. None: no limit."""
+
+    max_states: int | None = None
+    timeout_s: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    inputs: Mapping[str, object]
+    state: Mapping[str, object]
+
+
+@dataclass
+class EngineResult:
+    verdict: Verdict
+    trace: list[Step] = field(default_factory=list)
+    trace_init: Mapping[str, object] | None = None
+    loop_start: int | None = None
+    states_explored: int = 0
+    transitions: int = 0
+    max_depth: int = 0
+    seconds: float = 0.0
+    sliced: str = ""
+    reason: str = ""
+    bytes_per_state: float = 0.0
+    engine: str = ""
+
+
+Progress = Callable[[int, int, float], None]
+
+
+def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
+          engine: str = "explicit") -> EngineResult:
+    """Answer `query` with the named engine (only "explicit" exists so far)."""
+    if engine != "explicit":
+        raise ValueError(f"unknown engine {engine!r}")
+    from btverify.engines import explicit
+    return explicit.check(query, limits, progress)

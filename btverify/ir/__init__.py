@@ -1,0 +1,2 @@
+"""The intermediate representation: expressions (`expr`), transition systems (`system`),
+cone-of-influence reduction (`coi`) and compilation to Python (`codegen`)."""
