@@ -1,0 +1,89 @@
+"""Which spec file belongs to a tree.
+
+`find_spec(tree_path, explicit)` follows the order of `docs/spec-format.md`:
+
+1. `explicit` (the `--spec` option), if given;
+2. the nearest `pyproject.toml` above the tree whose `[tool.btverify] specs` table maps
+   the tree (path relative to that `pyproject.toml`) to a spec;
+3. `properties/<tree stem>.toml` in the tree's directory or any directory above it, up
+   to the project root (the first directory holding `pyproject.toml` or `.git`).
+
+No spec found is an `InputError` that lists where btverify looked.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+
+from btverify.errors import InputError
+from btverify.spec.positions import locate
+
+
+def find_spec(tree_path: str, explicit: str | None = None) -> str:
+    """The path of the spec for the tree at `tree_path`."""
+    if explicit is not None:
+        if not os.path.isfile(explicit):
+            raise InputError(f"spec file not found: {explicit}", hint="check the --spec path")
+        return explicit
+    tree = os.path.abspath(tree_path)
+    looked: list[str] = []
+    for directory in _ancestors(os.path.dirname(tree)):
+        pyproject = os.path.join(directory, "pyproject.toml")
+        if os.path.isfile(pyproject):
+            mapped = _mapped_spec(pyproject, tree)
+            if mapped is not None:
+                return mapped
+            looked.append(f"{pyproject} [tool.btverify] specs")
+            break
+    stem = os.path.splitext(os.path.basename(tree))[0]
+    for directory in _ancestors(os.path.dirname(tree)):
+        candidate = os.path.join(directory, "properties", f"{stem}.toml")
+        if os.path.isfile(candidate):
+            return os.path.relpath(candidate)
+        looked.append(candidate)
+        if _is_project_root(directory):
+            break
+    raise InputError(f"no spec found for {tree_path}",
+                     hint="give one with --spec FILE; looked in: " + ", ".join(looked))
+
+
+def _ancestors(directory: str):
+    while True:
+        yield directory
+        parent = os.path.dirname(directory)
+        if parent == directory:
+            return
+        directory = parent
+
+
+def _is_project_root(directory: str) -> bool:
+    return any(os.path.exists(os.path.join(directory, marker))
+               for marker in ("pyproject.toml", ".git"))
+
+
+def _mapped_spec(pyproject: str, tree: str) -> str | None:
+    """The spec `pyproject`'s `[tool.btverify] specs` maps `tree` to, if any."""
+    try:
+        with open(pyproject, encoding="utf-8") as handle:
+            text = handle.read()
+        data = tomllib.loads(text)
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return None  # not ours to judge: only a usable btverify table counts
+    table = data.get("tool", {}).get("btverify", {})
+    specs = table.get("specs") if isinstance(table, dict) else None
+    if not isinstance(specs, dict):
+        return None
+    root = os.path.dirname(pyproject)
+    for tree_key, spec in specs.items():
+        if os.path.normpath(os.path.join(root, tree_key)) == tree:
+            where = locate(text, pyproject).value(("tool", "btverify", "specs", tree_key))
+            if not isinstance(spec, str):
+                raise InputError(f"[tool.btverify] specs: the spec of {tree_key} must be "
+                                 "a file name", where)
+            path = os.path.join(root, spec)
+            if not os.path.isfile(path):
+                raise InputError(f"spec file not found: {path}", where,
+                                 hint=f"[tool.btverify] specs maps {tree_key} to it")
+            return os.path.relpath(path)
+    return None
