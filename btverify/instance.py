@@ -32,6 +32,10 @@ class Remapping:
     links: tuple[tuple[str, str], ...] = ()
     literals: tuple[tuple[str, str], ...] = ()
     autoremap: bool = False
+    shared_blackboard: bool = False
+    """v3 only: `__shared_blackboard="true"` says the SubTree uses its parent's blackboard
+    itself (BT.CPP 3.8). BT.CPP 4.8 ignores the attribute and isolates the SubTree
+    (conformance SEMANTICS §8); the consumer chooses which behaviour it follows."""
 
 
 @dataclass(frozen=True, slots=True)

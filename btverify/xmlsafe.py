@@ -1,0 +1,301 @@
+"""Hardened, tinyxml2-lenient reading of one XML file.
+
+BehaviorTree.CPP parses its XML with tinyxml2, which accepts text that is not
+well-formed XML: a bare `&` or `<` inside an attribute value (Script code such as
+`A > -B && c < 3`), `--` inside a comment (`<!------->` banners), text before the root
+element. Files like that ship in real projects and BT.CPP runs them, so btverify must
+read them too. This module makes one pass over the text (`_Scanner`) that
+
+* rejects what must never reach an XML parser: a DOCTYPE (so no entity can be declared,
+  let alone expanded: no billion laughs, no external entity reading /etc/passwd), a file
+  larger than `MAX_BYTES`, nesting deeper than `MAX_DEPTH`, NUL bytes, bytes that are not
+  text in the declared encoding, an empty file;
+* repairs what tinyxml2 accepts, recording one `Note(rule="xml-repaired")` per repair
+  with its line; repairs never add or remove a newline, so lines stay exact;
+* records the line and column of every start tag.
+
+The repaired text is then parsed by lxml with entity resolution, DTD loading and
+network access disabled. `huge_tree=True` only lifts libxml2's fixed depth limit of 256
+(real trees are deeper); the scanner has already bounded size and depth and excluded
+every DTD, so no entity exists for the parser to expand. Whatever the repairs do not
+cover is rejected with lxml's message, line and column.
+"""
+
+from __future__ import annotations
+
+import bisect
+import codecs
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from lxml import etree
+
+from btverify.document import Location, Note
+from btverify.errors import InputError
+
+MAX_BYTES = 16 * 1024 * 1024
+"""Largest file accepted (the largest real tree we know is 1.6 MB)."""
+
+MAX_DEPTH = 1000
+"""Deepest element nesting accepted."""
+
+REPAIR_RULE = "xml-repaired"
+
+_ENTITY_REF = re.compile(r"&(?:[A-Za-z_][\w.\-]*|#[0-9]+|#x[0-9A-Fa-f]+);")
+_PREDEFINED = {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"}
+_START_TAG = re.compile(r"""<([^\s/>!?"'=<]+)((?:[^>"']|"[^"]*"|'[^']*')*?)(/?)>""")
+_QUOTED = re.compile(r""""[^"]*"|'[^']*'""")
+_DECLARED_ENCODING = re.compile(rb"""^\s*<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._\-]+)["']""")
+
+
+@dataclass(frozen=True)
+class ParsedXml:
+    """One parsed file: the lxml root element, what was repaired, and where each element
+    starts. `location(element)` is where the element's start tag begins (line and column,
+    1-based, as tinyxml2 counts lines; lxml's own `sourceline` is the line where a start
+    tag ends)."""
+
+    path: str
+    root: etree._Element
+    notes: tuple[Note, ...]
+    _positions: dict
+
+    def location(self, element: etree._Element) -> Location:
+        line, column = self._positions.get(element, (element.sourceline or 1, 1))
+        return Location(self.path, line, column)
+
+
+def parse_file(path: str | Path) -> ParsedXml:
+    """Read and parse `path`; every problem is an `InputError` naming file:line:col."""
+    name = str(path)
+    try:
+        size = Path(path).stat().st_size
+        if size > MAX_BYTES:
+            raise InputError(
+                f"file is {size} bytes, more than the {MAX_BYTES} accepted",
+                Location(name, 1), hint="behaviour trees are far smaller; is this the right file?",
+                rule="xml-too-large")
+        data = Path(path).read_bytes()
+    except OSError as error:
+        raise InputError(f"cannot read file: {error.strerror}", Location(name, 1)) from None
+    return parse_bytes(data, name)
+
+
+def parse_bytes(data: bytes, path: str) -> ParsedXml:
+    """Parse `data` (the content of `path`, which is only used in messages)."""
+    if len(data) > MAX_BYTES:
+        raise InputError(f"file is {len(data)} bytes, more than the {MAX_BYTES} accepted",
+                         Location(path, 1), rule="xml-too-large")
+    text = _decode(data, path)
+    scan = _Scanner(text, path)
+    repaired = scan.run()
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                             dtd_validation=False, huge_tree=True, remove_blank_text=False)
+    try:
+        root = etree.fromstring(repaired.encode("utf-8"), parser)
+    except etree.XMLSyntaxError as error:
+        line, column = error.position if error.position else (error.lineno or 1, 1)
+        message = error.msg.split(", line ")[0] if error.msg else "malformed XML"
+        raise InputError(f"malformed XML: {message}", Location(path, max(line, 1), max(column, 1)),
+                         hint="fix the XML here (btverify already accepts the tinyxml2 leniencies "
+                         "BehaviorTree.CPP relies on: bare & and < in values, -- in comments)",
+                         rule="xml-malformed") from None
+    elements = [el for el in root.iter() if isinstance(el.tag, str)]
+    positions = {}
+    if len(elements) == len(scan.start_tags):
+        for element, (name, line, column) in zip(elements, scan.start_tags):
+            if element.tag == name:
+                positions[element] = (line, column)
+    return ParsedXml(path, root, tuple(scan.notes), positions)
+
+
+def _decode(data: bytes, path: str) -> str:
+    if not data.strip():
+        raise InputError("empty file: expected a <root> element", Location(path, 1),
+                         rule="xml-empty")
+    nul = data.find(b"\x00")
+    if nul >= 0 and not data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        raise InputError("NUL byte: this is a binary file, not XML",
+                         Location(path, data.count(b"\n", 0, nul) + 1), rule="xml-binary")
+    encoding = "utf-8-sig"
+    declared = _DECLARED_ENCODING.match(data)
+    if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        encoding = "utf-16"
+    elif declared:
+        try:
+            encoding = codecs.lookup(declared.group(1).decode("ascii")).name
+        except LookupError:
+            raise InputError(f"unknown encoding {declared.group(1).decode('ascii')!r}",
+                             Location(path, 1), rule="xml-encoding") from None
+        if encoding == "utf-8":
+            encoding = "utf-8-sig"
+    try:
+        text = data.decode(encoding)
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        raise InputError(f"byte 0x{data[error.start]:02x} is not {encoding.replace('-sig', '')} text"
+                         " (a binary file?)", Location(path, line), rule="xml-binary") from None
+    if "\x00" in text:
+        raise InputError("NUL character: this is a binary file, not XML",
+                         Location(path, text[:text.index("\x00")].count("\n") + 1),
+                         rule="xml-binary")
+    return text
+
+
+def _blank(text: str) -> str:
+    """`text` with every character but newlines replaced by a space."""
+    return re.sub(r"[^\n]", " ", text)
+
+
+class _Scanner:
+    """One pass over the text: bounds, DTD rejection, tinyxml2 repairs, tag positions."""
+
+    def __init__(self, text: str, path: str):
+        self.text = text
+        self.path = path
+        self.newlines = [m.start() for m in re.finditer("\n", text)]
+        self.notes: list[Note] = []
+        self.start_tags: list[tuple[str, int, int]] = []  # name, line, column
+        self.out: list[str] = []
+        self.depth = 0
+        self.root_seen = False
+        self.root_closed = False
+
+    def position(self, offset: int) -> tuple[int, int]:
+        index = bisect.bisect_left(self.newlines, offset)
+        line_start = self.newlines[index - 1] + 1 if index else 0
+        return index + 1, offset - line_start + 1
+
+    def location(self, offset: int) -> Location:
+        return Location(self.path, *self.position(offset))
+
+    def repaired(self, offset: int, message: str) -> None:
+        self.notes.append(Note(self.location(offset), "warning",
+                               f"{message} (tinyxml2, BehaviorTree.CPP's parser, accepts it)",
+                               REPAIR_RULE))
+
+    def run(self) -> str:
+        text = self.text
+        i = 0
+        n = len(text)
+        while i < n:
+            j = text.find("<", i)
+            end = n if j < 0 else j
+            if end > i:
+                self.character_data(i, end)
+            if j < 0:
+                break
+            i = self.markup(j)
+        return "".join(self.out)
+
+    def character_data(self, start: int, end: int) -> None:
+        chunk = self.text[start:end]
+        outside_root = not self.root_seen or self.root_closed
+        if outside_root:
+            if chunk.strip():
+                first = start + len(chunk) - len(chunk.lstrip())
+                where = "before" if not self.root_seen else "after"
+                self.repaired(first, f"text {where} the root element ignored")
+            self.out.append(_blank(chunk))
+            return
+        self.out.append(self.escape_ampersands(chunk, start, "text"))
+
+    def escape_ampersands(self, chunk: str, offset: int, where: str) -> str:
+        if "&" not in chunk:
+            return chunk
+        pieces = []
+        last = 0
+        for k in (m.start() for m in re.finditer("&", chunk)):
+            ref = _ENTITY_REF.match(chunk, k)
+            if ref and (ref.group(0) in _PREDEFINED or ref.group(0).startswith("&#")):
+                continue
+            pieces.append(chunk[last:k])
+            pieces.append("&amp;")
+            last = k + 1
+            self.repaired(offset + k, f"unescaped '&' in {where} read as '&amp;'")
+        pieces.append(chunk[last:])
+        return "".join(pieces)
+
+    def markup(self, j: int) -> int:
+        """Handle the markup starting at `j` (a '<'); return the offset after it."""
+        text = self.text
+        if text.startswith("<!--", j):
+            return self.comment(j)
+        if text.startswith("<![CDATA[", j):
+            close = text.find("]]>", j)
+            stop = len(text) if close < 0 else close + 3
+            self.out.append(text[j:stop])
+            return stop
+        if text.startswith("<!", j):
+            raise InputError("DTDs and entity declarations are not accepted",
+                             self.location(j),
+                             hint="BehaviorTree files never need one; remove the <!DOCTYPE ...>",
+                             rule="xml-dtd")
+        if text.startswith("<?", j):
+            close = text.find("?>", j)
+            stop = len(text) if close < 0 else close + 2
+            piece = text[j:stop]
+            if re.match(r"<\?xml[\s?]", piece):
+                if text[:j].strip() or self.root_seen:
+                    raise InputError("XML declaration not at the start of the file",
+                                     self.location(j), rule="xml-malformed")
+                piece = _blank(piece)  # the text is decoded already
+            self.out.append(piece)
+            return stop
+        if text.startswith("</", j):
+            close = text.find(">", j)
+            stop = len(text) if close < 0 else close + 1
+            self.depth -= 1
+            if self.depth == 0:
+                self.root_closed = True
+            self.out.append(text[j:stop])
+            return stop
+        match = _START_TAG.match(text, j)
+        if not match:
+            self.out.append(text[j:])  # let the parser report it
+            return len(text)
+        self.start_tag(j, match)
+        return match.end()
+
+    def comment(self, j: int) -> int:
+        text = self.text
+        close = text.find("-->", j + 4)
+        if close < 0:
+            raise InputError("comment '<!--' is never closed", self.location(j),
+                             rule="xml-malformed")
+        body = text[j + 4:close]
+        if "--" in body or body.endswith("-"):
+            self.repaired(j, "'--' inside a comment")
+            body = _blank(body)
+        self.out.append("<!--" + body + "-->")
+        return close + 3
+
+    def start_tag(self, j: int, match: re.Match) -> None:
+        if self.root_closed:
+            self.out.append(self.text[j:match.end()])  # a second root: the parser rejects it
+            return
+        self.root_seen = True
+        self.start_tags.append((match.group(1), *self.position(j)))
+        attributes = match.group(2)
+        offset = match.start(2)
+
+        def repair_value(value: re.Match) -> str:
+            quoted = value.group(0)
+            inner = quoted[1:-1]
+            if "<" in inner:
+                self.repaired(offset + value.start(), "unescaped '<' in attribute value read as '&lt;'")
+                inner = inner.replace("<", "&lt;")
+            inner = self.escape_ampersands(inner, offset + value.start() + 1, "attribute value")
+            return quoted[0] + inner + quoted[-1]
+
+        fixed = _QUOTED.sub(repair_value, attributes) if ("<" in attributes or "&" in attributes) \
+            else attributes
+        self.out.append(f"<{match.group(1)}{fixed}{match.group(3)}>")
+        if not match.group(3):
+            self.depth += 1
+            if self.depth > MAX_DEPTH:
+                raise InputError(f"elements nested more than {MAX_DEPTH} deep",
+                                 self.location(j), hint="no behaviour tree is this deep; "
+                                 "is the file generated by a runaway program?",
+                                 rule="xml-too-deep")
