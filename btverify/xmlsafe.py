@@ -111,13 +111,11 @@ def parse_bytes(data: bytes, path: str) -> ParsedXml:
 
 
 def _decode(data: bytes, path: str) -> str:
+    """The text of `data`: UTF-16 with a BOM, the declared encoding, else UTF-8.
+    A NUL or a byte sequence that is not text in that encoding is refused at its line."""
     if not data.strip():
         raise InputError("empty file: expected a <root> element", Location(path, 1),
                          rule="xml-empty")
-    nul = data.find(b"\x00")
-    if nul >= 0 and not data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
-        raise InputError("NUL byte: this is a binary file, not XML",
-                         Location(path, data.count(b"\n", 0, nul) + 1), rule="xml-binary")
     encoding = "utf-8-sig"
     declared = _DECLARED_ENCODING.match(data)
     if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
@@ -133,12 +131,16 @@ def _decode(data: bytes, path: str) -> str:
     try:
         text = data.decode(encoding)
     except UnicodeDecodeError as error:
-        line = data.count(b"\n", 0, error.start) + 1
-        raise InputError(f"byte 0x{data[error.start]:02x} is not {encoding.replace('-sig', '')} text"
-                         " (a binary file?)", Location(path, line), rule="xml-binary") from None
+        nul = data.find(b"\x00", 0, error.start)
+        if nul < 0:
+            line = data.count(b"\n", 0, error.start) + 1
+            raise InputError(f"byte 0x{data[error.start]:02x} is not "
+                             f"{encoding.replace('-sig', '')} text (a binary file?)",
+                             Location(path, line), rule="xml-binary") from None
+        text = data[:nul].decode(encoding, errors="replace") + "\x00"
     if "\x00" in text:
         raise InputError("NUL character: this is a binary file, not XML",
-                         Location(path, text[:text.index("\x00")].count("\n") + 1),
+                         Location(path, text.count("\n", 0, text.index("\x00")) + 1),
                          rule="xml-binary")
     return text
 
