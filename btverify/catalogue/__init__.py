@@ -39,7 +39,9 @@ class PortSpec:
 
     `direction` is "input", "output" or "inout"; `type` is the C++ type BT.CPP reports
     (None when the port is untyped); `default` is the default value as a string, None
-    when there is none.
+    when there is none. `required`: an input or inout port with no default that the
+    node's `tick()` cannot do without (BT.CPP itself has no such flag; the data marks
+    the ports a node reads only if present, such as Switch cases, `"optional": true`).
     """
 
     name: str
@@ -47,11 +49,7 @@ class PortSpec:
     type: str | None
     default: str | None
     description: str
-
-    @property
-    def required(self) -> bool:
-        """An input with no default: the node cannot run unless the XML gives it."""
-        return self.direction == "input" and self.default is None
+    required: bool = False
 
 
 @dataclass(frozen=True)
@@ -118,8 +116,11 @@ def _v3_data() -> dict:
 
 
 def _port(entry: dict) -> PortSpec:
+    required = (entry["direction"] in ("input", "inout") and "default" not in entry
+                and not entry.get("optional", False))
     return PortSpec(name=entry["name"], direction=entry["direction"], type=entry.get("type"),
-                    default=entry.get("default"), description=entry.get("description", ""))
+                    default=entry.get("default"), description=entry.get("description", ""),
+                    required=required)
 
 
 @cache

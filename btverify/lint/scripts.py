@@ -1,0 +1,57 @@
+"""Where BT.CPP v4 scripts appear in a tree, and the blackboard names they use.
+
+Scripts are the `code` port of Script and ScriptCondition, the `if` port of Precondition,
+and every pre/post-condition attribute (`_skipIf`, `_post`, ...). v3 files have none.
+"""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from btverify.document import Node
+from btverify.script import ast
+from btverify.script.parser import parse_script
+
+SCRIPT_PORTS = {"Script": "code", "ScriptCondition": "code", "Precondition": "if"}
+"""Builtin ID -> the port whose value is a script."""
+
+
+def scripts_of(node: Node, node_id: str, version: int) -> Iterator[tuple[str, str]]:
+    """(attribute, script text) for every script attribute of `node`."""
+    if version != 4:
+        return
+    port_name = SCRIPT_PORTS.get(node_id)
+    if port_name is not None:
+        text = node.port(port_name)
+        if text is not None:
+            yield port_name, text
+    yield from node.conditions
+
+
+def names(program: ast.Program) -> tuple[set[str], set[str]]:
+    """(keys read, keys written) by a parsed script, `@key` spelt with its `@`.
+
+    A compound assignment (`x += 1`) both reads and writes `x`; `:=` and `=` only write.
+    """
+    read: set[str] = set()
+    written: set[str] = set()
+    stack: list[ast.Node] = [program]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Program):
+            stack.extend(node.statements)
+        elif isinstance(node, ast.Assign) and isinstance(node.target, ast.Name):
+            written.add(node.target.spelling)
+            if node.op not in (":=", "="):
+                read.add(node.target.spelling)
+            stack.append(node.value)
+        elif isinstance(node, ast.Name):
+            read.add(node.spelling)
+        else:
+            stack.extend(ast.children(node))
+    return read, written
+
+
+def parse(text: str) -> ast.Program:
+    """Parse a script; raises `btverify.script.errors.ScriptSyntaxError`."""
+    return parse_script(text)
