@@ -11,6 +11,7 @@ and the behaviour of BT.CPP 4.8.2 as observed through behaviortreepy where that 
   equal within `FLT_EPSILON`; a string compared with a number is read as a number;
 * `..` joins strings, and a string with a number (doubles as `%f`); two numbers give
   the empty value; `+` also joins two strings;
+* the condition of `?:` is cast to a double (a string is parsed: `'a' ? 1 : 2` fails);
 * a name is first looked up among the enum values (giving a double), then on the
   blackboard; `x := ...` creates `x` (empty) before evaluating the right-hand side;
 * storing follows `btverify.script.types.assign` / `copy_into`;
@@ -256,7 +257,9 @@ class _Evaluator:
 
     def ternary(self, node: ast.Ternary) -> Typed:
         condition = self.eval(node.condition)[0]
-        holds = (is_string(condition) and len(condition) > 0) or to_double(condition) != 0.0
+        # BT.CPP tests `isType<SimpleString>()`, which a string value never is (its type
+        # is std::string): every condition goes through `cast<double>()`.
+        holds = to_double(condition) != 0.0
         return self.eval(node.then if holds else node.otherwise)
 
     def assignment(self, node: ast.Assign) -> Typed:

@@ -7,12 +7,17 @@ From the loosest to the tightest binding (`Precedence`):
 2. conditional `c ? e : f`: not associative; `e` is any expression, `f` a logical one;
 3. logical `||` and `&&`: ONE level, left-associative (`a || b && c` is `(a || b) && c`);
 4. comparison `== != < > <= >=`: a chain (`a < b < c`) -> one `Comparison`;
-5. an operand of a comparison, written with the operators of exactly one group:
-   arithmetic (`+ -` over `* /` over prefix `-`), bitwise (`| ^` over `&` over prefix
-   `! ~`) or concatenation (`..`). Mixing groups needs parentheses: `1 + 2 & 3` and
-   `-x .. 'a'` are errors ("operator cannot be mixed with previous operators");
+5. an operand of a comparison: arithmetic (`+ -` over `* /` over prefix `-`), bitwise
+   (`| ^` over `&` over prefix `! ~`) or concatenation (`..`);
 6. an atom: `( expression )`, `true`/`false`, a name, a number or a string (a `+`
    directly before a number is part of the literal: `+5` is the integer 5).
+
+The three groups of level 5 do not mix: BT.CPP (lexy's `dsl::groups`) commits a whole
+expression to the group of the first such operator it meets, and any operator of another
+group is an error ("operator cannot be mixed with previous operators") until a new
+expression starts: inside parentheses, in the middle branch of `?:`, or at the next
+statement. So `1 + 2 & 3`, `-x .. 'a'`, `!a == -b` and `-1 ? 1 : !1` are errors, while
+`(1 + 2) & 3` and `c ? -1 : 2` are not.
 
 Chains of one level are parsed by loops, so long chains do not recurse; parentheses do,
 and are limited to `MAX_NESTING` levels.
@@ -121,10 +126,13 @@ class ExpressionParser:
         self.stream = stream
         self.dialect = dialect
         self.nesting = 0
+        self.groups: list[_Group | None] = [None]
 
     # -- entry points ---------------------------------------------------------------
 
     def parse_expression(self, min_precedence: Precedence = Precedence.ASSIGNMENT) -> ast.Expr:
+        """One expression binding at least as tightly as `min_precedence`, starting a new
+        operator-group context (see the module docstring)."""
         level = {
             Precedence.ASSIGNMENT: self.parse_assignment,
             Precedence.CONDITIONAL: self.parse_conditional,
@@ -133,17 +141,23 @@ class ExpressionParser:
             Precedence.OPERAND: self.parse_operand,
             Precedence.ATOM: self.parse_atom,
         }[Precedence(min_precedence)]
-        return level()
+        return self.in_new_context(level)
 
     def parse_statements(self) -> ast.Program:
-        """`expression (';' expression)*` up to the end of the text (or nothing at all)."""
+        """`expression (';' expression)*` up to the end of the text.
+
+        An empty text is the empty program (BT.CPP accepts `code=""`); a text of only
+        whitespace is refused, as BT.CPP refuses it (`Empty Script`).
+        """
         stream = self.stream
         start = stream.peek().offset
         statements: list[ast.Expr] = []
         if stream.at_end():
+            if stream.text:
+                raise stream.error("empty script (only whitespace)")
             return ast.Program((), start)
         while True:
-            statements.append(self.parse_assignment())
+            statements.append(self.in_new_context(self.parse_assignment))
             if stream.at_end():
                 return ast.Program(tuple(statements), start)
             if not stream.at_operator(";"):
@@ -202,6 +216,23 @@ class ExpressionParser:
         """An operand of a comparison: operators of one group only (module docstring)."""
         return _GroupParser(self).parse(1)
 
+    def commit(self, token: Token, group: _Group) -> None:
+        """Record that the current expression uses an operator of `group`."""
+        current = self.groups[-1]
+        if current is None:
+            self.groups[-1] = group
+        elif current is not group:
+            raise self.stream.error(
+                f"operator {token.text!r} cannot be mixed with previous "
+                f"{current.value} operators: add parentheses", token)
+
+    def in_new_context(self, parse):
+        self.groups.append(None)
+        try:
+            return parse()
+        finally:
+            self.groups.pop()
+
     def parse_atom(self) -> ast.Expr:
         stream = self.stream
         token = stream.peek()
@@ -250,26 +281,18 @@ class ExpressionParser:
                                     opening)
         self.nesting += 1
         try:
-            return parse()
+            return self.in_new_context(parse)
         finally:
             self.nesting -= 1
 
 
 class _GroupParser:
-    """One comparison operand; remembers which operator group it has committed to."""
+    """One comparison operand, by precedence climbing over the level-5 operators."""
 
     def __init__(self, parser: ExpressionParser):
         self.parser = parser
         self.stream = parser.stream
-        self.group: _Group | None = None
-
-    def commit(self, token: Token, group: _Group) -> None:
-        if self.group is None:
-            self.group = group
-        elif self.group is not group:
-            raise self.stream.error(
-                f"operator {token.text!r} cannot be mixed with previous "
-                f"{self.group.value} operators: add parentheses", token)
+        self.commit = parser.commit
 
     def at_binary(self, min_level: int) -> tuple[Token, int] | None:
         token = self.stream.peek()

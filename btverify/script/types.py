@@ -16,13 +16,14 @@ use. The executor calls them too, so that an entry is typed the same way everywh
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.values import (
     EMPTY, MaybeValue, Value, cpp_type_of, is_number, is_string, string_to_double,
-    string_to_int64, to_double, to_int64,
+    to_double, to_int64,
 )
 
 INTEGER_TYPES = frozenset({
@@ -82,18 +83,30 @@ def string_to_number(text: str, enum_value: EnumLookup | None = None) -> float:
     return string_to_double(text)
 
 
+_INTEGER_PREFIX = re.compile(r"-?[0-9]+")
+_INT32_TYPES = frozenset({"int", "unsigned int", "short", "unsigned short", "char",
+                          "signed char", "unsigned char"})
+
+
 def convert_from_string(declared: str, text: str) -> Value | None:
-    """A declared port type's `convertFromString`, or None when BT.CPP has none for it."""
+    """A declared type's `convertFromString` (BT.CPP `basic_types.cpp`), or None when
+    BT.CPP has none for it. Integers are read as `std::from_chars` does (an optional
+    `-` and the leading digits: `'5.5'` gives 5); booleans accept `0 1 true false`
+    (also `True TRUE False FALSE`)."""
     if declared == STRING_TYPE:
         return text
     if declared == "bool":
-        if text in ("true", "True", "TRUE", "1"):
+        if text in ("1", "true", "True", "TRUE"):
             return 1
-        if text in ("false", "False", "FALSE", "0"):
+        if text in ("0", "false", "False", "FALSE"):
             return 0
-        raise ScriptRuntimeError(f"Can't convert string [{text}] to bool")
+        raise ScriptRuntimeError("convertFromString(): invalid bool conversion")
     if declared in INTEGER_TYPES:
-        return string_to_int64(text)
+        match = _INTEGER_PREFIX.match(text)
+        bits = 31 if declared in _INT32_TYPES else 63
+        if not match or not -(2**bits) <= int(match.group(0)) < 2**bits:
+            raise ScriptRuntimeError(f"Can't convert string [{text}] to integer")
+        return int(match.group(0))
     if declared in REAL_TYPES:
         return string_to_double(text)
     return None

@@ -1,8 +1,11 @@
 """Script syntax trees back to text that parses to the same tree.
 
-Sub-expressions are parenthesised wherever the grammar needs it (a looser operator
-inside a tighter one, a second operator group inside an operand, a comparison inside a
-comparison, right-nested chains) and nowhere else.
+Parentheses go where the grammar needs them: a looser operator inside a tighter one, a
+right-nested chain, a comparison inside a comparison, and any operator of a second
+operator group within one expression (BT.CPP lets one expression use only one of the
+arithmetic, bitwise and concatenation groups; see `btverify.script.parser`). Text is
+produced left to right, tracking the group the expression has committed to, as the
+parser does.
 """
 
 from __future__ import annotations
@@ -10,10 +13,21 @@ from __future__ import annotations
 from btverify.script import ast
 from btverify.script.parser import Precedence
 
-_OPERAND_LEVEL = {"..": 1, "+": 1, "-": 1, "*": 2, "/": 2, "|": 1, "^": 1, "&": 2}
+_LEVEL = {"..": 1, "+": 1, "-": 1, "*": 2, "/": 2, "|": 1, "^": 1, "&": 2}
 _GROUP = {"..": "concat", "+": "math", "-": "math", "*": "math", "/": "math",
           "|": "bit", "^": "bit", "&": "bit"}
 _PREFIX_GROUP = {"-": "math", "!": "bit", "~": "bit"}
+
+
+def unparse(node: ast.Node) -> str:
+    """Text for `node`; `parse_script`/`parse_expression` of it gives `node` back.
+
+    Literals print as the parser reads them; a negative number literal (which the
+    parser never produces) would print as a negation.
+    """
+    if isinstance(node, ast.Program):
+        return "; ".join(_Unparser().text(statement) for statement in node.statements)
+    return _Unparser().text(node)
 
 
 def _literal(value) -> str:
@@ -36,93 +50,94 @@ def _precedence(node: ast.Node) -> Precedence:
         return Precedence.LOGICAL
     if isinstance(node, ast.Comparison):
         return Precedence.COMPARISON
-    if isinstance(node, (ast.Binary, ast.Unary)):
+    if isinstance(node, ast.Binary):
+        return Precedence.OPERAND
+    if isinstance(node, ast.Unary):
         return Precedence.OPERAND
     return Precedence.ATOM
 
 
 def _group(node: ast.Node) -> str | None:
-    if isinstance(node, ast.Binary) and node.op in _GROUP:
-        return _GROUP[node.op]
+    if isinstance(node, ast.Binary):
+        return _GROUP.get(node.op)
     if isinstance(node, ast.Unary):
         return _PREFIX_GROUP[node.op]
     return None
 
 
-def unparse(node: ast.Node) -> str:
-    """Text for `node`; `parse_script`/`parse_expression` of it gives `node` back."""
-    if isinstance(node, ast.Program):
-        return "; ".join(unparse(statement) for statement in node.statements)
-    return _Unparser().text(node)
-
-
 class _Unparser:
-    def wrap(self, node: ast.Node, minimum: Precedence) -> str:
-        text = self.text(node)
-        return f"({text})" if _precedence(node) < minimum else text
+    def __init__(self):
+        self.group: str | None = None
 
-    def operand(self, node: ast.Node, group: str, level: int) -> str:
-        """`node` as an operand, within one operator group, of an operator at `level`."""
-        own = _group(node)
-        if own is None:
-            return self.wrap(node, Precedence.OPERAND)
-        if own != group:
-            return f"({self.text(node)})"
-        if isinstance(node, ast.Binary) and _OPERAND_LEVEL[node.op] < level:
-            return f"({self.text(node)})"
-        return self.text(node)
+    def fresh(self, node: ast.Node) -> str:
+        """`node` as the start of a new expression (inside parentheses or `? ... :`)."""
+        saved, self.group = self.group, None
+        try:
+            return self.text(node)
+        finally:
+            self.group = saved
+
+    def at(self, node: ast.Node, minimum: Precedence, level: int = 0) -> str:
+        """`node` where the grammar expects `minimum` (and, in an operand, `level`)."""
+        needs_parentheses = _precedence(node) < minimum
+        group = _group(node)
+        if group is not None and self.group not in (None, group):
+            needs_parentheses = True
+        if (isinstance(node, ast.Binary) and node.op in _LEVEL and minimum == Precedence.OPERAND
+                and _LEVEL[node.op] < level):
+            needs_parentheses = True
+        return f"({self.fresh(node)})" if needs_parentheses else self.text(node)
 
     def text(self, node: ast.Node) -> str:
+        group = _group(node)
+        if group is not None:
+            self.group = group
         if isinstance(node, ast.Literal):
             return _literal(node.value)
         if isinstance(node, ast.Name):
             return node.spelling
         if isinstance(node, ast.Unary):
             inner = node.operand
-            own = _group(inner)
-            if own is not None and (own != _PREFIX_GROUP[node.op] or isinstance(inner, ast.Binary)):
-                return f"{node.op}({self.text(inner)})"
-            body = self.wrap(inner, Precedence.ATOM) if own is None else self.text(inner)
-            return node.op + body
+            if isinstance(inner, ast.Unary):
+                return node.op + self.at(inner, Precedence.OPERAND)
+            return node.op + self.at(inner, Precedence.ATOM)
         if isinstance(node, ast.Binary):
             return self.binary(node)
         if isinstance(node, ast.Comparison):
-            parts = [self.wrap(node.operands[0], Precedence.OPERAND)]
+            parts = [self.at(node.operands[0], Precedence.OPERAND)]
             for op, operand in zip(node.ops, node.operands[1:]):
-                parts += [op, self.wrap(operand, Precedence.OPERAND)]
+                parts += [op, self.at(operand, Precedence.OPERAND)]
             return " ".join(parts)
         if isinstance(node, ast.Ternary):
-            return (f"{self.wrap(node.condition, Precedence.LOGICAL)} ? "
-                    f"{self.text(node.then)} : {self.wrap(node.otherwise, Precedence.LOGICAL)}")
+            condition = self.at(node.condition, Precedence.LOGICAL)
+            then = self.fresh(node.then)
+            return f"{condition} ? {then} : {self.at(node.otherwise, Precedence.LOGICAL)}"
         if isinstance(node, ast.Assign):
-            return (f"{self.wrap(node.target, Precedence.CONDITIONAL)} {node.op} "
-                    f"{self.wrap(node.value, Precedence.CONDITIONAL)}")
+            target = self.at(node.target, Precedence.CONDITIONAL)
+            return f"{target} {node.op} {self.at(node.value, Precedence.CONDITIONAL)}"
         if isinstance(node, ast.Call):
-            args = ", ".join(self.wrap(arg, Precedence.CONDITIONAL) for arg in node.args)
+            args = ", ".join(self.fresh(arg) if _precedence(arg) >= Precedence.CONDITIONAL
+                             else f"({self.fresh(arg)})" for arg in node.args)
             return f"{node.name}({args})"
         raise TypeError(f"not a script syntax node: {node!r}")
 
     def binary(self, node: ast.Binary) -> str:
-        level_ops = _same_level(node.op)
+        """A left-associative chain of one level, written without recursion on the left."""
+        same_level = (ast.LOGICAL_OPERATORS if node.op in ast.LOGICAL_OPERATORS else
+                      tuple(op for op in _LEVEL
+                            if _LEVEL[op] == _LEVEL[node.op] and _GROUP[op] == _GROUP[node.op]))
         spine = [node]
         leftmost = node.left
-        while isinstance(leftmost, ast.Binary) and leftmost.op in level_ops:
+        while isinstance(leftmost, ast.Binary) and leftmost.op in same_level:
             spine.append(leftmost)
             leftmost = leftmost.left
         if node.op in ast.LOGICAL_OPERATORS:
-            parts = [self.wrap(leftmost, Precedence.COMPARISON)]
+            parts = [self.at(leftmost, Precedence.COMPARISON)]
             for step in reversed(spine):
-                parts += [step.op, self.wrap(step.right, Precedence.COMPARISON)]
+                parts += [step.op, self.at(step.right, Precedence.COMPARISON)]
             return " ".join(parts)
-        group, level = _GROUP[node.op], _OPERAND_LEVEL[node.op]
-        parts = [self.operand(leftmost, group, level)]
+        level = _LEVEL[node.op]
+        parts = [self.at(leftmost, Precedence.OPERAND, level)]
         for step in reversed(spine):
-            parts += [step.op, self.operand(step.right, group, level + 1)]
+            parts += [step.op, self.at(step.right, Precedence.OPERAND, level + 1)]
         return " ".join(parts)
-
-
-def _same_level(op: str) -> tuple[str, ...]:
-    if op in ast.LOGICAL_OPERATORS:
-        return ast.LOGICAL_OPERATORS
-    return tuple(other for other, level in _OPERAND_LEVEL.items()
-                 if level == _OPERAND_LEVEL[op] and _GROUP[other] == _GROUP[op])

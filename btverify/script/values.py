@@ -110,9 +110,12 @@ def to_int64(value: MaybeValue) -> int:
 def to_bool(value: MaybeValue) -> bool:
     """`Any::cast<bool>()` (what ScriptCondition and the pre-conditions apply).
 
-    An integer must be 0 or 1; a double is true when non-zero; a string is refused.
+    A negative number is refused; an integer must be 0 or 1; a non-negative double is
+    true when non-zero; a string is refused.
     """
     value = require_value(value)
+    if is_number(value) and value < 0:
+        raise _fail("Value is negative and can't be converted to unsigned")
     if isinstance(value, int):
         if value not in (0, 1):
             raise _fail("Implicit casting to bool is not allowed")

@@ -1,0 +1,154 @@
+"""Differential test: btverify's script evaluator against BehaviorTree.CPP 4.8.2.
+
+Random scripts run in the real engine (behaviortreepy) as `<Script code=.../>` followed
+by a `<ScriptCondition>`, and in `btverify.script.evaluate` on the same initial
+blackboard. The outcome (status, or the exact error text) and the blackboard after the
+tick must agree. Random token sequences must be accepted or rejected by both parsers.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from xml.sax.saxutils import quoteattr
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from btverify.script import (
+    EMPTY, Entry, MappingEnvironment, ScriptRuntimeError, ScriptSyntaxError,
+    evaluate, evaluate_condition, parse_script, unparse,
+)
+
+from script_strategies import expressions, programs
+
+bt = pytest.importorskip("behaviortreepy", reason="behaviortreepy (BT.CPP 4.8.2) is the oracle")
+
+INITIAL = {"a": ("int", 3), "f": ("double", 1.5), "s": ("std::string", "42"),
+           "b": ("bool", True)}
+"""The blackboard both engines start from: key -> (C++ type, value)."""
+
+_SETTERS = {"int": "set_int", "double": "set_double", "std::string": "set_string",
+            "bool": "set_bool"}
+
+
+def _read(blackboard, key):
+    """An entry's value as far as the binding shows it (string, int, double or None)."""
+    try:
+        text = blackboard.get_string(key)
+    except Exception:
+        return None
+    try:
+        blackboard.get_bool(key)
+    except Exception as error:
+        if "std::string" in str(error) or "SimpleString" in str(error):
+            return text
+    if re.fullmatch(r"-?[0-9]+", text):
+        return int(text)
+    try:
+        return blackboard.get_double(key)
+    except Exception:
+        return text
+
+
+def run_engine(code: str, condition: str):
+    """(outcome, blackboard) from BT.CPP; outcome is a status name, or the error text."""
+    xml = ('<root BTCPP_format="4"><BehaviorTree ID="Main"><Sequence>'
+           f'<Script code={quoteattr(code)}/><ScriptCondition code={quoteattr(condition)}/>'
+           '</Sequence></BehaviorTree></root>')
+    blackboard = bt.Blackboard.create()
+    for key, (cpp_type, value) in INITIAL.items():
+        getattr(blackboard, _SETTERS[cpp_type])(key, value)
+    tree = bt.BehaviorTreeFactory().create_tree_from_text(xml, blackboard)
+    try:
+        outcome = bt.to_string(tree.tick_exactly_once())
+    except Exception as error:
+        outcome = str(error)
+    return outcome, {key: _read(blackboard, key) for key in blackboard.get_keys()}
+
+
+def _shown(value):
+    """A btverify value as the binding would show it."""
+    return None if value is EMPTY else value
+
+
+def run_btverify(code: str, condition: str):
+    env = MappingEnvironment({key: Entry(int(value) if cpp_type == "bool" else value,
+                                         cpp_type, cpp_type)
+                              for key, (cpp_type, value) in INITIAL.items()})
+    try:
+        evaluate(parse_script(code), env)
+    except ScriptRuntimeError as error:
+        outcome = error.engine_message(code)
+    else:
+        try:
+            holds = evaluate_condition(parse_script(condition), env)
+            outcome = "SUCCESS" if holds else "FAILURE"
+        except ScriptRuntimeError as error:
+            outcome = error.engine_message(condition)
+    return outcome, {key: _shown(value) for key, value in env.values().items()}
+
+
+def _same_blackboard(ours: dict, theirs: dict) -> bool:
+    if ours.keys() != theirs.keys():
+        return False
+    for key, value in ours.items():
+        other = theirs[key]
+        if isinstance(value, float) and isinstance(other, float):
+            if not (value == other or (math.isnan(value) and math.isnan(other))):
+                return False
+        elif type(value) is not type(other) or value != other:
+            return False
+    return True
+
+
+def check(code: str, condition: str) -> None:
+    theirs = run_engine(code, condition)
+    ours = run_btverify(code, condition)
+    assert ours[0] == theirs[0], f"outcome of {code!r} / {condition!r}"
+    assert _same_blackboard(ours[1], theirs[1]), (
+        f"blackboard after {code!r}: ours {ours[1]} BT.CPP {theirs[1]}")
+
+
+@pytest.mark.parametrize("code", [
+    "x := 1 .. 2", "a := '5'; f := '2'", "b := 'true'", "a += 0.5", "a := a + 0.0",
+    "s := 3", "s += 1", "s += 'z'", "a += 'z'", "n := n + 1", "a = 1; z = 2",
+    "n := 2 && 1", "n := 0.5 && 1", "n := ~2.5", "n := 'abc' == 1", "n := '' ? 1 : 2",
+    "n := 7 / 0; m := 0 / 0", "n := 1 < 2 > 0 == 1", "n := 1.5 .. ''", "@a := 4; n := @a",
+    "n := 9007199254740993 + 0", "n := 2.5 & 1", "n := (m := 3) + 1", "1 := 2",
+])
+def test_known_corner_cases_agree(code):
+    check(code, "true")
+
+
+@settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(programs, expressions)
+def test_random_scripts_agree(program, condition):
+    check(unparse(program), unparse(condition))
+
+
+_TOKENS = ["a", "@a", "1", "2.5", "0x1F", "'q'", "true", "+", "-", "*", "/", "..", "&",
+           "|", "^", "&&", "||", "!", "~", "==", "<", ">=", "?", ":", ":=", "=", "+=",
+           "(", ")", ";", " "]
+
+
+def _engine_accepts(code: str) -> bool:
+    xml = (f'<root BTCPP_format="4"><BehaviorTree ID="Main"><Script code={quoteattr(code)}/>'
+           '</BehaviorTree></root>')
+    try:
+        bt.BehaviorTreeFactory().create_tree_from_text(xml, bt.Blackboard.create())
+    except Exception:
+        return False
+    return True
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.sampled_from(_TOKENS), min_size=1, max_size=7).map(" ".join))
+def test_parsers_accept_the_same_scripts(code):
+    try:
+        parse_script(code)
+        ours = True
+    except ScriptSyntaxError:
+        ours = False
+    assert ours == _engine_accepts(code), code
