@@ -208,28 +208,22 @@ class _Loader:
         where = parsed.location(element)
         tag = element.tag
         kind = EXPLICIT_TAGS.get(tag) or (V3_SUBTREE_TAGS.get(tag) if self.version == 3 else None)
+        if kind is not None and not element.get("ID"):
+            raise InputError(f"<{tag}> must have the attribute ID", where, rule="xml-structure",
+                             hint=f"write <{tag} ID=\"TheNodeType\" .../>")
         ports, conditions, metadata = [], [], []
         for key, value in element.attrib.items():
-            if key in ("ID", "name") and (kind is not None or key == "name"):
+            if key == "name" or (key == "ID" and kind is not None):
                 continue
             if key in CONDITION_ATTRIBUTES:
                 conditions.append((key, value))
-            elif key == "_autoremap" or (key in V3_SUBTREE_ATTRIBUTES and self.version == 3):
-                ports.append((key, value))
-            elif key[:1].isalpha() and key != "ID":
+            elif _is_port(key) or (self.version == 3 and key in V3_SUBTREE_ATTRIBUTES):
                 ports.append((key, value))
             else:
-                metadata.append((key, value))
-        if kind is not None:
-            node_id = element.get("ID")
-            if not node_id:
-                raise InputError(f"<{tag}> must have the attribute ID", where, rule="xml-structure",
-                                 hint=f"write <{tag} ID=\"TheNodeType\" .../>")
-        else:
-            node_id = tag
-        return Node(tag=tag, id=node_id, name=element.get("name"), location=where, kind=kind,
-                    ports=tuple(ports), conditions=tuple(conditions), metadata=tuple(metadata),
-                    children=children)
+                metadata.append((key, value))  # editor data; also `ID` on a compact node
+        return Node(tag=tag, id=element.get("ID") if kind is not None else tag,
+                    name=element.get("name"), location=where, kind=kind, ports=tuple(ports),
+                    conditions=tuple(conditions), metadata=tuple(metadata), children=children)
 
     def read_models(self, parsed: ParsedXml, section: etree._Element) -> None:
         for element in section:
@@ -260,6 +254,13 @@ class _Loader:
                                        default=port.get("default"),
                                        description=port.get("description") or text))
             self.models[model_id] = NodeModel(model_id, kind, tuple(ports), where)
+
+
+def _is_port(attribute: str) -> bool:
+    """BT.CPP `IsAllowedPortName`: starts with a letter and is not `ID`/`name`; the SubTree
+    switch `_autoremap` also counts (it is a port of the SubTree node here)."""
+    return attribute == "_autoremap" or (attribute[:1].isascii() and attribute[:1].isalpha()
+                                         and attribute not in ("ID", "name"))
 
 
 def _infer_version(root: etree._Element) -> tuple[int, str]:
