@@ -1,0 +1,65 @@
+"""`btverify lint TREE.xml... [--format text|json|sarif] [--version 3|4] [--spec FILE]`.
+
+Lints each file (with its includes) and prints every finding. Exit code 0 when no
+finding is an error (warnings and notes allowed), 1 when one is, 2 when a file cannot be
+read at all (that file's problem is printed as a finding too, so the other files are
+still linted and reported).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from btverify import lint as lint_rules
+from btverify.document import Location
+from btverify.errors import InputError
+from btverify.lint import Finding, has_errors
+from btverify.lint.formats import render_json, render_sarif, render_text
+from btverify.loader import load
+from btverify.spec.load import load as load_spec
+
+HELP = "structural checks of behaviour-tree XML files (no spec needed)"
+
+EXIT_CLEAN, EXIT_ERRORS, EXIT_UNREADABLE = 0, 1, 2
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("trees", nargs="+", metavar="TREE.xml", help="files to lint")
+    parser.add_argument("--format", choices=("text", "json", "sarif"), default="text",
+                        help="output format (default: text)")
+    parser.add_argument("--version", type=int, choices=(3, 4), dest="format_version",
+                        help="read the files as this BT.CPP format, whatever they say")
+    parser.add_argument("--spec", metavar="FILE",
+                        help="a spec whose leaf models and initial blackboard lint may use")
+
+
+def run(args: argparse.Namespace) -> int:
+    environment = load_spec(args.spec) if args.spec else None
+    findings: list[Finding] = []
+    unreadable = False
+    for path in args.trees:
+        try:
+            document = load(path, force_version=args.format_version)
+        except InputError as error:
+            unreadable = True
+            findings.append(_unreadable(error, path))
+            continue
+        findings.extend(lint_rules.lint(document, environment))
+    sys.stdout.write(_render(args.format, findings, list(args.trees)))
+    if unreadable:
+        return EXIT_UNREADABLE
+    return EXIT_ERRORS if has_errors(findings) else EXIT_CLEAN
+
+
+def _unreadable(error: InputError, path: str) -> Finding:
+    location = error.location or Location(path, 1, 1)
+    return Finding(location, "error", error.message, error.rule or "unreadable", error.hint)
+
+
+def _render(output_format: str, findings: list[Finding], files: list[str]) -> str:
+    if output_format == "json":
+        return render_json(findings, files)
+    if output_format == "sarif":
+        return render_sarif(findings, files, lint_rules.RULES)
+    return render_text(findings, files)

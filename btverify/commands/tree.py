@@ -1,0 +1,90 @@
+"""`btverify tree TREE.xml [--main-tree ID] [--version 3|4]`: what btverify understood.
+
+Prints the expanded main tree as an indented outline, one instance per line:
+
+    Sequence "top"  control  uid=1  trees/a.xml:3:5
+      ports: ...
+      SubTree "sub" -> Child  subtree  uid=2  scope=2  trees/a.xml:4:7
+        remap: in_val <- {x}; msg = "hello"
+
+kind, registration ID, instance name (when it differs from the ID), uid, the blackboard
+scope when it is not the root's, the place in the file, then the node's ports and
+pre/post-conditions, and for a SubTree its remapping. Nothing here is checked: that is
+`btverify lint`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from btverify.document import NodeKind
+from btverify.expand import expand
+from btverify.instance import Instance, InstanceTree
+from btverify.loader import load
+
+HELP = "print the expanded tree as btverify reads it (kinds, IDs, ports, uids, places)"
+
+INDENT = "  "
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("tree", metavar="TREE.xml", help="the file to show")
+    parser.add_argument("--main-tree", metavar="ID",
+                        help="the tree to expand (default: the file's main tree)")
+    parser.add_argument("--version", type=int, choices=(3, 4), dest="format_version",
+                        help="read the file as this BT.CPP format, whatever it says")
+
+
+def run(args: argparse.Namespace) -> int:
+    document = load(args.tree, force_version=args.format_version)
+    tree = expand(document, args.main_tree)
+    sys.stdout.write(render(tree))
+    return 0
+
+
+def render(tree: InstanceTree) -> str:
+    document = tree.document
+    lines = [f"{tree.main_tree}  (format {document.format_version}: "
+             f"{document.format_source}; {len(tree.nodes)} nodes)"]
+    stack: list[tuple[Instance, int]] = [(tree.root, 1)]
+    while stack:
+        instance, depth = stack.pop()
+        lines.extend(INDENT * depth + line for line in _describe(instance))
+        stack.extend((child, depth + 1) for child in reversed(instance.children))
+    return "\n".join(lines) + "\n"
+
+
+def _describe(instance: Instance) -> list[str]:
+    node = instance.node
+    head = node.tag if instance.kind is NodeKind.SUBTREE else node.id
+    if node.name is not None and node.name != head:
+        head += f' "{node.name}"'
+    if instance.kind is NodeKind.SUBTREE:
+        head += f" -> {node.id}"
+    parts = [head, instance.kind.value.lower(), f"uid={instance.uid}"]
+    if instance.scope:
+        parts.append(f"scope={instance.scope}")
+    parts.append(str(node.location))
+    lines = ["  ".join(parts)]
+    detail = INDENT + INDENT
+    if node.ports and instance.kind is not NodeKind.SUBTREE:
+        lines.append(detail + "ports: " + ", ".join(f'{k}="{v}"' for k, v in node.ports))
+    if node.conditions:
+        lines.append(detail + "conditions: "
+                     + ", ".join(f'{k}="{v}"' for k, v in node.conditions))
+    if instance.remapping is not None:
+        lines.append(detail + "remap: " + _remapping(instance))
+    return lines
+
+
+def _remapping(instance: Instance) -> str:
+    remapping = instance.remapping
+    parts = [f"{child} <- {{{parent}}}" if not parent.startswith("{") else f"{child} <- {parent}"
+             for child, parent in remapping.links]
+    parts += [f'{child} = "{value}"' for child, value in remapping.literals]
+    if remapping.autoremap:
+        parts.append("_autoremap")
+    if remapping.shared_blackboard:
+        parts.append("__shared_blackboard")
+    return "; ".join(parts) if parts else "(none: an isolated blackboard)"
