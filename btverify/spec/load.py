@@ -224,9 +224,10 @@ class _Entry:
 
 def _did_you_mean(word: str, choices: Iterable[str]) -> str:
     choices = tuple(choices)
-    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+    folded = {choice.lower(): choice for choice in choices}
+    close = difflib.get_close_matches(word.lower(), folded, n=1, cutoff=0.6)
     if close:
-        return f"did you mean `{close[0]}`?"
+        return f"did you mean `{folded[close[0]]}`?"
     return "expected one of: " + ", ".join(f"`{c}`" for c in choices)
 
 
