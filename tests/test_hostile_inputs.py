@@ -8,9 +8,12 @@ refused at `MAX_DEPTH`, and file size is checked before the file is read.
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from btverify import xmlsafe
 from btverify.errors import InputError
+from btverify.expand import expand
 from btverify.loader import load
 
 BILLION_LAUGHS = """<?xml version="1.0"?>
@@ -137,3 +140,42 @@ def test_missing_file_is_an_input_error(tmp_path):
 def test_wrong_root_element(tmp_path):
     error = rejected(write(tmp_path, "\n<tree><BehaviorTree ID='T'><A/></BehaviorTree></tree>"))
     assert error.rule == "xml-root" and error.location.line == 2 and "<root>" in error.message
+
+
+VALID = """<?xml version="1.0"?>
+<root BTCPP_format="4" main_tree_to_execute="M">
+  <!-- a comment -->
+  <BehaviorTree ID="M">
+    <Sequence name="s">
+      <Script code="x := 1 &amp;&amp; y"/>
+      <SubTree ID="S" k="{v}"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="S"><Act/></BehaviorTree>
+  <TreeNodesModel><Action ID="Act"><input_port name="p"/></Action></TreeNodesModel>
+</root>
+"""
+
+
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(edits=st.lists(st.tuples(st.integers(0, len(VALID)), st.integers(0, 3),
+                                st.sampled_from(list("<>&\"'=/!-?[]{};\n \x00\xe9") + ["<!--", "-->",
+                                                "<![CDATA[", "]]>", "<?xml ", "&lt;", "&#0;"])),
+                      min_size=1, max_size=4))
+def test_mutated_files_load_or_fail_with_an_input_error(tmp_path, edits):
+    text = VALID
+    for position, removed, inserted in edits:
+        position = min(position, len(text))
+        text = text[:position] + inserted + text[position + removed:]
+    path = write(tmp_path, text.encode("utf-8"))
+    try:
+        document = load(path)
+    except InputError as error:
+        assert error.location is not None and error.location.line >= 1
+        return
+    if document.main_tree in document.trees:
+        try:
+            expand(document)
+        except InputError as error:
+            assert error.location is not None
