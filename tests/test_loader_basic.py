@@ -168,3 +168,23 @@ def test_explicit_tag_without_id_is_an_input_error(tmp_path):
     with pytest.raises(InputError) as error:
         load(path)
     assert error.value.location.line == 3 and "ID" in error.value.message
+
+
+def test_redefined_and_anonymous_trees(tmp_path):
+    path = write(tmp_path, "t.xml", """<root BTCPP_format="4" main_tree_to_execute="X">
+  <BehaviorTree ID="X"><A/></BehaviorTree>
+  <BehaviorTree ID="X"><B/></BehaviorTree>
+  <BehaviorTree><C/></BehaviorTree></root>""")
+    doc = load(path)
+    assert doc.trees["X"].root.id == "B" and doc.trees["BehaviorTree_0"].root.id == "C"
+    redefined = [n for n in doc.notes if n.rule == "tree-redefined"]
+    assert len(redefined) == 1 and redefined[0].location.line == 3
+
+
+def test_included_file_of_another_format_is_noted(tmp_path):
+    write(tmp_path, "old.xml", '<root BTCPP_format="3"><BehaviorTree ID="Old"><A/></BehaviorTree></root>')
+    top = write(tmp_path, "top.xml", """<root BTCPP_format="4" main_tree_to_execute="Old">
+  <include path="old.xml"/></root>""")
+    doc = load(top)
+    assert doc.format_version == 4
+    assert [n.rule for n in doc.notes] == ["format-mismatch"]
