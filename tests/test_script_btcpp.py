@@ -117,6 +117,8 @@ def check(code: str, condition: str) -> None:
     "n := 2 && 1", "n := 0.5 && 1", "n := ~2.5", "n := 'abc' == 1", "n := '' ? 1 : 2",
     "n := 7 / 0; m := 0 / 0", "n := 1 < 2 > 0 == 1", "n := 1.5 .. ''", "@a := 4; n := @a",
     "n := 9007199254740993 + 0", "n := 2.5 & 1", "n := (m := 3) + 1", "1 := 2",
+    "f := 'abc'", "f := '2.5x'", "b := '3'", "b := 'True'", "a := 'abc'", "a := '5.5'",
+    "a := 'true'", "b := 7", "b := b + 1", "n := 'a' ? 1 : 2", "n := '42' ? 1 : 2",
 ])
 def test_known_corner_cases_agree(code):
     check(code, "true")

@@ -24,7 +24,9 @@ from btverify.script.lexer import Dialect, Token, TokenKind, tokenize
 from btverify.script.parser import (
     ExpressionParser, Precedence, TokenStream, parse_expression, parse_script,
 )
-from btverify.script.types import Entry, assign, convert_from_string, copy_into
+from btverify.script.types import (
+    Entry, assign, convert_from_string, copy_into, write_from_outside,
+)
 from btverify.script.unparse import unparse
 from btverify.script.values import EMPTY, to_bool, to_double, to_string
 from btverify.script.walk import Visitor, names_read, names_written, walk
@@ -36,5 +38,5 @@ __all__ = [
     "Token", "TokenKind", "TokenStream", "Unary", "Visitor", "assign", "convert_from_string",
     "copy_into", "evaluate", "evaluate_condition", "names_read", "names_written",
     "parse_expression", "parse_script", "to_bool", "to_double", "to_string", "tokenize",
-    "unparse", "walk",
+    "unparse", "walk", "write_from_outside",
 ]

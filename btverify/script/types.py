@@ -12,6 +12,9 @@ use. The executor calls them too, so that an entry is typed the same way everywh
   refuses 2.5; a string entry refuses numbers;
 * a string stored into a numeric entry is read as a number (`true`/`false`, an enum
   name, or `std::stod`) and the entry then holds a double.
+
+`write_from_outside` is `Blackboard::set<T>` (`blackboard.h`): how a value written by
+C++ code (or a scenario) is stored, which follows the entry's *declared* type instead.
 """
 
 from __future__ import annotations
@@ -108,7 +111,10 @@ def convert_from_string(declared: str, text: str) -> Value | None:
             raise ScriptRuntimeError(f"Can't convert string [{text}] to integer")
         return int(match.group(0))
     if declared in REAL_TYPES:
-        return string_to_double(text)
+        try:
+            return string_to_double(text)
+        except ScriptRuntimeError:
+            raise ScriptRuntimeError("stod", in_script=False) from None
     return None
 
 
@@ -153,3 +159,38 @@ def assign(key: str, entry: Entry, value: MaybeValue, value_type: str | None = N
     except ScriptRuntimeError:
         raise _wrapped(key, entry, f"The right operand has type [{value_type}] and "
                                    f"can't be converted to [{entry.type_name}]") from None
+
+
+def write_from_outside(key: str, entry: Entry | None, value: Value, cpp_type: str) -> Entry:
+    """The entry after `Blackboard::set<cpp_type>(key, value)` from outside the scripts.
+
+    * a new entry, or one declared with no type (created from a string, or by a
+      script), takes the value; a non-string value also fixes its declared type;
+    * a string written into a typed entry goes through `convert_from_string` (an int
+      entry takes `'5'` as 5 and refuses `'abc'`);
+    * a number written into a numeric, non-bool entry is converted when that is exact
+      (an int entry takes 2.0 but refuses 2.5); anything else is refused.
+
+    Raises `ScriptRuntimeError` (not `in_script`) with BT.CPP's message.
+    """
+    if entry is None or entry.declared is None:
+        return Entry(value, cpp_type, None if cpp_type == STRING_TYPE else cpp_type)
+    declared = entry.declared
+    if isinstance(value, str):
+        converted = convert_from_string(declared, value)
+        if converted is None:
+            raise ScriptRuntimeError(f"Blackboard::set({key}): no conversion from a string "
+                                     f"to [{declared}]", in_script=False)
+        return Entry(converted, declared, declared)
+    if cpp_type == declared:
+        return Entry(value, declared, declared)
+    numeric = INTEGER_TYPES | REAL_TYPES
+    if declared != "bool" and declared in numeric and cpp_type in numeric:
+        try:
+            stored = to_double(value) if declared in REAL_TYPES else to_int64(value)
+            return Entry(stored, declared, declared)
+        except ScriptRuntimeError:
+            pass
+    raise ScriptRuntimeError(
+        f"Blackboard::set({key}): once declared, the type of a port shall not change. "
+        f"Previously declared type [{declared}], current type [{cpp_type}]", in_script=False)
