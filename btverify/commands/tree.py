@@ -7,7 +7,8 @@ Prints the expanded main tree as an indented outline, one instance per line:
       SubTree "sub" -> Child  subtree  uid=2  scope=2  trees/a.xml:4:7
         remap: in_val <- {x}; msg = "hello"
 
-kind, registration ID, instance name (when it differs from the ID), uid, the blackboard
+kind (`(assumed)` when nothing declares it), registration ID, instance name (when it
+differs from the ID), uid, the blackboard
 scope when it is not the root's, the place in the file, then the node's ports and
 pre/post-conditions, and for a SubTree its remapping. Nothing here is checked: that is
 `btverify lint`.
@@ -18,7 +19,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from btverify.document import NodeKind
+from btverify import catalogue
+from btverify.document import Document, NodeKind
 from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree
 from btverify.loader import load
@@ -50,19 +52,31 @@ def render(tree: InstanceTree) -> str:
     stack: list[tuple[Instance, int]] = [(tree.root, 1)]
     while stack:
         instance, depth = stack.pop()
-        lines.extend(INDENT * depth + line for line in _describe(instance))
+        lines.extend(INDENT * depth + line for line in _describe(instance, document))
         stack.extend((child, depth + 1) for child in reversed(instance.children))
     return "\n".join(lines) + "\n"
 
 
-def _describe(instance: Instance) -> list[str]:
+def _kind(instance: Instance, document: Document) -> str:
+    """The kind, marked `(assumed)` when nothing declares it (an unmodelled custom node
+    is read as an action, which over-approximates a condition)."""
+    kind = instance.kind.value.lower()
+    node = instance.node
+    declared = (instance.kind is NodeKind.SUBTREE or node.kind is not None
+                or catalogue.builtin(node.id, document.format_version) is not None
+                or catalogue.replacement(node.id) is not None
+                or node.id in document.models)
+    return kind if declared else f"{kind} (assumed)"
+
+
+def _describe(instance: Instance, document: Document) -> list[str]:
     node = instance.node
     head = node.tag if instance.kind is NodeKind.SUBTREE else node.id
     if node.name is not None and node.name != head:
         head += f' "{node.name}"'
     if instance.kind is NodeKind.SUBTREE:
         head += f" -> {node.id}"
-    parts = [head, instance.kind.value.lower(), f"uid={instance.uid}"]
+    parts = [head, _kind(instance, document), f"uid={instance.uid}"]
     if instance.scope:
         parts.append(f"scope={instance.scope}")
     parts.append(str(node.location))

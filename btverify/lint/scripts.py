@@ -11,6 +11,7 @@ from typing import Iterator
 from btverify.document import Node
 from btverify.script import ast
 from btverify.script.parser import parse_script
+from btverify.script.walk import names_read, names_written
 
 SCRIPT_PORTS = {"Script": "code", "ScriptCondition": "code", "Precondition": "if"}
 """Builtin ID -> the port whose value is a script."""
@@ -29,27 +30,10 @@ def scripts_of(node: Node, node_id: str, version: int) -> Iterator[tuple[str, st
 
 
 def names(program: ast.Program) -> tuple[set[str], set[str]]:
-    """(keys read, keys written) by a parsed script, `@key` spelt with its `@`.
-
-    A compound assignment (`x += 1`) both reads and writes `x`; `:=` and `=` only write.
-    """
-    read: set[str] = set()
-    written: set[str] = set()
-    stack: list[ast.Node] = [program]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ast.Program):
-            stack.extend(node.statements)
-        elif isinstance(node, ast.Assign) and isinstance(node.target, ast.Name):
-            written.add(node.target.spelling)
-            if node.op not in (":=", "="):
-                read.add(node.target.spelling)
-            stack.append(node.value)
-        elif isinstance(node, ast.Name):
-            read.add(node.spelling)
-        else:
-            stack.extend(ast.children(node))
-    return read, written
+    """(keys read, keys written) by a parsed script, `@key` spelt with its `@`
+    (`btverify.script.walk`: a compound assignment both reads and writes)."""
+    return ({name.spelling for name in names_read(program)},
+            {name.spelling for name in names_written(program)})
 
 
 def parse(text: str) -> ast.Program:
