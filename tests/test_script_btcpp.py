@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from btverify.script import (
     EMPTY, Entry, MappingEnvironment, ScriptRuntimeError, ScriptSyntaxError,
-    evaluate, evaluate_condition, parse_script, unparse,
+    evaluate, evaluate_condition, parse_script, unparse, write_from_outside,
 )
 
 from script_strategies import expressions, programs
@@ -154,3 +154,40 @@ def test_parsers_accept_the_same_scripts(code):
     except ScriptSyntaxError:
         ours = False
     assert ours == _engine_accepts(code), code
+
+
+_CPP_TYPE = {bool: "bool", int: "int", float: "double", str: "std::string"}
+_OUTSIDE_VALUES = [1, 0, 5, 1.5, 2.0, True, False, "5", "abc", "2.5", "true", "x", ""]
+
+
+def _setter(value):
+    return _SETTERS[_CPP_TYPE[type(value)]]
+
+
+_UNEXPLAINED = pytest.mark.xfail(
+    strict=True, reason="known gap: BT.CPP refuses set<bool>(false) into an int entry "
+                        "although it accepts set<bool>(true); rule not understood yet")
+
+
+@pytest.mark.parametrize("first, second", [
+    pytest.param(first, second, marks=_UNEXPLAINED)
+    if type(first) is int and first == 1 and second is False else (first, second)
+    for first in (1, 1.5, True, "text", "5") for second in _OUTSIDE_VALUES])
+def test_outside_writes_agree(first, second):
+    blackboard = bt.Blackboard.create()
+    getattr(blackboard, _setter(first))("k", first)
+    try:
+        getattr(blackboard, _setter(second))("k", second)
+        theirs_ok = True
+    except Exception:
+        theirs_ok = False
+    theirs = _read(blackboard, "k")
+
+    entry = write_from_outside("k", None, first, _CPP_TYPE[type(first)])
+    try:
+        entry = write_from_outside("k", entry, second, _CPP_TYPE[type(second)])
+        ours_ok = True
+    except ScriptRuntimeError:
+        ours_ok = False
+    ours = int(entry.value) if isinstance(entry.value, bool) else entry.value
+    assert (ours_ok, type(ours), ours) == (theirs_ok, type(theirs), theirs)

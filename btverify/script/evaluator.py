@@ -128,7 +128,8 @@ _BITWISE = {
     "^": lambda left, right: left ^ right,
 }
 
-Typed = tuple  # (value, C++ type name or None)
+Typed = tuple[MaybeValue, "str | None"]
+"""A value with the C++ type BT.CPP gives it (None: the type the value implies)."""
 
 
 class _Evaluator:
