@@ -29,7 +29,7 @@ def text(formula: str) -> str:
     ("G[<= 0] (p W q)", "G[<=0] (p W q)"),
     ("H (a S b) || Y c || O d", "((H (a S b)) || (Y c)) || (O d)"),
     ("(a && b) R c", "(a && b) R c"),
-    ("(x + 1) > 2 U y", "(x + 1) > 2 U y"),
+    ("(x + 1) > 2 U y", "x + 1 > 2 U y"),
     ("G(p)", "G p"),
     ("true -> false", "true -> false"),
 ])

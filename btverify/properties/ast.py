@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import Iterator, Union
 
 from btverify.script import ast as script
+from btverify.script.unparse import unparse
 
 NOT = "!"
 NEXT = "X"          # X p: p at the next position
@@ -116,7 +117,7 @@ def to_text(formula: Formula) -> str:
     if isinstance(formula, Const):
         return "true" if formula.value else "false"
     if isinstance(formula, Atom):
-        return script_text(formula.expr)
+        return unparse(formula.expr)
     if isinstance(formula, Unary):
         bound = f"[<={formula.bound}]" if formula.bound is not None else ""
         return f"{formula.op}{bound} {_wrapped(formula.operand)}" if formula.op != NOT \
@@ -127,30 +128,3 @@ def to_text(formula: Formula) -> str:
 def _wrapped(formula: Formula) -> str:
     text = to_text(formula)
     return text if isinstance(formula, (Const, Atom)) else f"({text})"
-
-
-def script_text(expr: script.Expr) -> str:
-    """The SPEC-dialect expression written back (enough to read it in a report)."""
-    if isinstance(expr, script.Literal):
-        if isinstance(expr.value, bool):
-            return "true" if expr.value else "false"
-        return repr(expr.value) if isinstance(expr.value, str) else str(expr.value)
-    if isinstance(expr, script.Name):
-        return expr.spelling
-    if isinstance(expr, script.Unary):
-        return f"{expr.op}{script_text(expr.operand)}"
-    if isinstance(expr, script.Binary):
-        return f"({script_text(expr.left)} {expr.op} {script_text(expr.right)})"
-    if isinstance(expr, script.Comparison):
-        parts = [script_text(expr.operands[0])]
-        for op, operand in zip(expr.ops, expr.operands[1:]):
-            parts += [op, script_text(operand)]
-        return " ".join(parts)
-    if isinstance(expr, script.Ternary):
-        return (f"({script_text(expr.condition)} ? {script_text(expr.then)} : "
-                f"{script_text(expr.otherwise)})")
-    if isinstance(expr, script.Call):
-        return f"{expr.name}({', '.join(script_text(a) for a in expr.args)})"
-    if isinstance(expr, script.Assign):
-        return f"{script_text(expr.target)} {expr.op} {script_text(expr.value)}"
-    raise TypeError(f"not an expression: {expr!r}")

@@ -1,0 +1,63 @@
+"""From a property to the query an engine answers.
+
+`query_for(system, formula, assumptions, atom)`:
+
+* a safety property (`btverify.properties.safety`) becomes a `SafetyQuery`: its bad
+  states as a past formula, the past formula as monitors. Fairness assumptions are not
+  used: they constrain only infinite behaviour, and a bad prefix is a violation as soon as
+  it is reachable (a spec whose assumptions rule out some finite prefixes is outside what
+  `assume` is for);
+* any other property becomes a `BuchiQuery`: the generalized Büchi automaton of
+  `assumptions && !property`, with the monitors of its past subformulas added to the
+  system as state variables. An accepted run is a fair run that violates the property.
+
+`atom(a)` is the IR expression of an atom (`btverify.properties.atoms` builds it from a
+compiled tree); the translation itself knows nothing about trees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+from btverify.engines import BuchiQuery, Query, SafetyQuery
+from btverify.ir.expr import Expr
+from btverify.ir.system import TransitionSystem
+from btverify.properties import ast
+from btverify.properties.buchi import automaton
+from btverify.properties.past import PastEncoder, with_monitors
+from btverify.properties.safety import bad_formula
+
+SAFETY = "safety"
+LIVENESS = "liveness"
+
+
+@dataclass(frozen=True)
+class Translation:
+    """The query, its kind (SAFETY or LIVENESS), and the formula it searches for: the
+    bad-state past formula, or `assumptions && !property`."""
+
+    kind: str
+    query: Query
+    searched: ast.Formula
+    monitor_names: tuple[str, ...]
+
+
+def query_for(system: TransitionSystem, formula: ast.Formula,
+              assumptions: Sequence[ast.Formula],
+              atom: Callable[[ast.Atom], Expr]) -> Translation:
+    encoder = PastEncoder(system.manager, atom)
+    bad = bad_formula(formula)
+    if bad is not None:
+        bad_expr = encoder.now(bad)
+        monitors = encoder.monitors()
+        query = SafetyQuery(system, bad_expr, monitors.variables, monitors.init,
+                            monitors.next)
+        return Translation(SAFETY, query, bad, tuple(v.name for v in monitors.variables))
+    searched: ast.Formula = ast.Unary(ast.NOT, formula)
+    for assumption in reversed(assumptions):
+        searched = ast.Binary(ast.AND, assumption, searched)
+    aut = automaton(searched, system.manager, encoder.now)
+    monitors = encoder.monitors()
+    query = BuchiQuery(with_monitors(system, monitors), aut)
+    return Translation(LIVENESS, query, searched, tuple(v.name for v in monitors.variables))
