@@ -350,3 +350,12 @@ def test_clean_tree_has_no_findings(tmp_path):
         '<Sequence>\n<Script code="n := 2"/>\n'
         '<Repeat num_cycles="{n}"><AlwaysSuccess/></Repeat>\n</Sequence>')
     assert lint_xml(tmp_path, body) == ()
+
+
+def test_deep_trees_do_not_recurse(tmp_path):
+    depth = 899  # odd: the inverted AlwaysFailure always succeeds
+    inner = "<Inverter>" * depth + "<AlwaysFailure/>" + "</Inverter>" * depth
+    body = single_tree(f"<Fallback>{inner}<Work/></Fallback>")
+    findings = lint_xml(tmp_path, body)
+    [finding] = rules(findings, "unreachable-child")
+    assert "can only return SUCCESS" in finding.message

@@ -23,6 +23,8 @@ _LEAF_MODEL_KINDS = {"condition": NodeKind.CONDITION, "sync_action": NodeKind.AC
 
 @dataclass(frozen=True, slots=True)
 class DeclaredPort:
+    """A port as a declaration states it, whatever the declaration's origin."""
+
     name: str
     direction: str  # "input" | "output" | "inout"
     type: str | None

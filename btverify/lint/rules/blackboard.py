@@ -23,7 +23,7 @@ from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree, Remapping
-from btverify.lint.context import LintContext
+from btverify.lint.context import LintContext, is_subtree
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.outcomes import canonical_id
 from btverify.lint.scripts import names, parse, scripts_of
@@ -70,7 +70,7 @@ def _instantiated_trees(context: LintContext) -> Iterator[InstanceTree]:
     if document.main_tree is not None:
         mains = [document.main_tree]
     else:
-        referenced = {node.id for _, node in context.nodes() if node.kind is NodeKind.SUBTREE}
+        referenced = {node.id for _, node in context.nodes() if is_subtree(node)}
         mains = [tree_id for tree_id in document.trees if tree_id not in referenced]
     for tree_id in mains:
         try:
