@@ -1,0 +1,1 @@
+"""Builtin action and condition leaves of BT.CPP 4.8.2, one node kind per module."""

@@ -1,0 +1,123 @@
+"""Building the running tree from an `InstanceTree`, as BT.CPP's `createTree` does
+(src/xml_parsing.cpp `createNodeFromXML`, `recursivelyCreateSubtree`).
+
+In uid order: every SubTree instance opens a blackboard scope linked to its parent's
+(remappings, `_autoremap`, literals written as strings into the child scope); every
+node gets its manifest (the 4.8.2 catalogue for builtins, the `<TreeNodesModel>` for
+custom nodes), its XML ports are checked against it, and each port remapped to a
+blackboard key declares that entry (a strongly typed entry of another type is an
+error, unless it is a string). Failures raise `CreationError` with BT.CPP's message.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from btverify import catalogue
+from btverify.document import Document, NodeKind
+from btverify.executor.blackboard import Blackboard
+from btverify.executor.errors import CreationError, EngineError
+from btverify.executor.leaves import LeafFactory
+from btverify.executor.node import NodeContext, PortInfo, TreeNode, blackboard_key
+from btverify.executor.registry import BUILTIN_NODES
+from btverify.executor.runtime import Runtime
+from btverify.executor.types import STRING_TYPE, is_strongly_typed
+from btverify.instance import Instance, InstanceTree
+
+ENGINE_VERSION = 4
+"""The executor is BT.CPP 4.8.2: every file runs with the 4.8 node table."""
+
+
+def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo] | None:
+    """The ports BT.CPP knows for this node, or None (custom node without a model)."""
+    spec = catalogue.builtin(instance.id, ENGINE_VERSION)
+    if spec is not None and instance.kind is not NodeKind.SUBTREE:
+        return {port.name: PortInfo(port.direction, port.type, port.default)
+                for port in spec.ports}
+    model = document.models.get(instance.id)
+    if model is not None and instance.kind is not NodeKind.SUBTREE:
+        return {port.name: PortInfo(port.direction, port.type, port.default)
+                for port in model.ports}
+    return None
+
+
+class TreeBuilder:
+    """Builds the `TreeNode`s of one `InstanceTree` (use `build`)."""
+
+    def __init__(self, tree: InstanceTree, leaves: LeafFactory, runtime: Runtime,
+                 root_blackboard: Blackboard):
+        self.tree = tree
+        self.leaves = leaves
+        self.runtime = runtime
+        self.scopes: dict[int, Blackboard] = {0: root_blackboard}
+
+    def build(self) -> list[TreeNode]:
+        """Every node, by uid order (index uid - 1), children linked."""
+        nodes: dict[int, TreeNode] = {}
+        for instance in self.tree.root.walk():
+            try:
+                nodes[instance.uid] = self.node(instance)
+            except EngineError as error:
+                raise CreationError(error.message, error.kind, instance.path,
+                                    instance.node.location) from None
+        for instance in self.tree.root.walk():
+            nodes[instance.uid].children = [nodes[child.uid] for child in instance.children]
+        return [nodes[uid] for uid in sorted(nodes)]
+
+    def node(self, instance: Instance) -> TreeNode:
+        blackboard = self.scopes[instance.scope]
+        if instance.kind is NodeKind.SUBTREE:
+            self.open_scope(instance, blackboard)
+            context = NodeContext(self.runtime, blackboard, dict(instance.node.ports), None)
+            return BUILTIN_NODES["SubTree"](instance, context)
+        manifest = manifest_of(self.tree.document, instance)
+        ports = dict(instance.node.ports)
+        if manifest is not None:
+            self.check_ports(instance, manifest)
+        self.declare_entries(ports, manifest or {}, blackboard)
+        context = NodeContext(self.runtime, blackboard, ports, manifest)
+        constructor = BUILTIN_NODES.get(instance.id) or self.leaves.get(instance.id)
+        if constructor is None:
+            raise CreationError(
+                f"Error at line {instance.node.location.line}: -> Node not recognized: "
+                f"{instance.id}", path=instance.path, location=instance.node.location)
+        return constructor(instance, context)
+
+    def open_scope(self, instance: Instance, parent: Blackboard) -> None:
+        remapping = instance.remapping
+        scope = Blackboard(parent, dict(remapping.links) if remapping else {},
+                           autoremap=False)
+        for key, value in (remapping.literals if remapping else ()):
+            scope.set(key, value, STRING_TYPE)
+        scope.autoremap = bool(remapping and remapping.autoremap)
+        self.scopes[instance.uid] = scope
+
+    @staticmethod
+    def check_ports(instance: Instance, manifest: Mapping[str, PortInfo]) -> None:
+        for name, _ in instance.node.ports:
+            if name not in manifest:
+                raise CreationError(
+                    f"a port with name [{name}] is found in the XML (<{instance.node.tag}>, "
+                    f"line {instance.node.location.line}) but not in the providedPorts() "
+                    "of its registered node type.",
+                    path=instance.path, location=instance.node.location)
+
+    @staticmethod
+    def declare_entries(ports: Mapping[str, str], manifest: Mapping[str, PortInfo],
+                        blackboard: Blackboard) -> None:
+        for name, raw in ports.items():
+            key = blackboard_key(name, raw)
+            if key is None:
+                continue
+            info = manifest.get(name)
+            port_type = info.type if info is not None else None
+            existing = blackboard.get_entry(key)
+            if existing is None:
+                blackboard.create_entry(key, port_type)
+                continue
+            if (is_strongly_typed(existing.type) and is_strongly_typed(port_type)
+                    and existing.type != port_type and existing.type != STRING_TYPE):
+                raise CreationError(
+                    f"The creation of the tree failed because the port [{key}] was "
+                    f"initially created with type [{existing.type}] and, later type "
+                    f"[{port_type}] was used somewhere else.")

@@ -1,0 +1,272 @@
+"""The conformance scenario and trace formats (tests/conformance/FORMAT.md), and running
+a scenario on the reference executor.
+
+`load_scenario(path)` reads and checks a scenario (`InputError` on bad input);
+`run_scenario(tree_path, scenario)` builds the tree as BT.CPP 4.8.2 would (every file
+with the 4.8 node table), runs the steps and returns the trace as a JSON-ready dict in
+exactly the golden traces' shape. Values keep their type inside the executor; the trace
+renders them as the behaviortreepy binding shows them (a bool as 0/1).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Mapping
+
+from btverify import __version__
+from btverify.errors import InputError
+from btverify.executor import (
+    Blackboard, Callback, Clock, ConditionNode, CreationError, EngineError, Executor,
+    StatusChange, TickRecord, scripted_leaves,
+)
+from btverify.executor.builtin_leaf import BuiltinCondition
+from btverify.expand import expand
+from btverify.loader import load
+from btverify.script.values import EMPTY
+
+ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A parsed scenario; see FORMAT.md for each field."""
+
+    path: str
+    purpose: str = ""
+    main_tree: str | None = None
+    ticks: int = 1
+    tick_mode: str = "exactly_once"
+    tick_period_ms: float = 0.0
+    sleep_before_ms: Mapping[int, float] = field(default_factory=dict)
+    stop_when_done: bool = False
+    halt_at_end: bool = False
+    blackboard: Mapping[str, object] = field(default_factory=dict)
+    blackboard_updates: Mapping[int, Mapping[str, object]] = field(default_factory=dict)
+    leaves: Mapping[str, Mapping] = field(default_factory=dict)
+
+    def delay_before(self, step: int) -> float:
+        """Virtual milliseconds that pass before step `step` (1-based)."""
+        return self.sleep_before_ms.get(step, self.tick_period_ms if step > 1 else 0.0)
+
+
+def load_scenario(path: str) -> Scenario:
+    try:
+        with open(path, encoding="utf-8") as handle:
+            raw = json.load(handle)
+    except OSError as error:
+        raise InputError(f"cannot read scenario {path}: {error.strerror}") from None
+    except json.JSONDecodeError as error:
+        raise InputError(f"{path}:{error.lineno}:{error.colno}: not JSON: {error.msg}") from None
+    return parse_scenario(raw, path)
+
+
+def parse_scenario(raw: object, path: str = "<scenario>") -> Scenario:
+    if not isinstance(raw, dict):
+        raise InputError(f"{path}: a scenario is a JSON object")
+    mode = raw.get("tick_mode", "exactly_once")
+    if mode not in ("exactly_once", "once"):
+        raise InputError(f"{path}: tick_mode must be \"exactly_once\" or \"once\", not {mode!r}")
+    try:
+        scenario = Scenario(
+            path=path, purpose=str(raw.get("purpose", "")), main_tree=raw.get("main_tree"),
+            ticks=int(raw.get("ticks", 1)), tick_mode=mode,
+            tick_period_ms=float(raw.get("tick_period_ms", 0)),
+            sleep_before_ms={int(k): float(v)
+                             for k, v in (raw.get("sleep_before_ms") or {}).items()},
+            stop_when_done=bool(raw.get("stop_when_done", False)),
+            halt_at_end=bool(raw.get("halt_at_end", False)),
+            blackboard=dict(raw.get("blackboard") or {}),
+            blackboard_updates={int(k): dict(v)
+                                for k, v in (raw.get("blackboard_updates") or {}).items()},
+            leaves=dict(raw.get("leaves") or {}))
+    except (TypeError, ValueError) as error:
+        raise InputError(f"{path}: {error}",
+                         hint="see the scenario format in tests/conformance/FORMAT.md") from None
+    for key, value in list(scenario.blackboard.items()) + [
+            item for update in scenario.blackboard_updates.values() for item in update.items()]:
+        if value is not None and not isinstance(value, (bool, int, float, str)):
+            raise InputError(f"{path}: blackboard value of {key!r} must be a number, "
+                             f"a boolean or a string, not {value!r}")
+    return scenario
+
+
+def render_value(value: object) -> object:
+    """A blackboard value as the binding reads it back (bool -> 0/1, no value -> null)."""
+    if value is EMPTY or value is None:
+        return None
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (int, float, str)):
+        return value
+    return str(value)
+
+
+def render_blackboard(values: Mapping[str, object]) -> dict:
+    return {key: render_value(value) for key, value in sorted(values.items())}
+
+
+def _write_all(blackboard: Blackboard, values: Mapping[str, object]) -> list[str]:
+    """Write (or, for None, unset) each value; the refused writes as "key: message"."""
+    errors = []
+    for key, value in values.items():
+        try:
+            if value is None:
+                blackboard.unset(key)
+            else:
+                blackboard.set(key, value)
+        except EngineError as error:
+            errors.append(f"{key}: {error.message}")
+    return errors
+
+
+class TraceRenderer:
+    """Names nodes by trace key and renders events, statuses and records."""
+
+    def __init__(self, executor: Executor):
+        self.executor = executor
+        paths = [node.path for node in executor.nodes]
+        self.keys = {node.uid: (node.path if paths.count(node.path) == 1
+                                else f"{node.path}#{node.uid}")
+                     for node in executor.nodes}
+
+    def nodes(self) -> list[dict]:
+        out = []
+        positions = {self.executor.tree.root.uid: "0"}
+        for instance in self.executor.tree.root.walk():
+            for index, child in enumerate(instance.children):
+                positions[child.uid] = f"{positions[instance.uid]}.{index}"
+        parents = {child.uid: instance.uid for instance in self.executor.tree.root.walk()
+                   for child in instance.children}
+        for node in self.executor.nodes:
+            instance = node.instance
+            entry = {"key": self.keys[node.uid], "uid": node.uid, "path": node.path,
+                     "name": node.name, "id": instance.id, "kind": self.kind(node),
+                     "pos": positions[node.uid], "tree": instance.tree_id,
+                     "parent": parents.get(node.uid),
+                     "children": [child.uid for child in instance.children]}
+            ports = self.ports(node)
+            if ports:
+                entry["ports"] = ports
+            if instance.node.conditions:
+                entry["conditions"] = dict(instance.node.conditions)
+            out.append(entry)
+        return out
+
+    @staticmethod
+    def ports(node) -> dict:
+        """XML port values, and the manifest's defaults of inputs the XML leaves out
+        (what BT.CPP stores in the node's configuration); `_autoremap` is no port."""
+        ports = {name: value for name, value in node.instance.node.ports
+                 if not name.startswith("_")}
+        for name, info in (node.manifest or {}).items():
+            if info.direction != "output" and info.default is not None:
+                ports.setdefault(name, info.default)
+        return ports
+
+    @staticmethod
+    def kind(node) -> str:
+        if isinstance(node, (ConditionNode, BuiltinCondition)):
+            return "Condition"
+        return node.instance.kind.value
+
+    def event(self, event) -> str:
+        key = self.keys[event.uid]
+        if isinstance(event, StatusChange):
+            return f"{key} {event.old.value}->{event.new.value}"
+        return self.callback(event)
+
+    def callback(self, event: Callback) -> str:
+        text = f"{self.keys[event.uid]} {event.name}()"
+        if event.result is not None:
+            text += f"={event.result.value}"
+        if event.written:
+            written = {key: value for key, value in event.written}
+            text += " set " + json.dumps(written, sort_keys=True)
+        if event.write_errors:
+            text += " set_errors " + json.dumps(list(event.write_errors))
+        return text
+
+    def statuses(self, record: TickRecord) -> dict:
+        return {self.keys[uid]: status.value for uid, status in sorted(record.statuses.items())}
+
+
+def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -> dict:
+    """Run `scenario` on the tree in `tree_path`; the trace (FORMAT.md) as a dict."""
+    trace: dict = {"engine": ENGINE, "tree_file": os.path.basename(tree_path),
+                   "scenario_file": os.path.basename(scenario.path),
+                   "tick_mode": scenario.tick_mode}
+    if scenario.purpose:
+        trace["purpose"] = scenario.purpose
+    root_blackboard = Blackboard()
+    errors = _write_all(root_blackboard, scenario.blackboard)
+    if errors:
+        trace["blackboard_errors"] = errors
+    document = load(tree_path, force_version=4)
+    try:
+        tree = expand(document, scenario.main_tree)
+        executor = Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
+    except CreationError as error:
+        trace["error"] = {"stage": "create", "type": error.type, "message": error.message}
+        return trace
+    trace["main_tree"] = tree.main_tree
+    renderer = TraceRenderer(executor)
+    trace["nodes"] = renderer.nodes()
+    trace["initial_blackboard"] = render_blackboard(root_blackboard.snapshot())
+    trace["ticks"] = []
+    seen_scopes: dict[str, int] = {}
+    failed = False
+    for step in range(1, (ticks if ticks is not None else scenario.ticks) + 1):
+        executor.advance(scenario.delay_before(step))
+        entry: dict = {"tick": step}
+        if step in scenario.blackboard_updates:
+            entry["blackboard_updates"] = scenario.blackboard_updates[step]
+            errors = _write_all(root_blackboard, scenario.blackboard_updates[step])
+            if errors:
+                entry["blackboard_update_errors"] = errors
+        record = executor.tick(scenario.tick_mode)
+        if record.events_before:
+            entry["events_before_tick"] = [renderer.event(e) for e in record.events_before]
+        entry["root"] = record.root.value if record.root is not None else None
+        if record.error is not None:
+            entry["error"] = {"type": record.error.type, "message": record.error.message}
+        entry["callbacks"] = [renderer.callback(e) for e in record.callbacks]
+        entry["events"] = [renderer.event(e) for e in record.events]
+        entry["status"] = renderer.statuses(record)
+        entry["blackboard"] = render_blackboard(record.blackboard)
+        _note_scopes(executor, record, seen_scopes)
+        if seen_scopes:
+            entry["subtree_blackboards"] = {
+                path: render_blackboard(executor.blackboard(uid).snapshot())
+                for path, uid in sorted(seen_scopes.items())}
+        trace["ticks"].append(entry)
+        if record.error is not None:
+            failed = True
+            break
+        if scenario.stop_when_done and record.root is not None and record.root.completed:
+            break
+    if scenario.halt_at_end and not failed:
+        record = executor.halt()
+        halt = {"callbacks": [renderer.callback(e) for e in record.callbacks],
+                "events": [renderer.event(e) for e in record.events],
+                "status": renderer.statuses(record),
+                "blackboard": render_blackboard(record.blackboard)}
+        if record.events_before:
+            halt["events_before_halt"] = [renderer.event(e) for e in record.events_before]
+        if record.error is not None:
+            halt["error"] = {"type": record.error.type, "message": record.error.message}
+        trace["halt"] = halt
+    return trace
+
+
+def _note_scopes(executor: Executor, record: TickRecord, seen: dict[str, int]) -> None:
+    """SubTree scopes holding a custom leaf that got tick()/onStart() (what the golden
+    traces can see), by SubTree path."""
+    for event in record.callbacks:
+        if event.name not in ("tick", "onStart") or "/" not in event.path:
+            continue
+        prefix = event.path.rsplit("/", 1)[0]
+        scope = executor.node(event.uid).instance.scope
+        if scope:
+            seen.setdefault(prefix, scope)
