@@ -89,6 +89,10 @@ def test_required_ports():
     assert catalogue.port(repeat, "num_cycles").required
     parallel = catalogue.builtin("Parallel", 4)
     assert not any(p.required for p in parallel.ports)
+    switch = catalogue.builtin("Switch3", 4)  # a missing case never matches; no error
+    assert not any(p.required for p in switch.ports)
+    set_blackboard = catalogue.builtin("SetBlackboard", 4)
+    assert catalogue.port(set_blackboard, "output_key").required  # an inout port
 
 
 @pytest.mark.parametrize("version", catalogue.FORMAT_VERSIONS)
