@@ -1,0 +1,369 @@
+"""Compile an instantiated tree and its environment into a transition system.
+
+`compile_tree(tree, env)` runs one root tick (`tickExactlyOnce`) symbolically
+(`btverify.compiler.context`): first the timer boundary (every pending Delay, Timeout,
+Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
+when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
+models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each.
+
+State: the status of every instance (`status.<uid>`), node memories (`index.<uid>`,
+`count.<uid>`, ...), blackboard entries (`bb.<key>`), world variables (`world.<name>`),
+leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
+a latched `error` flag when some tick can raise a run-time error. Inputs: one sample
+per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),
+havoc values written to output ports (`write.<uid>.<port>`).
+
+`Compilation` is what consumers use: the system (`system`, rebuilt as observation
+variables are added), the atoms of the property language as expressions over state
+variables, and decoding of engine states and inputs into readable views.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from btverify.compiler.actions.builtin import (
+    ALWAYS_FAILURE, ALWAYS_SUCCESS, SCRIPT, SCRIPT_CONDITION, SET_BLACKBOARD, SleepLeaf,
+)
+from btverify.compiler.actions.models import ModelLeaf, havoc_model
+from btverify.compiler.context import RETURNED, STATUS, NodeCompiler, TickContext
+from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
+from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
+from btverify.compiler.controls.parallel import PARALLEL
+from btverify.compiler.controls.parallel_all import PARALLEL_ALL
+from btverify.compiler.controls.reactive_sequence import REACTIVE_FALLBACK, REACTIVE_SEQUENCE
+from btverify.compiler.controls.sequence import ASYNC_SEQUENCE, SEQUENCE
+from btverify.compiler.controls.sequence_with_memory import SEQUENCE_WITH_MEMORY
+from btverify.compiler.controls.switch import SWITCHES
+from btverify.compiler.controls.while_do_else import WHILE_DO_ELSE
+from btverify.compiler.decorators.precondition import PRECONDITION
+from btverify.compiler.decorators.repeat import REPEAT, RETRY
+from btverify.compiler.decorators.run_once import RUN_ONCE
+from btverify.compiler.decorators.simple import (
+    FORCE_FAILURE, FORCE_SUCCESS, INVERTER, KEEP_RUNNING_UNTIL_FAILURE,
+)
+from btverify.compiler.decorators.subtree import SUBTREE
+from btverify.compiler.decorators.timers import DelayCompiler, TimeoutCompiler
+from btverify.compiler.scripts import ScriptCompiler, domain_sort, value_of
+from btverify.document import Location, NodeKind
+from btverify.errors import InputError
+from btverify.instance import Instance, InstanceTree
+from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
+from btverify.ir.system import InputVar, StateVar, TransitionSystem
+from btverify.spec.model import Environment
+
+_BUILTINS: dict[str, NodeCompiler] = {
+    "Sequence": SEQUENCE, "AsyncSequence": ASYNC_SEQUENCE,
+    "SequenceWithMemory": SEQUENCE_WITH_MEMORY, "SequenceStar": SEQUENCE_WITH_MEMORY,
+    "Fallback": FALLBACK, "AsyncFallback": ASYNC_FALLBACK,
+    "ReactiveSequence": REACTIVE_SEQUENCE, "ReactiveFallback": REACTIVE_FALLBACK,
+    "Parallel": PARALLEL, "ParallelAll": PARALLEL_ALL,
+    "IfThenElse": IF_THEN_ELSE, "WhileDoElse": WHILE_DO_ELSE, **SWITCHES,
+    "Inverter": INVERTER, "ForceSuccess": FORCE_SUCCESS, "ForceFailure": FORCE_FAILURE,
+    "KeepRunningUntilFailure": KEEP_RUNNING_UNTIL_FAILURE,
+    "Repeat": REPEAT, "RetryUntilSuccessful": RETRY, "RunOnce": RUN_ONCE,
+    "Precondition": PRECONDITION,
+    "AlwaysSuccess": ALWAYS_SUCCESS, "AlwaysFailure": ALWAYS_FAILURE,
+    "Script": SCRIPT, "ScriptCondition": SCRIPT_CONDITION, "SetBlackboard": SET_BLACKBOARD,
+}
+_TIMED = {"Delay": DelayCompiler, "Timeout": TimeoutCompiler, "Sleep": SleepLeaf}
+_UNSUPPORTED = {"LoopInt", "LoopBool", "LoopDouble", "LoopString", "SkipUnlessUpdated",
+                "WaitValueUpdate", "WasEntryUpdated", "UnsetBlackboard"}
+
+EVENT_KINDS = ("ticked", "started", "halted")
+
+
+def compile_tree(tree: InstanceTree, env: Environment) -> "Compilation":
+    """The transition system of `tree` in `env`; InputError for what cannot be compiled."""
+    return Compilation(tree, env)
+
+
+class Compilation:
+    """A compiled tree. Atom constructors return expressions over state variables of
+    `system`; the observation variables they need are added on first use."""
+
+    def __init__(self, tree: InstanceTree, env: Environment):
+        self.tree = tree
+        self.env = env
+        self.manager = ExprManager()
+        self.havoc_nodes: list[Instance] = []
+        self._models: dict[int, NodeCompiler] = {}
+        self._timed = {k: cls(env.tick_period_ms) for k, cls in _TIMED.items()}
+        c = TickContext(self.manager, self._model)
+        self.context = c
+        self.scripts = ScriptCompiler(c, tree, env)
+        c.scripts = self.scripts
+        self._observations: dict[str, tuple[StateVar, Expr, Expr]] = {}
+        self._observed_sensors: set[str] = set()
+        self._system: TransitionSystem | None = None
+        self._declare_environment()
+        c.declare_tree(tree.root)
+        self._tick()
+
+    # ---- building
+    def _model(self, inst: Instance) -> NodeCompiler:
+        model = self._models.get(inst.uid)
+        if model is not None:
+            return model
+        node_id = inst.id
+        if inst.kind is NodeKind.SUBTREE:
+            model = SUBTREE
+        elif node_id in _BUILTINS:
+            model = _BUILTINS[node_id]
+        elif node_id in self._timed:
+            model = self._timed[node_id]
+        elif node_id in _UNSUPPORTED:
+            raise InputError(f"{node_id} is not supported by the compiler yet",
+                             inst.node.location,
+                             hint="check this tree with the executor (btverify run) instead")
+        elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
+            leaf = self.env.leaves.get(node_id)
+            if leaf is None:
+                self.havoc_nodes.append(inst)
+                leaf = havoc_model(inst)
+            model = ModelLeaf(leaf, self._outputs(inst, leaf))
+        else:
+            raise InputError(f"{node_id} ({inst.kind.value}) has no model in the compiler",
+                             inst.node.location)
+        self._models[inst.uid] = model
+        return model
+
+    def _outputs(self, inst: Instance, leaf) -> dict[str, tuple[str, object]]:
+        """Output ports of a custom leaf: port -> (port text, value source or None)."""
+        if self.env.leaves.get(inst.id) is leaf:
+            outputs = {}
+            for port, value in leaf.writes.items():
+                text = inst.node.port(port)
+                if text is not None:
+                    outputs[port] = (text, value)
+            return outputs
+        declared = self.tree.document.models.get(inst.id)
+        outputs = {}
+        for port, text in inst.node.ports:
+            direction = None
+            if declared is not None:
+                direction = next((p.direction for p in declared.ports if p.name == port), None)
+            if direction in ("output", "inout") or (declared is None and "{" in text):
+                outputs[port] = (text, None)
+        return outputs
+
+    def _declare_environment(self) -> None:
+        c = self.context
+        for name, var in self.env.world.items():
+            sort = domain_sort(f"world.{name}", var.domain)
+            c.state(f"world.{name}", sort, f"world variable {name}",
+                    value_of(sort, var.initial), var.location)
+        self._sensors_constrained = {name for name, s in self.env.sensors.items()
+                                     if s.constraint is not None or s.initial is not None}
+        if self._sensors_constrained:
+            c.state("first_tick", BOOL, "no tick has happened yet", True)
+        for name in sorted(self._sensors_constrained):
+            sensor = self.env.sensors[name]
+            if sensor.constraint is not None:
+                sort = domain_sort(f"sensor.{name}", sensor.domain)
+                c.state(f"prev.sensor.{name}", sort, f"previous sample of sensor {name}",
+                        None, sensor.location)
+
+    def _tick(self) -> None:
+        c, m = self.context, self.manager
+        for inst in self.tree.nodes:
+            model = self._model(inst)
+            if hasattr(model, "boundary"):
+                model.boundary(c, inst)
+        root = self.tree.root
+        result = c.tick(root, m.TRUE)
+        c.set_status(root, c.S("IDLE"), c.is_(result, "SUCCESS", "FAILURE"))
+        self._root_result = result
+        self._sensor_constraints()
+
+    def _sensor_constraints(self) -> None:
+        c, m = self.context, self.manager
+        s = self.scripts
+        for name in sorted(self._sensors_constrained):
+            sensor = self.env.sensors[name]
+            sample = s.read_sensor(name, m.TRUE, sensor.location)
+            if sensor.initial is not None:
+                initial = m.const(value_of(sample.sort, sensor.initial), sample.sort)
+                c.require(m.implies(c.get("first_tick"), m.eq(sample, initial)))
+            if sensor.constraint is not None:
+                s.previous = self._previous_sample
+                holds = s.condition(0, sensor.constraint.text, m.TRUE, sensor.constraint.location)
+                s.previous = None
+                c.require(m.implies(m.not_(c.get("first_tick")), holds))
+                c.cur[f"prev.sensor.{name}"] = sample
+        if self._sensors_constrained:
+            c.cur["first_tick"] = m.FALSE
+
+    def _previous_sample(self, name: str, where: Location | None) -> Expr:
+        var = f"prev.sensor.{name}"
+        if var not in self.context.state_vars:
+            raise InputError(f"prev(sensor.{name}): sensor {name} has no constraint of its own",
+                             where, hint="put the constraint on that sensor")
+        return self.context.get(var)
+
+    # ---- the system
+    @property
+    def system(self) -> TransitionSystem:
+        if self._system is None:
+            self._system = self._build()
+        return self._system
+
+    def _build(self) -> TransitionSystem:
+        c, m = self.context, self.manager
+        state_vars = list(c.state_vars.values())
+        next_state = {v.name: c.cur[v.name] for v in state_vars}
+        init = dict(c.init)
+        if c.errors:
+            state_vars.append(StateVar("error", BOOL, "a run-time error happened"))
+            next_state["error"] = m.or_(m.var("error", BOOL), *(e.condition for e in c.errors))
+            init["error"] = m.FALSE
+        for var, next_expr, init_expr in self._observations.values():
+            state_vars.append(var)
+            next_state[var.name] = next_expr
+            init[var.name] = init_expr
+        inputs = self._ordered_inputs()
+        return TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
+                                m.and_(*c.constraints))
+
+    def _ordered_inputs(self) -> list[InputVar]:
+        """Leaf inputs in creation order, each sensor input right after the last input its
+        guard reads (the guard: some leaf reading it is ticked; TRUE when the sensor is
+        observed by a property, constrained, or its guard would read it back)."""
+        c, m = self.context, self.manager
+        inputs = list(c.inputs)
+        names = [i.name for i in inputs]
+        for name in sorted(self.scripts.sensor_reads):
+            sensor = self.env.sensors[name]
+            var = f"sensor.{name}"
+            sort = domain_sort(var, sensor.domain)
+            guard = self.scripts.sensor_reads[name]
+            if name in self._observed_sensors or name in self._sensors_constrained:
+                guard = m.TRUE
+            read = {v.value for v in free_vars(guard)}
+            after = max((k for k, n in enumerate(names) if n in read), default=-1)
+            if any(var in {v.value for v in free_vars(i.guard)} for i in inputs[:after + 1]):
+                guard, after = m.TRUE, -1
+            inputs.insert(after + 1, InputVar(var, sort, f"sample of sensor {name}", guard))
+            names.insert(after + 1, var)
+        return inputs
+
+    def _observe(self, name: str, sort, label: str, next_expr: Expr, init) -> Expr:
+        if name not in self._observations:
+            var = StateVar(name, sort, label)
+            self._observations[name] = (var, next_expr, self.manager.const(init, sort))
+            self._system = None
+        return self.manager.var(name, sort)
+
+    # ---- atoms
+    def status(self, inst: Instance) -> Expr:
+        """The status of `inst` after the tick (IDLE, RUNNING, SUCCESS, FAILURE)."""
+        return self.manager.var(f"status.{inst.uid}", STATUS)
+
+    def event(self, kind: str, inst: Instance) -> Expr:
+        """Bool: `inst` was ticked / started (ticked while IDLE) / halted while RUNNING,
+        in the last tick."""
+        if kind not in EVENT_KINDS:
+            raise ValueError(f"unknown event {kind!r}; events: {', '.join(EVENT_KINDS)}")
+        ev = self.context.events[inst.uid]
+        return self._observe(f"obs.{kind}.{inst.uid}", BOOL, f"{inst.path} {kind}",
+                             getattr(ev, kind), False)
+
+    def returned(self, inst: Instance) -> Expr:
+        """What `inst` returned in the last tick (sort RETURNED: NONE if not ticked)."""
+        m = self.manager
+        ev = self.context.events[inst.uid]
+        value = m.ite_chain([(m.eq(ev.returned, m.const(s, STATUS)), m.const(s, RETURNED))
+                             for s in ("RUNNING", "SUCCESS", "FAILURE")],
+                            m.const("SKIPPED", RETURNED))
+        return self._observe(f"obs.returned.{inst.uid}", RETURNED, f"{inst.path} returned",
+                             m.ite(ev.ticked, value, m.const("NONE", RETURNED)), "NONE")
+
+    def blackboard(self, key: str, scope: int = 0, location: Location | None = None) -> Expr:
+        target = self.scripts.resolve(scope, key.lstrip("@"), key.startswith("@"), location)
+        if not isinstance(target, tuple):
+            raise InputError(f"\"{key}\" is a literal in scope {scope}", location)
+        var = f"bb.{target[1]}" if target[0] == 0 else f"bb.{target[0]}.{target[1]}"
+        if var not in self.context.state_vars:
+            raise InputError(f"no node of the tree uses the blackboard entry \"{key}\"",
+                             location, hint="properties can only read entries the tree uses")
+        return self.manager.var(var, self.context.state_vars[var].sort)
+
+    def world(self, name: str, location: Location | None = None) -> Expr:
+        var = self.scripts.world(name, location)
+        return self.manager.var(var, self.context.state_vars[var].sort)
+
+    def sensor(self, name: str, location: Location | None = None) -> Expr:
+        """The sample of sensor `name` in the last tick."""
+        sensor = self.env.sensors.get(name)
+        if sensor is None:
+            raise InputError(f"unknown sensor \"{name}\"", location,
+                             hint=f"declared: {', '.join(sorted(self.env.sensors)) or 'none'}")
+        sort = domain_sort(f"sensor.{name}", sensor.domain)
+        self.scripts.read_sensor(name, self.manager.FALSE, location)
+        self._observed_sensors.add(name)
+        return self._observe(f"obs.sensor.{name}", sort, f"sample of sensor {name}",
+                             self.manager.var(f"sensor.{name}", sort), sort.values()[0])
+
+    def error(self) -> Expr:
+        """Bool: a run-time error has happened (FALSE when none can)."""
+        if not self.context.errors:
+            return self.manager.FALSE
+        return self.manager.var("error", BOOL)
+
+    @property
+    def error_sites(self):
+        return list(self.context.errors)
+
+    def resolve_node(self, text: str, location: Location | None = None) -> Instance:
+        """The instance a property names, by `name` attribute, display name, or path."""
+        exact = [i for i in self.tree.nodes if i.path == text]
+        if exact:
+            return exact[0]
+        named = [i for i in self.tree.nodes if i.node.name == text] or \
+                [i for i in self.tree.nodes if i.name == text]
+        if len(named) == 1:
+            return named[0]
+        if named:
+            listed = ", ".join(f"{i.path} (line {i.node.location.line})" for i in named)
+            raise InputError(f"\"{text}\" names {len(named)} nodes: {listed}", location,
+                             hint="use the node's path to say which")
+        candidates = ", ".join(sorted({i.name for i in self.tree.nodes})[:20])
+        raise InputError(f"no node is called \"{text}\"", location,
+                         hint=f"nodes: {candidates}")
+
+    # ---- decoding
+    def decode(self, state: Mapping[str, object]) -> dict:
+        """A readable view of one state: statuses by uid, blackboard, world, sensors
+        observed, events, the error flag."""
+        view = {"status": {}, "blackboard": {}, "world": {}, "sensors": {}, "events": {}}
+        for name, value in state.items():
+            head, _, rest = name.partition(".")
+            if head == "status":
+                view["status"][int(rest)] = value
+            elif head == "bb":
+                view["blackboard"][rest] = value
+            elif head == "world":
+                view["world"][rest] = value
+            elif head == "obs":
+                kind, _, what = rest.partition(".")
+                if kind == "sensor":
+                    view["sensors"][what] = value
+                else:
+                    view["events"].setdefault(int(what), {})[kind] = value
+            elif name == "error":
+                view["error"] = value
+        return view
+
+    def choices(self, state: Mapping[str, object], inputs: Mapping[str, object]) -> dict:
+        """The inputs of one tick, readable: sensor samples, the outcome chosen by each
+        leaf instance (uid -> list, one per tick of that leaf in the tick), havoc writes."""
+        view = {"sensors": {}, "outcomes": {}, "writes": {}}
+        for name, value in inputs.items():
+            head, _, rest = name.partition(".")
+            if head == "sensor":
+                view["sensors"][rest] = value
+            elif head == "choice":
+                view["outcomes"].setdefault(int(rest.split("#")[0]), []).append(value)
+            elif head == "write":
+                view["writes"][rest.split("#")[0]] = value
+        return view

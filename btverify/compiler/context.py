@@ -1,0 +1,238 @@
+"""The symbolic tick: one root tick of BehaviorTree.CPP executed over expressions.
+
+`TickContext` plays the role of the executor's runtime, with every value an `Expr` over
+the state before the tick and the inputs chosen during it. Node models (`controls`,
+`decorators`, `actions`, `leaves`) run their BT.CPP algorithm against it. Control flow
+that depends on symbolic values is expressed with *guards*: a node is ticked "under" a
+boolean expression `g` saying when that tick happens, and every write it makes is
+`cur[x] := ite(g, new, cur[x])`. At the end of the tick `cur` holds the next-state
+function of every state variable.
+
+`execute_tick` is BT.CPP's `TreeNode::executeTick` (src/tree_node.cpp): pre-condition
+scripts, `tick()`, post-condition scripts, storing the status (never SKIPPED). `reset`
+and `halt` follow SEMANTICS.md §0: resetting a RUNNING node halts it first (depth first,
+children in index order), a completed node is just set IDLE.
+
+Events of the tick are recorded per instance (`ticked`, `started`, `halted`, the last
+`returned` status); the compiler turns them into observation variables only when a
+property asks for them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+from btverify.document import Location, NodeKind
+from btverify.errors import InputError
+from btverify.instance import Instance
+from btverify.ir.expr import BOOL, EnumSort, Expr, ExprManager, IntSort, Sort
+from btverify.ir.system import InputVar, StateVar
+
+STATUS = EnumSort("status", ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED"))
+"""Status held by a node (never SKIPPED) and result of a tick (never IDLE): one sort, so
+that storing a result as the status needs no conversion."""
+
+RETURNED = EnumSort("returned", ("NONE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED"))
+"""What a node returned in a tick; NONE when it was not ticked."""
+
+
+@dataclass
+class Events:
+    """What happened to one instance during the tick (expressions, FALSE by default)."""
+
+    ticked: Expr
+    started: Expr
+    halted: Expr
+    returned: Expr  # of sort STATUS; meaningful where `ticked` holds
+
+
+@dataclass
+class ErrorSite:
+    """A run-time error of the tree (an integer leaving its range, a script that BT.CPP
+    would reject) and the condition under which it happens in this tick."""
+
+    message: str
+    location: Location | None
+    condition: Expr
+
+
+class NodeCompiler:
+    """The symbolic model of one node kind. `declare` creates the node's memory (state
+    variables), `tick` runs its `tick()` under a guard and returns its result (sort
+    STATUS), `halt` clears its memory and resets what it owns (the generic part of
+    halting, status IDLE and `_onHalted`, is `TickContext.halt`)."""
+
+    source = ""
+
+    def declare(self, c: "TickContext", inst: Instance) -> None:
+        pass
+
+    def tick(self, c: "TickContext", inst: Instance, g: Expr) -> Expr:
+        raise NotImplementedError
+
+    def halt(self, c: "TickContext", inst: Instance, g: Expr) -> None:
+        c.reset_children(inst, g)
+
+
+class TickContext:
+    """Declarations (state variables, inputs, constraints) and the symbolic store of one
+    tick. `models(inst)` gives the `NodeCompiler` of an instance."""
+
+    def __init__(self, manager: ExprManager, models: Callable[[Instance], NodeCompiler]):
+        self.m = manager
+        self.models = models
+        self.state_vars: dict[str, StateVar] = {}
+        self.init: dict[str, Expr] = {}
+        self.cur: dict[str, Expr] = {}
+        self.inputs: list[InputVar] = []
+        self.constraints: list[Expr] = []
+        self.events: dict[int, Events] = {}
+        self.errors: list[ErrorSite] = []
+        self.input_sites: dict[str, list[str]] = {}
+        self.scripts: "object | None" = None  # a ScriptCompiler factory, set by the compiler
+        self._statuses = {v: manager.const(v, STATUS) for v in STATUS.values()}
+
+    # ---- declarations
+    def state(self, name: str, sort: Sort, label: str, init=None,
+              location: Location | None = None) -> Expr:
+        """Declare a state variable (`init` a Python value, or None for any value)."""
+        if name in self.state_vars:
+            raise ValueError(f"state variable {name} declared twice")
+        self.state_vars[name] = StateVar(name, sort, label, location)
+        var = self.m.var(name, sort)
+        if init is not None:
+            self.init[name] = self.m.const(init, sort)
+        self.cur[name] = var
+        return var
+
+    def input(self, name: str, sort: Sort, label: str, guard: Expr, site: str = "") -> Expr:
+        """A new input variable, read under `guard`; inputs of the same `site` (a leaf
+        instance, a sensor) are listed in `input_sites` for decoding."""
+        stem, k = name, 1
+        while self.m.lookup(name) is not None:
+            k += 1
+            name = f"{stem}#{k}"
+        var = self.m.var(name, sort)
+        self.inputs.append(InputVar(name, sort, label, guard))
+        self.input_sites.setdefault(site or stem, []).append(name)
+        return var
+
+    def require(self, constraint: Expr) -> None:
+        """Add a conjunct to the input constraint (write it as `guard -> ...`)."""
+        if not constraint.is_true:
+            self.constraints.append(constraint)
+
+    def error(self, message: str, condition: Expr, location: Location | None) -> None:
+        if not condition.is_false:
+            self.errors.append(ErrorSite(message, location, condition))
+
+    # ---- the store
+    def get(self, name: str) -> Expr:
+        return self.cur[name]
+
+    def set(self, name: str, value: Expr, g: Expr) -> None:
+        self.cur[name] = self.m.ite(g, value, self.cur[name])
+
+    def S(self, status: str) -> Expr:
+        """The STATUS constant `status`."""
+        return self._statuses[status]
+
+    def is_(self, value: Expr, *statuses: str) -> Expr:
+        return self.m.or_(*(self.m.eq(value, self._statuses[s]) for s in statuses))
+
+    def status(self, inst: Instance) -> Expr:
+        return self.cur[f"status.{inst.uid}"]
+
+    def set_status(self, inst: Instance, status: Expr, g: Expr) -> None:
+        self.set(f"status.{inst.uid}", status, g)
+
+    def int_state(self, inst: Instance, what: str, high: int, label: str) -> str:
+        """Declare a per-instance counter `what.uid` in 0..high, initially 0."""
+        name = f"{what}.{inst.uid}"
+        self.state(name, IntSort(0, max(high, 0)), f"{label} of {inst.path}", 0,
+                   inst.node.location)
+        return name
+
+    def bool_state(self, inst: Instance, what: str, label: str, init: bool = False) -> str:
+        name = f"{what}.{inst.uid}"
+        self.state(name, BOOL, f"{label} of {inst.path}", init, inst.node.location)
+        return name
+
+    # ---- ticking, resetting, halting
+    def declare_tree(self, root: Instance) -> None:
+        for inst in root.walk():
+            self.state(f"status.{inst.uid}", STATUS, f"status of {inst.path}", "IDLE",
+                       inst.node.location)
+            f = self.m.FALSE
+            self.events[inst.uid] = Events(f, f, f, self.S("IDLE"))
+            self.models(inst).declare(self, inst)
+
+    def tick(self, inst: Instance, g: Expr) -> Expr:
+        """`executeTick()` of `inst` under `g`; returns its result (sort STATUS). As
+        `DecoratorNode::executeTick` does, a decorator's completed child is then set IDLE."""
+        if g.is_false:
+            return self.S("SKIPPED")
+        m = self.m
+        ev = self.events[inst.uid]
+        before = self.status(inst)
+        ev.ticked = m.or_(ev.ticked, g)
+        ev.started = m.or_(ev.started, m.and_(g, m.eq(before, self.S("IDLE"))))
+        conditions = self.scripts.conditions(inst) if self.scripts else None
+        if conditions is None:
+            result = self.models(inst).tick(self, inst, g)
+        else:
+            result = conditions.execute(self, inst, g)
+        self.set_status(inst, result, m.and_(g, m.not_(self.is_(result, "SKIPPED"))))
+        if inst.kind in (NodeKind.DECORATOR, NodeKind.SUBTREE) and inst.children:
+            child = inst.children[0]
+            done = m.and_(g, self.is_(self.status(child), "SUCCESS", "FAILURE"))
+            self.set_status(child, self.S("IDLE"), done)
+        ev.returned = m.ite(g, result, ev.returned)
+        return result
+
+    def tick_body(self, inst: Instance, g: Expr) -> Expr:
+        """`tick()` alone (for the pre/post-condition wrapper)."""
+        return self.models(inst).tick(self, inst, g)
+
+    def reset(self, inst: Instance, g: Expr) -> None:
+        """`resetChild`: halt if RUNNING, then IDLE."""
+        if g.is_false:
+            return
+        running = self.m.and_(g, self.is_(self.status(inst), "RUNNING"))
+        self.halt(inst, running)
+        self.set_status(inst, self.S("IDLE"), g)
+
+    def reset_children(self, inst: Instance, g: Expr) -> None:
+        for child in inst.children:
+            self.reset(child, g)
+
+    def halt(self, inst: Instance, g: Expr) -> None:
+        """`haltNode`: the node's own halt, status IDLE, then its `_onHalted` script.
+        Recorded as a halt event only when the node was RUNNING."""
+        if g.is_false:
+            return
+        m = self.m
+        ev = self.events[inst.uid]
+        was_running = m.and_(g, self.is_(self.status(inst), "RUNNING"))
+        ev.halted = m.or_(ev.halted, was_running)
+        self.models(inst).halt(self, inst, g)
+        self.set_status(inst, self.S("IDLE"), g)
+        if self.scripts:
+            self.scripts.on_halted(self, inst, g)
+
+
+def literal_int(inst: Instance, port: str, default: int | None) -> int:
+    """An integer port that must be a literal for verification (`num_cycles="3"`)."""
+    text = inst.node.port(port)
+    if text is None:
+        if default is None:
+            raise InputError(f"{inst.id} needs the port {port}", inst.node.location)
+        return default
+    try:
+        return int(text.strip())
+    except ValueError:
+        raise InputError(f"{inst.id}: port {port}=\"{text}\" must be an integer literal "
+                         "for verification", inst.node.location,
+                         hint="blackboard references in this port are not supported "
+                              "by the compiler") from None

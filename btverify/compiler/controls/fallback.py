@@ -1,0 +1,13 @@
+"""Fallback and AsyncFallback (BT.CPP src/controls/fallback_node.cpp).
+
+The mirror image of Sequence: FAILURE or SKIPPED moves on, SUCCESS resets everything
+and returns SUCCESS, after the last child FAILURE (SKIPPED if all were skipped);
+AsyncFallback yields after a synchronous FAILURE.
+"""
+
+from btverify.compiler.controls.sequence import SequenceCompiler
+
+FALLBACK = SequenceCompiler(asynchronous=False, passing="FAILURE", stopping="SUCCESS")
+FALLBACK.source = "src/controls/fallback_node.cpp"
+ASYNC_FALLBACK = SequenceCompiler(asynchronous=True, passing="FAILURE", stopping="SUCCESS")
+ASYNC_FALLBACK.source = "src/controls/fallback_node.cpp"

@@ -1,0 +1,445 @@
+"""Scripts, ports and the blackboard, evaluated symbolically.
+
+`ScriptCompiler` translates the AST of `btverify.script` (BT.CPP scripts, leaf-model
+`when`/`writes` expressions and effects) into IR expressions over the symbolic store of a
+`TickContext`, and resolves blackboard keys through SubTree remapping.
+
+Abstraction (DESIGN.md): every blackboard entry, world variable and sensor has a finite
+domain from the spec: Bool, a bounded Int, or an Enum of strings (plus "<other>", standing
+for every other string, when the domain is open). A string literal is typed by what it
+meets: compared with or stored into an enum it is that enum's constant ("<other>" if it
+is not listed), into an int it is parsed. Assigning an integer outside its range is a
+run-time error of the tree (`TickContext.error`) and leaves the entry unchanged. What the
+abstraction cannot express (reals, `/`, string concatenation, bitwise operators) is an
+`InputError` at the script's location.
+
+Blackboard keys: `@key` is the root's `key`; inside a SubTree a key follows the
+instance's remapping (`port="{key}"` links to the parent, `_autoremap` shares keys not
+starting with `_`, a literal remapping is a string constant), else it is local to the
+SubTree. Entry variables are `bb.<key>` (root) and `bb.<scope>.<key>`.
+
+Sensors are read through `read_sensor`, which records the guard under which each sensor
+is read in this tick; the compiler turns that into the sensor input's guard.
+
+Pre- and post-condition attributes (`_failureIf` ... `_post`, SEMANTICS.md §5) are the
+`Conditions` wrapper around a node's `tick()`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from btverify.compiler.context import TickContext
+from btverify.document import Location
+from btverify.errors import InputError
+from btverify.instance import Instance, InstanceTree
+from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
+from btverify.script import ast
+from btverify.script.lexer import Dialect
+from btverify.script.parser import parse_expression, parse_script
+from btverify.spec.model import BoolDomain, Domain, Environment, IntDomain
+
+OTHER = "<other>"
+
+
+def domain_sort(name: str, domain: Domain) -> Sort:
+    if isinstance(domain, BoolDomain):
+        return BOOL
+    if isinstance(domain, IntDomain):
+        return IntSort(domain.low, domain.high)
+    values = tuple(domain.values) + ((OTHER,) if domain.open else ())
+    return EnumSort(name, values)
+
+
+def value_of(sort: Sort, value):
+    """A spec value (bool, int, str) as a value of `sort`."""
+    if isinstance(sort, EnumSort):
+        text = str(value)
+        return text if text in sort.values_ else OTHER
+    return value
+
+
+@dataclass(frozen=True)
+class Text:
+    """A string literal whose sort is not known yet."""
+
+    text: str
+
+
+def _location(base: Location | None, text: str, offset: int) -> Location | None:
+    if base is None:
+        return None
+    before = text[:offset]
+    line = before.count("\n")
+    column = offset - (before.rfind("\n") + 1) if line else base.column + offset
+    return Location(base.file, base.line + line, column)
+
+
+class ScriptCompiler:
+    """Symbolic scripts for one compilation (one tree, one environment)."""
+
+    def __init__(self, c: TickContext, tree: InstanceTree, env: Environment):
+        self.c = c
+        self.tree = tree
+        self.env = env
+        self.sensor_reads: dict[str, Expr] = {}
+        self.subtrees = {inst.uid: inst for inst in tree.nodes if inst.remapping is not None}
+        self._parsed: dict[tuple[str, str], object] = {}
+        self.previous = None  # sensor name -> Expr of its previous sample, in constraints
+
+    # ---- names
+    def scope_of(self, inst: Instance) -> int:
+        return inst.scope
+
+    def resolve(self, scope: int, key: str, root: bool, where: Location | None):
+        """The entry (scope, key) a key of `scope` stands for, or a `Text` literal."""
+        if root:
+            return 0, key
+        while scope != 0:
+            sub = self.subtrees.get(scope)
+            if sub is None:
+                break
+            remap = sub.remapping
+            links = dict(remap.links)
+            literals = dict(remap.literals)
+            if key in links:
+                key, scope = links[key], sub.scope
+            elif key in literals:
+                return Text(literals[key])
+            elif remap.autoremap and not key.startswith("_"):
+                scope = sub.scope
+            else:
+                break
+        return scope, key
+
+    def entry(self, scope: int, key: str, where: Location | None) -> Expr:
+        """The state variable of a blackboard entry, declared on first use."""
+        name = f"bb.{key}" if scope == 0 else f"bb.{scope}.{key}"
+        if name in self.c.state_vars:
+            return self.c.m.var(name, self.c.state_vars[name].sort)
+        domain = self.env.blackboard_domains.get(key)
+        if domain is None:
+            known = ", ".join(sorted(self.env.blackboard_domains)) or "none"
+            raise InputError(f"blackboard entry \"{key}\" has no domain in the spec",
+                             where, hint=f"declare it under [blackboard] (declared: {known})")
+        sort = domain_sort(name, domain)
+        initial = self.env.blackboard.get(key) if scope == 0 else None
+        var = self.c.state(name, sort, f"blackboard entry {key}"
+                           + (f" (scope {scope})" if scope else ""),
+                           None if initial is None else value_of(sort, initial))
+        return var
+
+    def read_name(self, scope: int, name: ast.Name, g: Expr, where: Location | None):
+        key = name.key
+        if key.startswith("sensor."):
+            return self.read_sensor(key[len("sensor."):], g, where)
+        if key.startswith("world."):
+            return self.c.get(self.world(key[len("world."):], where))
+        target = self.resolve(scope, key, name.root, where)
+        if isinstance(target, Text):
+            return target
+        var = self.entry(*target, where)
+        return self.c.get(var.value)
+
+    def world(self, name: str, where: Location | None) -> str:
+        if name not in self.env.world:
+            raise InputError(f"unknown world variable \"{name}\"", where,
+                             hint=f"declared: {', '.join(sorted(self.env.world)) or 'none'}")
+        return f"world.{name}"
+
+    def read_sensor(self, name: str, g: Expr, where: Location | None) -> Expr:
+        sensor = self.env.sensors.get(name)
+        if sensor is None:
+            raise InputError(f"unknown sensor \"{name}\"", where,
+                             hint=f"declared: {', '.join(sorted(self.env.sensors)) or 'none'}")
+        m = self.c.m
+        self.sensor_reads[name] = m.or_(self.sensor_reads.get(name, m.FALSE), g)
+        return m.var(f"sensor.{name}", domain_sort(f"sensor.{name}", sensor.domain))
+
+    # ---- ports
+    def port_value(self, scope: int, text: str, where: Location | None, g: Expr | None = None):
+        """A port's value: `{key}` reads the entry, anything else is a literal."""
+        stripped = text.strip()
+        if stripped.startswith("{") and stripped.endswith("}"):
+            key = stripped[1:-1]
+            root = key.startswith("@")
+            return self.read_name(scope, ast.Name(key.lstrip("@"), root),
+                                  g if g is not None else self.c.m.TRUE, where)
+        return Text(text)
+
+    def port_entry(self, inst: Instance, text: str) -> Expr | None:
+        """The entry an output port `{key}` writes, None for a literal."""
+        stripped = text.strip()
+        if not (stripped.startswith("{") and stripped.endswith("}")):
+            return None
+        key = stripped[1:-1]
+        target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
+                              inst.node.location)
+        if isinstance(target, Text):
+            return None
+        return self.entry(*target, inst.node.location)
+
+    def set_entry(self, inst: Instance, key_text: str, value_text: str, g: Expr) -> None:
+        """SetBlackboard: `output_key` names the entry, `value` a literal or `{src}`."""
+        key = key_text.strip().strip("{}")
+        target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
+                              inst.node.location)
+        if isinstance(target, Text):
+            return
+        var = self.entry(*target, inst.node.location)
+        value = self.port_value(inst.scope, value_text, inst.node.location, g)
+        self.assign(var, value, g, inst.node.location)
+
+    def matches(self, value, case_text: str) -> Expr:
+        """Switch matching of a port value against `case_i` (equal strings, or equal
+        numbers)."""
+        m = self.c.m
+        if isinstance(value, Text):
+            return m.const(value.text == case_text)
+        return self.compare("==", value, Text(case_text), None)
+
+    # ---- coercion
+    def coerce(self, value, sort: Sort, where: Location | None) -> Expr:
+        m = self.c.m
+        if isinstance(value, Text):
+            if isinstance(sort, EnumSort):
+                return m.const(value_of(sort, value.text), sort)
+            if isinstance(sort, BoolSort):
+                text = value.text.strip().lower()
+                if text in ("true", "1", "false", "0"):
+                    return m.const(text in ("true", "1"))
+            if isinstance(sort, IntSort):
+                try:
+                    return m.const(int(float(value.text.strip())))
+                except ValueError:
+                    pass
+            raise InputError(f"the string '{value.text}' cannot be a value of {sort}", where)
+        if isinstance(sort, BoolSort) and isinstance(value.sort, IntSort):
+            return m.not_(m.eq(value, m.const(0)))
+        if isinstance(sort, IntSort) and isinstance(value.sort, BoolSort):
+            return m.ite(value, m.const(1), m.const(0))
+        if isinstance(sort, EnumSort) and value.sort != sort:
+            if isinstance(value.sort, EnumSort):
+                return self.translate_enum(value, sort)
+            raise InputError(f"a value of {value.sort} cannot be stored in {sort}", where)
+        return value
+
+    def translate_enum(self, value: Expr, sort: EnumSort) -> Expr:
+        """An enum value of one domain as a value of another, string by string."""
+        m = self.c.m
+        cases = [(m.eq(value, m.const(v, value.sort)), m.const(value_of(sort, v), sort))
+                 for v in value.sort.values_[:-1]]
+        last = value.sort.values_[-1]
+        return m.ite_chain(cases, m.const(value_of(sort, last), sort))
+
+    def as_bool(self, value, where: Location | None) -> Expr:
+        return self.coerce(value, BOOL, where)
+
+    def assign(self, var: Expr, value, g: Expr, where: Location | None) -> Expr:
+        m = self.c.m
+        stored = self.coerce(value, var.sort, where)
+        if isinstance(var.sort, IntSort):
+            fits = m.in_range(stored, var.sort)
+            self.c.error(f"{var.value} leaves its range {var.sort.low}..{var.sort.high}",
+                         m.and_(g, m.not_(fits)), where)
+            stored = m.ite(fits, stored, self.c.get(var.value))
+        self.c.set(var.value, stored, g)
+        return stored
+
+    # ---- expressions
+    def parse(self, text: str, where: Location | None, statements: bool):
+        key = (text, "program" if statements else "expression")
+        tree = self._parsed.get(key)
+        if tree is None:
+            tree = (parse_script(text, where, Dialect.SPEC) if statements
+                    else parse_expression(text, where, Dialect.SPEC))
+            self._parsed[key] = tree
+        return tree
+
+    def run(self, scope: int, text: str, g: Expr, where: Location | None):
+        """Run a script under `g`; returns the value of its last statement."""
+        program = self.parse(text, where, statements=True)
+        value = self.c.m.TRUE
+        for statement in program.statements:
+            value = self.expr(scope, statement, g, text, where)
+        return value
+
+    def run_condition(self, inst: Instance, text: str, g: Expr) -> Expr:
+        value = self.run(inst.scope, text, g, inst.node.location)
+        return self.as_bool(value, inst.node.location)
+
+    def condition(self, scope: int, text: str, g: Expr, where: Location | None) -> Expr:
+        tree = self.parse(text, where, statements=False)
+        return self.as_bool(self.expr(scope, tree, g, text, where), where)
+
+    def value(self, scope: int, text: str, g: Expr, where: Location | None):
+        return self.expr(scope, self.parse(text, where, statements=False), g, text, where)
+
+    def expr(self, scope: int, node, g: Expr, text: str, where: Location | None):
+        m = self.c.m
+        at = _location(where, text, getattr(node, "offset", 0))
+        if isinstance(node, ast.Literal):
+            if isinstance(node.value, bool):
+                return m.const(node.value)
+            if isinstance(node.value, int):
+                return m.const(node.value)
+            if isinstance(node.value, str):
+                return Text(node.value)
+            raise InputError(f"real numbers ({node.value}) are not supported by the verifier",
+                             at, hint="use integers in scripts and leaf models")
+        if isinstance(node, ast.Name):
+            return self.read_name(scope, node, g, at)
+        if isinstance(node, ast.Unary):
+            operand = self.expr(scope, node.operand, g, text, where)
+            if node.op == "!":
+                return m.not_(self.as_bool(operand, at))
+            if node.op == "-":
+                return m.neg(self.coerce(operand, IntSort(0, 0), at))
+            raise InputError(f"operator {node.op} is not supported by the verifier", at)
+        if isinstance(node, ast.Binary):
+            left = self.expr(scope, node.left, g, text, where)
+            if node.op in ("&&", "||"):
+                right = self.expr(scope, node.right, g, text, where)
+                pair = (self.as_bool(left, at), self.as_bool(right, at))
+                return m.and_(*pair) if node.op == "&&" else m.or_(*pair)
+            right = self.expr(scope, node.right, g, text, where)
+            if node.op in ("+", "-", "*"):
+                a, b = self.int_operand(left, at), self.int_operand(right, at)
+                return {"+": m.add, "-": m.sub, "*": m.mul}[node.op](a, b)
+            raise InputError(f"operator {node.op} is not supported by the verifier", at,
+                             hint="the verifier handles + - * on bounded integers")
+        if isinstance(node, ast.Comparison):
+            operands = [self.expr(scope, o, g, text, where) for o in node.operands]
+            return m.and_(*(self.compare(op, a, b, at)
+                            for op, a, b in zip(node.ops, operands, operands[1:])))
+        if isinstance(node, ast.Ternary):
+            cond = self.as_bool(self.expr(scope, node.condition, g, text, where), at)
+            then = self.expr(scope, node.then, m.and_(g, cond), text, where)
+            other = self.expr(scope, node.otherwise, m.and_(g, m.not_(cond)), text, where)
+            then, other = self.unify(then, other, at)
+            return m.ite(cond, then, other)
+        if isinstance(node, ast.Assign):
+            return self.assignment(scope, node, g, text, where, at)
+        if isinstance(node, ast.Call) and node.name == "prev" and self.previous is not None:
+            if len(node.args) == 1 and isinstance(node.args[0], ast.Name) \
+                    and node.args[0].key.startswith("sensor."):
+                return self.previous(node.args[0].key[len("sensor."):], at)
+            raise InputError("prev() takes one sensor: prev(sensor.x)", at)
+        raise InputError("this expression is not supported by the verifier here", at)
+
+    def int_operand(self, value, where: Location | None) -> Expr:
+        if isinstance(value, Text) or not isinstance(value.sort, IntSort):
+            return self.coerce(value, IntSort(0, 0), where)
+        return value
+
+    def unify(self, a, b, where: Location | None) -> tuple[Expr, Expr]:
+        if isinstance(a, Text) and isinstance(b, Text):
+            raise InputError("a choice between two strings needs a typed context", where)
+        if isinstance(a, Text):
+            return self.coerce(a, b.sort, where), b
+        if isinstance(b, Text):
+            return a, self.coerce(b, a.sort, where)
+        if isinstance(a.sort, IntSort) or isinstance(b.sort, IntSort):
+            return self.int_operand(a, where), self.int_operand(b, where)
+        if a.sort != b.sort and isinstance(a.sort, EnumSort) and isinstance(b.sort, EnumSort):
+            return a, self.translate_enum(b, a.sort)
+        return a, b
+
+    def compare(self, op: str, a, b, where: Location | None) -> Expr:
+        m = self.c.m
+        if isinstance(a, Text) and isinstance(b, Text):
+            return m.const({"==": a.text == b.text, "!=": a.text != b.text}.get(op, False))
+        if op in ("==", "!="):
+            if isinstance(a, Text) or isinstance(b, Text):
+                typed, text = (a, b) if isinstance(b, Text) else (b, a)
+                if isinstance(typed.sort, EnumSort) and text.text not in typed.sort.values_:
+                    return m.const(op == "!=")
+            a, b = self.unify(a, b, where)
+            if isinstance(a.sort, EnumSort) and a.sort != b.sort:
+                b = self.translate_enum(b, a.sort)
+            same = m.eq(a, b)
+            return same if op == "==" else m.not_(same)
+        a, b = self.int_operand(a, where), self.int_operand(b, where)
+        return {"<": m.lt, "<=": m.le, ">": m.gt, ">=": m.ge}[op](a, b)
+
+    def assignment(self, scope: int, node: ast.Assign, g: Expr, text: str,
+                   where: Location | None, at: Location | None):
+        if not isinstance(node.target, ast.Name):
+            raise InputError("the left side of an assignment must be a name", at)
+        key = node.target.key
+        if key.startswith("world."):
+            var = self.c.m.var(self.world(key[len("world."):], at),
+                               self.c.state_vars[f"world.{key[len('world.'):]}"].sort)
+        elif key.startswith("sensor."):
+            raise InputError("a script cannot assign a sensor", at)
+        else:
+            target = self.resolve(scope, key, node.target.root, at)
+            if isinstance(target, Text):
+                raise InputError(f"\"{key}\" is remapped to a literal and cannot be assigned", at)
+            var = self.entry(*target, at)
+        value = self.expr(scope, node.value, g, text, where)
+        if node.op in ("+=", "-=", "*="):
+            current = self.c.get(var.value)
+            value = self.expr_arith(node.op[0], current, value, at)
+        elif node.op == "/=":
+            raise InputError("operator /= is not supported by the verifier", at)
+        return self.assign(var, value, g, at)
+
+    def expr_arith(self, op: str, a, b, where: Location | None) -> Expr:
+        m = self.c.m
+        a, b = self.int_operand(a, where), self.int_operand(b, where)
+        return {"+": m.add, "-": m.sub, "*": m.mul}[op](a, b)
+
+    # ---- pre/post conditions
+    def conditions(self, inst: Instance) -> "Conditions | None":
+        if not inst.node.conditions:
+            return None
+        return Conditions(self, dict(inst.node.conditions))
+
+    def on_halted(self, c: TickContext, inst: Instance, g: Expr) -> None:
+        script = inst.node.condition("_onHalted")
+        if script is not None:
+            self.run(inst.scope, script, g, inst.node.location)
+
+
+class Conditions:
+    """`TreeNode::executeTick` with pre-condition scripts (`_failureIf`, `_successIf`,
+    `_skipIf` when IDLE; `_while` when IDLE or RUNNING) and post-condition scripts
+    (`_onSuccess`/`_onFailure`, then `_post`), as in BT.CPP src/tree_node.cpp."""
+
+    def __init__(self, scripts: ScriptCompiler, attributes: dict[str, str]):
+        self.s = scripts
+        self.attributes = attributes
+
+    def execute(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
+        m = c.m
+        where = inst.node.location
+        idle = m.and_(g, c.is_(c.status(inst), "IDLE"))
+        decided = m.FALSE
+        outcomes: list[tuple[Expr, Expr]] = []
+        for attribute, status in (("_failureIf", "FAILURE"), ("_successIf", "SUCCESS"),
+                                  ("_skipIf", "SKIPPED")):
+            script = self.attributes.get(attribute)
+            if script is None:
+                continue
+            asks = m.and_(idle, m.not_(decided))
+            holds = m.and_(asks, self.s.run_condition(inst, script, asks))
+            outcomes.append((holds, c.S(status)))
+            decided = m.or_(decided, holds)
+        script = self.attributes.get("_while")
+        if script is not None:
+            asks = m.and_(g, m.not_(decided), c.is_(c.status(inst), "IDLE", "RUNNING"))
+            fails = m.and_(asks, m.not_(self.s.run_condition(inst, script, asks)))
+            c.halt(inst, m.and_(fails, c.is_(c.status(inst), "RUNNING")))
+            outcomes.append((fails, c.S("SKIPPED")))
+            decided = m.or_(decided, fails)
+        body = m.and_(g, m.not_(decided))
+        result = m.ite_chain(outcomes, c.tick_body(inst, body))
+        for attribute, status in (("_onSuccess", "SUCCESS"), ("_onFailure", "FAILURE")):
+            script = self.attributes.get(attribute)
+            if script is not None:
+                self.s.run(inst.scope, script, m.and_(g, c.is_(result, status)), where)
+        script = self.attributes.get("_post")
+        if script is not None:
+            self.s.run(inst.scope, script, m.and_(g, c.is_(result, "SUCCESS", "FAILURE")), where)
+        return result
