@@ -1,0 +1,125 @@
+"""Counterexample traces and reports without a model checker: hand-made results."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from btverify.cli import main
+from btverify.counterexample import (
+    NodeRef, Trace, TraceStep, Variable, read_trace, timeline, write_trace,
+)
+from btverify.document import Location
+from btverify.engines import Verdict
+from btverify.errors import InputError
+from btverify.report import RENDERERS, is_previous_report, write
+from btverify.report.model import PropertyResult, Report
+
+
+def lasso_trace() -> Trace:
+    steps = tuple(TraceStep(i + 1, {"in.go": outcome}, state) for i, (outcome, state) in
+                  enumerate([("RUNNING", {"status.2": "RUNNING", "world.moving": True,
+                                          "ticked.2": True}),
+                             ("RUNNING", {"status.2": "RUNNING", "world.moving": True,
+                                          "ticked.2": True}),
+                             ("FAILURE", {"status.2": "IDLE", "world.moving": False,
+                                          "ticked.2": False})]))
+    return Trace(
+        property="docks", formula="G F world.docked", tree="t.xml", spec="s.toml",
+        main_tree="Main", kind="liveness",
+        initial={"status.2": "IDLE", "world.moving": False, "ticked.2": False},
+        steps=steps,
+        variables=(Variable("world.moving", "moving", "world"),
+                   Variable("status.2", "status of Main/Go", "status"),
+                   Variable("ticked.2", "ticked Main/Go", "event"),
+                   Variable("in.go", "outcome of Main/Go", "input")),
+        nodes=(NodeRef("Main/Go", "GoTo", Location("t.xml", 4, 7), '<GoTo name="Go"/>'),),
+        loop_start=1)
+
+
+def test_timeline_prints_changes_marks_events_and_the_loop():
+    lines = timeline(lasso_trace()).splitlines()
+    assert lines[0].split() == ["tick", "1", "↻2", "3"]
+
+    def row(label: str) -> list[str]:
+        [line] = [line for line in lines if line.startswith(label + " ")]
+        return line[len(label):].split()
+
+    assert lines[1].startswith("input: outcome of Main/Go")
+    assert row("input: outcome of Main/Go") == ["RUNNING", "RUNNING", "FAILURE"]
+    assert row("status: status of Main/Go") == ["RUNNING", ".", "IDLE"]
+    assert row("world: moving") == ["true", ".", "false"]
+    assert row("event: ticked Main/Go") == ["*", "*"]
+    assert "repeat forever" in lines[-1] and "after tick 3 comes tick 2" in lines[-1]
+
+
+def test_trace_json_round_trip(tmp_path):
+    path = tmp_path / "docks.json"
+    write_trace(lasso_trace(), str(path))
+    assert read_trace(str(path)) == lasso_trace()
+
+
+def test_a_file_that_is_not_a_trace_is_bad_input(tmp_path):
+    path = tmp_path / "other.json"
+    path.write_text('{"format": "something-else"}')
+    with pytest.raises(InputError, match="not a btverify trace"):
+        read_trace(str(path))
+    path.write_text('{"format": "btverify-trace", "version": 1}')
+    with pytest.raises(InputError, match="malformed trace"):
+        read_trace(str(path))
+    assert main(["show", str(path)]) == 2
+
+
+def test_show_prints_the_timeline(tmp_path, capsys):
+    path = tmp_path / "docks.json"
+    write_trace(lasso_trace(), str(path))
+    assert main(["show", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "property docks: G F world.docked" in out
+    assert "t.xml:4:7: <GoTo name=\"Go\"/>" in out
+
+
+def result(name: str, verdict: Verdict, trace: Trace | None = None) -> PropertyResult:
+    return PropertyResult(name=name, sentence="", formula="G p",
+                          location=Location("s.toml", 3, 11), kind="safety",
+                          verdict=verdict, engine="explicit", trace=trace)
+
+
+@pytest.mark.parametrize("verdicts,code", [
+    ((Verdict.HOLDS, Verdict.HOLDS), 0),
+    ((Verdict.HOLDS, Verdict.UNKNOWN), 3),
+    ((Verdict.UNKNOWN, Verdict.VIOLATED), 1),
+    ((), 0),
+])
+def test_exit_codes(verdicts, code):
+    report = Report("t.xml", "s.toml", "Main",
+                    tuple(result(f"p{i}", v) for i, v in enumerate(verdicts)))
+    assert report.exit_code == code
+
+
+def test_renderings_carry_verdicts_and_traces():
+    report = Report("t.xml", "s.toml", "Main",
+                    (result("ok", Verdict.HOLDS),
+                     result("docks", Verdict.VIOLATED, lasso_trace())))
+    text = RENDERERS["text"](report)
+    assert "HOLDS     ok" in text and "VIOLATED  docks" in text
+    assert "counterexample to docks (a lasso" in text
+    data = json.loads(RENDERERS["json"](report))
+    assert data["exit_code"] == 1
+    assert [p["verdict"] for p in data["properties"]] == ["HOLDS", "VIOLATED"]
+    assert data["properties"][1]["trace"]["loop_start"] == 1
+
+
+def test_output_never_overwrites_a_users_file(tmp_path):
+    report = Report("t.xml", "s.toml", "Main", (result("ok", Verdict.HOLDS),))
+    target = tmp_path / "out.txt"
+    target.write_text("my notes\n")
+    with pytest.raises(InputError, match="not overwriting"):
+        write(RENDERERS["text"](report), str(target))
+    assert target.read_text() == "my notes\n"
+    for fmt in ("text", "json"):
+        previous = tmp_path / f"previous.{fmt}"
+        write(RENDERERS[fmt](report), str(previous))
+        assert is_previous_report(str(previous))
+        write(RENDERERS[fmt](report), str(previous))
