@@ -49,11 +49,16 @@
                 <!--
                   "Every time the robot reaches the goal, it says "I am looking for name, I
                   have a reminder"."
-                  A port value is not interpolated in BT.CPP ("{name}" is a blackboard
-                  reference only as the whole value), so a Script builds the sentence.
+                  BT.CPP does not interpolate a port value ("{name}" reads the blackboard
+                  only as the whole value), so the sentence is said in three parts. (A
+                  Script `'I am looking for ' .. name` would do it in one, but btverify
+                  does not verify string concatenation yet.)
                 -->
-                <Script name="ComposeLookingFor" code="sentence := 'I am looking for ' .. name .. ', I have a reminder'"/>
-                <TTSAction name="SayLookingFor" text="{sentence}"/>
+                <Sequence name="SayLookingFor">
+                  <TTSAction name="SayIAmLookingFor" text="I am looking for"/>
+                  <TTSAction name="SayTheName" text="{name}"/>
+                  <TTSAction name="SayIHaveAReminder" text="I have a reminder"/>
+                </Sequence>
               </Sequence>
             </Repeat>
           </Parallel>
