@@ -190,7 +190,7 @@ def test_nobody_found_visits_every_point_then_docks(engine_trees):
     assert status == "SUCCESS"
     assert len(robot.started("Undock")) == 1
     assert len(robot.started("GoToPoi")) == 3
-    assert len(robot.started("SayLookingFor")) == 3
+    assert len(robot.started("SayTheName")) == 3
     assert robot.started("DockWithoutUser")
     assert not robot.called("ShowReminder") and not robot.started("SayHello")
 
