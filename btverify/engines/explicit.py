@@ -1,0 +1,389 @@
+"""The explicit-state engine: exhaustive exploration of the reachable states.
+
+Both kinds of query become one transition system with boolean *labels* on its states:
+
+* safety: the system plus the monitor variables (whose next-state functions read the
+  system's new state, so the system's next-state functions are substituted in), one
+  label `bad`; breadth-first search gives a shortest path to a bad state;
+* Büchi: the synchronous product of the system with the automaton, as a system with one
+  more state variable (the automaton state, starting in a pre-initial state) and one more
+  input (the edge taken, constrained to leave the current automaton state with a guard
+  true in the new system state); one label per accepting set. The reachable graph is
+  stored (state ids, successor lists), its strongly connected components computed
+  (iterative Tarjan), and a component that is non-trivial and meets every accepting set
+  yields a lasso: a shortest path to it, then a cycle through each accepting set.
+
+Before exploring, the cone of influence of the labels is computed (`btverify.ir.coi`)
+and the slice compiled to Python (`btverify.ir.codegen`). Counterexamples are rebuilt
+on the full system, so traces show every variable and every input that mattered.
+States are `bytes`, one byte per kept variable. Reaching `Limits` gives UNKNOWN.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections import deque
+
+from btverify.engines import (
+    Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Step, Verdict,
+)
+from btverify.errors import InternalError
+from btverify.ir.codegen import CompiledSystem, compile_system
+from btverify.ir.coi import cone_of_influence
+from btverify.ir.expr import Expr, IntSort, substitute
+from btverify.ir.system import InputVar, StateVar, TransitionSystem
+
+_PROGRESS_EVERY_S = 1.0
+
+
+class _Budget:
+    def __init__(self, limits: Limits, progress: Progress | None):
+        self.limits = limits
+        self.progress = progress
+        self.start = time.perf_counter()
+        self.last_report = self.start
+        self.exceeded = ""
+
+    def check(self, states: int, depth: int) -> bool:
+        """False (and `exceeded` set) once a limit is reached."""
+        now = time.perf_counter()
+        if self.limits.max_states is not None and states >= self.limits.max_states:
+            self.exceeded = f"state limit {self.limits.max_states} reached"
+        elif self.limits.timeout_s is not None and now - self.start >= self.limits.timeout_s:
+            self.exceeded = f"timeout of {self.limits.timeout_s} s reached"
+        if self.progress is not None and now - self.last_report >= _PROGRESS_EVERY_S:
+            self.progress(states, depth, states / max(now - self.start, 1e-9))
+            self.last_report = now
+        return not self.exceeded
+
+    @property
+    def seconds(self) -> float:
+        return time.perf_counter() - self.start
+
+
+def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None) -> EngineResult:
+    if isinstance(query, SafetyQuery):
+        full, labels, hidden = _safety_system(query)
+    elif isinstance(query, BuchiQuery):
+        full, labels, hidden = _product_system(query.system, query.automaton)
+    else:
+        raise TypeError(f"not a query: {query!r}")
+    budget = _Budget(limits, progress)
+    cut = cone_of_influence(full, labels)
+    compiled = compile_system(cut.system, cut.targets)
+    search = _Search(compiled, budget, len(labels))
+    if isinstance(query, SafetyQuery):
+        path = search.reach_bad()
+        loop_start = None
+    else:
+        path, loop_start = search.fair_lasso()
+    result = EngineResult(Verdict.HOLDS, states_explored=search.states,
+                          transitions=search.transitions, max_depth=search.depth,
+                          sliced=cut.describe(), engine="explicit",
+                          bytes_per_state=search.bytes_per_state())
+    if path is not None:
+        result.verdict = Verdict.VIOLATED
+        result.trace_init, result.trace = _rebuild(full, compiled, path, hidden)
+        result.loop_start = loop_start
+    elif budget.exceeded:
+        result.verdict = Verdict.UNKNOWN
+        result.reason = (f"{budget.exceeded} after {search.states} states, depth "
+                         f"{search.depth}; no violation among them")
+    result.seconds = budget.seconds
+    return result
+
+
+# --------------------------------------------------------------------------- systems
+
+def _safety_system(query: SafetyQuery) -> tuple[TransitionSystem, list[Expr], set[str]]:
+    system = query.system
+    if not query.monitor:
+        return system, [query.bad], set()
+    new_state = dict(system.next)
+    nexts = dict(system.next)
+    for v in query.monitor:
+        nexts[v.name] = substitute(query.monitor_next[v.name], new_state)
+    init = dict(system.init)
+    init.update(query.monitor_init)
+    combined = TransitionSystem(system.manager, system.state_vars + tuple(query.monitor),
+                                system.inputs, init, nexts, system.input_constraint)
+    return combined, [query.bad], {v.name for v in query.monitor}
+
+
+AUTOMATON_STATE = "__automaton"
+AUTOMATON_EDGE = "__edge"
+
+
+def _product_system(system: TransitionSystem, automaton: Automaton
+                    ) -> tuple[TransitionSystem, list[Expr], set[str]]:
+    m = system.manager
+    index = {q: k for k, q in enumerate(automaton.states)}
+    pre = len(automaton.states)
+    edges = [(index[src], guard, index[dst]) for src, guard, dst in automaton.edges]
+    edges += [(pre, guard, index[dst]) for src, guard, dst in automaton.edges
+              if src in automaton.initial]
+    q = m.var(AUTOMATON_STATE, IntSort(0, pre))
+    edge = m.var(AUTOMATON_EDGE, IntSort(0, max(len(edges) - 1, 0)))
+    valid = []
+    for k, (src, guard, _dst) in enumerate(edges):
+        taken = m.eq(edge, m.const(k))
+        valid.append(m.implies(taken, m.and_(m.eq(q, m.const(src)),
+                                             substitute(guard, system.next))))
+    if not edges:
+        valid.append(m.FALSE)
+    next_q = m.ite_chain([(m.eq(edge, m.const(k)), m.const(dst))
+                          for k, (_s, _g, dst) in enumerate(edges)], m.const(pre))
+    nexts = dict(system.next)
+    nexts[AUTOMATON_STATE] = next_q
+    init = dict(system.init)
+    init[AUTOMATON_STATE] = m.const(pre)
+    product = TransitionSystem(
+        m, system.state_vars + (StateVar(AUTOMATON_STATE, q.sort, "automaton state"),),
+        system.inputs + (InputVar(AUTOMATON_EDGE, edge.sort, "automaton edge", m.TRUE),),
+        init, nexts, m.and_(system.input_constraint, *valid))
+    labels = [m.or_(*(m.eq(q, m.const(index[s])) for s in accepting))
+              for accepting in automaton.accepting] or [m.TRUE]
+    return product, labels, {AUTOMATON_STATE, AUTOMATON_EDGE}
+
+
+# --------------------------------------------------------------------------- search
+
+class _Search:
+    def __init__(self, compiled: CompiledSystem, budget: _Budget, label_count: int):
+        self.compiled = compiled
+        self.budget = budget
+        self.all_labels = (1 << label_count) - 1
+        self.states = 0
+        self.transitions = 0
+        self.depth = 0
+        self.sample: bytes | None = None
+
+    def bytes_per_state(self) -> float:
+        return float(sys.getsizeof(self.sample)) if self.sample is not None else 0.0
+
+    def reach_bad(self) -> list[bytes] | None:
+        """Breadth-first: a shortest path (initial state first) to a labelled state."""
+        successors, limits = self.compiled.successors, self.compiled.limits
+        parent: dict[bytes, bytes | None] = {}
+        frontier = []
+        for s in self.compiled.initial_states():
+            parent[s] = None
+            frontier.append(s)
+        self.sample = frontier[0] if frontier else None
+        budget = self.budget
+        expanded = 0
+        while frontier:
+            self.depth += 1
+            following = []
+            for s in frontier:
+                for t, bad in successors(s, limits):
+                    self.transitions += 1
+                    if t in parent:
+                        if bad and parent[t] is None:  # an initial state, now a position
+                            self.states = len(parent)
+                            return _path(parent, s) + [t]
+                        continue
+                    parent[t] = s
+                    if bad:
+                        self.states = len(parent)
+                        return _path(parent, t)
+                    following.append(t)
+                expanded += 1
+                if expanded & 255 == 0 and not budget.check(len(parent), self.depth):
+                    self.states = len(parent)
+                    return None
+            frontier = following
+        self.states = len(parent)
+        self.depth -= 1
+        return None
+
+    def fair_lasso(self) -> tuple[list[bytes] | None, int | None]:
+        """The reachable graph, its SCCs, and a lasso through a fair one."""
+        successors, limits = self.compiled.successors, self.compiled.limits
+        ids: dict[bytes, int] = {}
+        states: list[bytes] = []
+        labels: list[int] = []
+        edges: list[list[int]] = []
+        parent: list[int] = []
+        queue = deque()
+        for s in self.compiled.initial_states():
+            if s not in ids:
+                ids[s] = len(states)
+                states.append(s)
+                labels.append(0)
+                edges.append([])
+                parent.append(-1)
+                queue.append((s, 0))
+        self.sample = states[0] if states else None
+        budget = self.budget
+        while queue:
+            s, depth = queue.popleft()
+            self.depth = max(self.depth, depth)
+            out = edges[ids[s]]
+            for t, bits in successors(s, limits):
+                self.transitions += 1
+                k = ids.get(t)
+                if k is None:
+                    k = len(states)
+                    ids[t] = k
+                    states.append(t)
+                    labels.append(bits)
+                    edges.append([])
+                    parent.append(ids[s])
+                    queue.append((t, depth + 1))
+                out.append(k)
+            if len(queue) & 255 == 0 and not budget.check(len(states), self.depth):
+                self.states = len(states)
+                return None, None
+        self.states = len(states)
+        for component in _tarjan(edges):
+            members = set(component)
+            if len(component) == 1 and component[0] not in edges[component[0]]:
+                continue
+            covered = 0
+            for k in component:
+                covered |= labels[k]
+            if covered & self.all_labels != self.all_labels:
+                continue
+            return self._lasso(states, labels, edges, parent, members)
+        return None, None
+
+    def _lasso(self, states, labels, edges, parent, members) -> tuple[list[bytes], int]:
+        entry = min(members)  # ids are in breadth-first order: the shallowest member
+        prefix = []
+        k = entry
+        while k != -1:
+            prefix.append(k)
+            k = parent[k]
+        prefix.reverse()
+        cycle: list[int] = []
+        at = entry
+        for bit in range(self.all_labels.bit_length()):
+            target = {k for k in members if labels[k] >> bit & 1}
+            if at in target:
+                continue
+            piece = _bfs(edges, at, target, members)
+            cycle += piece
+            at = piece[-1]
+        cycle += _bfs(edges, at, {entry}, members)
+        ordered = prefix + cycle
+        return [states[k] for k in ordered], len(prefix) - 1
+
+
+def _bfs(edges, start: int, targets: set[int], within: set[int]) -> list[int]:
+    """Shortest non-empty path start -> a target inside `within` (excluding start)."""
+    back = {start: -1}
+    queue = deque([start])
+    while queue:
+        k = queue.popleft()
+        for t in edges[k]:
+            if t not in within:
+                continue
+            if t in targets:
+                path = [t]
+                while k != start:
+                    path.append(k)
+                    k = back[k]
+                path.reverse()
+                return path
+            if t not in back:
+                back[t] = k
+                queue.append(t)
+    raise InternalError("no path inside a strongly connected component")
+
+
+def _path(parent: dict[bytes, bytes | None], end: bytes) -> list[bytes]:
+    path = [end]
+    while parent[path[-1]] is not None:
+        path.append(parent[path[-1]])
+    path.reverse()
+    return path
+
+
+def _tarjan(edges: list[list[int]]):
+    """Strongly connected components of a graph of int nodes, iteratively."""
+    n = len(edges)
+    index = [-1] * n
+    low = [0] * n
+    on_stack = [False] * n
+    stack: list[int] = []
+    counter = 0
+    for root in range(n):
+        if index[root] != -1:
+            continue
+        work = [(root, 0)]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        while work:
+            v, i = work[-1]
+            if i < len(edges[v]):
+                work[-1] = (v, i + 1)
+                w = edges[v][i]
+                if index[w] == -1:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack[w] = True
+                    work.append((w, 0))
+                elif on_stack[w]:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                u = work[-1][0]
+                low[u] = min(low[u], low[v])
+            if low[v] == index[v]:
+                component = []
+                while True:
+                    w = stack.pop()
+                    on_stack[w] = False
+                    component.append(w)
+                    if w == v:
+                        break
+                yield component
+
+
+# --------------------------------------------------------------------------- traces
+
+def _rebuild(full: TransitionSystem, sliced: CompiledSystem, path: list[bytes],
+             hidden: set[str]):
+    """The path of sliced states as a trace of the full system: at each step, a full
+    successor agreeing with the next sliced state (inputs outside the slice first held at
+    their first value, then enumerated if that does not fit)."""
+    compiled = compile_system(full, with_inputs=True)
+    positions = [k for k, v in enumerate(full.state_vars)
+                 if sliced.system.is_state_var(v.name)]
+    kept_inputs = {i.name for i in sliced.system.inputs}
+    frozen = [limit if i.name in kept_inputs else 0
+              for i, limit in zip(full.inputs, compiled.limits)]
+
+    def project(state: bytes) -> bytes:
+        return bytes(state[k] for k in positions)
+
+    start = next((s for s in compiled.initial_states() if project(s) == path[0]), None)
+    if start is None:
+        raise InternalError("counterexample: no initial state of the full system fits")
+    state = start
+    steps = []
+    for wanted in path[1:]:
+        chosen = None
+        for limits in (frozen, compiled.limits):
+            for t, _bits, codes, active in compiled.successors(state, limits):
+                if project(t) == wanted:
+                    chosen = (t, codes, active)
+                    break
+            if chosen:
+                break
+        if chosen is None:
+            raise InternalError("counterexample: the full system cannot follow the slice")
+        state, codes, active = chosen
+        inputs = {k: v for k, v in compiled.decode_inputs(codes, active).items()
+                  if k not in hidden}
+        values = {k: v for k, v in compiled.decode_state(state).items() if k not in hidden}
+        steps.append(Step(inputs, values))
+    initial = {k: v for k, v in compiled.decode_state(start).items() if k not in hidden}
+    return initial, steps
+
