@@ -9,8 +9,8 @@
   (docs/example-shapes.md):
     * WatchForFace keeps looking every tick (the paper checks once), so DetectFace's
       failure_count is 1: the timeout alone ends the search.
-    * RecogniseFace keeps trying every tick for 5 s (the paper tries once), so
-      IdentifyFace's failure_count is 1 as well.
+    * RecogniseFace keeps trying every tick for 5 s (the paper tries once), and the
+      login page is shown after that, no longer from inside the Parallel.
   Specification: ../properties/idle.toml.
 -->
 <root BTCPP_format="4" main_tree_to_execute="Idle">
@@ -64,15 +64,17 @@
             "The Parallel node in this case offers two options to return a SUCCESS: Face
             is recognised [...] the robot displays the SHAPES Apps Menu [...] No face is
             recognised after 5 seconds, in such case the robot displays the SHAPES login
-            page"
+            page so the user can authenticate using username and password login using the
+            same GoToWebAction node."
+            RecogniseFace gives the recogniser 5 s; the page comes after it.
           -->
-          <Parallel name="IdentifyFace" success_count="1" failure_count="1">
+          <Fallback name="IdentifyFace">
             <Sequence name="GreetRecognisedUser">
-              <SubTree ID="RecogniseFace" username="{username}"/>
+              <SubTree ID="RecogniseFace" name="RecogniseUser" username="{username}"/>
               <GoToWebAction name="ShowAppsMenu" url="http://localhost/shapes/apps"/>
             </Sequence>
-            <SubTree ID="LoginAfterTimeout"/>
-          </Parallel>
+            <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
+          </Fallback>
           <!-- "The behaviour then ends by going back to sleep and starting from the beginning." -->
           <SubTree ID="WaitForInteractionEnd"/>
         </Sequence>
@@ -96,7 +98,6 @@
     <SubTree ID="RecogniseFace">
       <output_port name="username" type="std::string">name of the recognised person</output_port>
     </SubTree>
-    <SubTree ID="LoginAfterTimeout"/>
     <SubTree ID="WaitForInteractionEnd"/>
   </TreeNodesModel>
 </root>

@@ -14,7 +14,9 @@
       the tour alone ends the search.
     * SayHello comes after SearchForFace, so the navigation is halted as soon as a face
       is seen (in the paper the robot keeps moving while it says "Hello").
-    * RecogniseFace keeps trying every tick for 5 s (the paper tries once).
+    * RecogniseFace keeps trying every tick for 5 s (the paper tries once), and the
+      login page is shown after that, outside the Parallel, so that the 5 s timer can no
+      longer fire while the reminder is being said.
   Specification: ../properties/look_for_user.toml.
 -->
 <root BTCPP_format="4" main_tree_to_execute="LookForUser">
@@ -82,9 +84,9 @@
             display the reminder needed seen in Figure 1. If not, it will ask the user to
             authenticate using credentials."
           -->
-          <Parallel name="IdentifyUser" success_count="1" failure_count="1">
+          <Fallback name="IdentifyUser">
             <Sequence name="DeliverIfRightUser">
-              <SubTree ID="RecogniseFace" username="{username}"/>
+              <SubTree ID="RecogniseFace" name="RecogniseUser" username="{username}"/>
               <Fallback name="ReminderOrLogin">
                 <Sequence name="DeliverReminder">
                   <!--
@@ -99,8 +101,9 @@
                 <GoToWebAction name="AskToAuthenticate" url="http://localhost/shapes/login"/>
               </Fallback>
             </Sequence>
-            <SubTree ID="LoginAfterTimeout"/>
-          </Parallel>
+            <!-- nobody recognised within 5 s: the login page -->
+            <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
+          </Fallback>
           <!--
             "Ending the interaction is similar as well, with the difference that when no
             interaction is detected, the robot is sent to its docking station using the
@@ -140,7 +143,6 @@
     <SubTree ID="RecogniseFace">
       <output_port name="username" type="std::string">name of the recognised person</output_port>
     </SubTree>
-    <SubTree ID="LoginAfterTimeout"/>
     <SubTree ID="WaitForInteractionEnd"/>
   </TreeNodesModel>
 </root>

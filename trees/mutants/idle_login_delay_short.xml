@@ -24,24 +24,23 @@
     "ShapesFaceIdentifConditional: checks the topic /facerecognised, of type Boolean, and
     outputs a String that is stored as username, name of the identified person, in the
     Blackboard of the tree"
-    Retried every tick for the same reason as WatchForFace; LoginAfterTimeout, its
-    sibling in the caller's Parallel, bounds the wait to 5 s.
+    "No face is recognised after 5 seconds, in such case the robot displays the SHAPES
+    login page"
+    Tries every tick (for the same reason as WatchForFace) for at most 5 s: SUCCESS with
+    `username` set, or FAILURE after 5 s; the caller then shows its page. In the paper
+    the login page is the Delay's child, inside the Parallel: the timer keeps running
+    while the recognised branch goes on (saying the reminder), and can fire in the
+    middle of it, showing the login page over the reminder and halting the speech.
   -->
   <BehaviorTree ID="RecogniseFace">
-    <RetryUntilSuccessful name="KeepTryingToRecognise" num_attempts="-1">
-      <ShapesFaceIdentifConditional name="FaceRecognised" username="{username}"/>
-    </RetryUntilSuccessful>
-  </BehaviorTree>
-
-  <!--
-    "No face is recognised after 5 seconds, in such case the robot displays the SHAPES
-    login page so the user can authenticate using username and password login using the
-    same GoToWebAction node."
-  -->
-  <BehaviorTree ID="LoginAfterTimeout">
-    <Delay name="RecognitionTimeout" delay_msec="1000">
-      <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
-    </Delay>
+    <Parallel name="RecogniseWithin5s" success_count="1" failure_count="1">
+      <RetryUntilSuccessful name="KeepTryingToRecognise" num_attempts="-1">
+        <ShapesFaceIdentifConditional name="FaceRecognised" username="{username}"/>
+      </RetryUntilSuccessful>
+      <Delay name="RecognitionTimeout" delay_msec="1000">
+        <AlwaysFailure name="NotRecognisedInTime"/>
+      </Delay>
+    </Parallel>
   </BehaviorTree>
 
   <!--
@@ -109,15 +108,17 @@
             "The Parallel node in this case offers two options to return a SUCCESS: Face
             is recognised [...] the robot displays the SHAPES Apps Menu [...] No face is
             recognised after 5 seconds, in such case the robot displays the SHAPES login
-            page"
+            page so the user can authenticate using username and password login using the
+            same GoToWebAction node."
+            RecogniseFace gives the recogniser 5 s; the page comes after it.
           -->
-          <Parallel name="IdentifyFace" success_count="1" failure_count="1">
+          <Fallback name="IdentifyFace">
             <Sequence name="GreetRecognisedUser">
-              <SubTree ID="RecogniseFace" username="{username}"/>
+              <SubTree ID="RecogniseFace" name="RecogniseUser" username="{username}"/>
               <GoToWebAction name="ShowAppsMenu" url="http://localhost/shapes/apps"/>
             </Sequence>
-            <SubTree ID="LoginAfterTimeout"/>
-          </Parallel>
+            <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
+          </Fallback>
           <!-- "The behaviour then ends by going back to sleep and starting from the beginning." -->
           <SubTree ID="WaitForInteractionEnd"/>
         </Sequence>
@@ -141,7 +142,6 @@
     <SubTree ID="RecogniseFace">
       <output_port name="username" type="std::string">name of the recognised person</output_port>
     </SubTree>
-    <SubTree ID="LoginAfterTimeout"/>
     <SubTree ID="WaitForInteractionEnd"/>
   </TreeNodesModel>
 </root>

@@ -67,9 +67,9 @@
             display the reminder needed seen in Figure 1. If not, it will ask the user to
             authenticate using credentials."
           -->
-          <Parallel name="IdentifyUser" success_count="1" failure_count="1">
+          <Fallback name="IdentifyUser">
             <Sequence name="DeliverIfRightUser">
-              <SubTree ID="RecogniseFace" username="{username}"/>
+              <SubTree ID="RecogniseFace" name="RecogniseUser" username="{username}"/>
               <Fallback name="ReminderOrLogin">
                 <Sequence name="DeliverReminder">
                   <!--
@@ -84,8 +84,9 @@
                 <GoToWebAction name="AskToAuthenticate" url="http://localhost/shapes/login"/>
               </Fallback>
             </Sequence>
-            <SubTree ID="LoginAfterTimeout"/>
-          </Parallel>
+            <!-- nobody recognised within 5 s: the login page -->
+            <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
+          </Fallback>
           <!--
             "Ending the interaction is similar as well, with the difference that when no
             interaction is detected, the robot is sent to its docking station using the
@@ -125,7 +126,6 @@
     <SubTree ID="RecogniseFace">
       <output_port name="username" type="std::string">name of the recognised person</output_port>
     </SubTree>
-    <SubTree ID="LoginAfterTimeout"/>
     <SubTree ID="WaitForInteractionEnd"/>
   </TreeNodesModel>
 </root>

@@ -2,8 +2,8 @@
 <!--
   SubTrees shared by the two SHAPES behaviours of the ARI robot (Cooper & Lemaignan,
   "Towards using Behaviour Trees for long-term social robot behaviour", PAL Robotics):
-  watching for a face, recognising it, the 5 s login fallback, and waiting for the end
-  of an interaction. Included by ../idle.xml and ../look_for_user.xml.
+  watching for a face, recognising it within 5 s, and waiting for the end of an
+  interaction. Included by ../idle.xml and ../look_for_user.xml.
 
   This is the corrected version. The paper's version is ../paper/subtrees/shapes_common.xml;
   docs/example-shapes.md explains what changed and why.
@@ -29,24 +29,23 @@
     "ShapesFaceIdentifConditional: checks the topic /facerecognised, of type Boolean, and
     outputs a String that is stored as username, name of the identified person, in the
     Blackboard of the tree"
-    Retried every tick for the same reason as WatchForFace; LoginAfterTimeout, its
-    sibling in the caller's Parallel, bounds the wait to 5 s.
+    "No face is recognised after 5 seconds, in such case the robot displays the SHAPES
+    login page"
+    Tries every tick (for the same reason as WatchForFace) for at most 5 s: SUCCESS with
+    `username` set, or FAILURE after 5 s; the caller then shows its page. In the paper
+    the login page is the Delay's child, inside the Parallel: the timer keeps running
+    while the recognised branch goes on (saying the reminder), and can fire in the
+    middle of it, showing the login page over the reminder and halting the speech.
   -->
   <BehaviorTree ID="RecogniseFace">
-    <RetryUntilSuccessful name="KeepTryingToRecognise" num_attempts="-1">
-      <ShapesFaceIdentifConditional name="FaceRecognised" username="{username}"/>
-    </RetryUntilSuccessful>
-  </BehaviorTree>
-
-  <!--
-    "No face is recognised after 5 seconds, in such case the robot displays the SHAPES
-    login page so the user can authenticate using username and password login using the
-    same GoToWebAction node."
-  -->
-  <BehaviorTree ID="LoginAfterTimeout">
-    <Delay name="RecognitionTimeout" delay_msec="5000">
-      <GoToWebAction name="ShowLoginPage" url="http://localhost/shapes/login"/>
-    </Delay>
+    <Parallel name="RecogniseWithin5s" success_count="1" failure_count="1">
+      <RetryUntilSuccessful name="KeepTryingToRecognise" num_attempts="-1">
+        <ShapesFaceIdentifConditional name="FaceRecognised" username="{username}"/>
+      </RetryUntilSuccessful>
+      <Delay name="RecognitionTimeout" delay_msec="5000">
+        <AlwaysFailure name="NotRecognisedInTime"/>
+      </Delay>
+    </Parallel>
   </BehaviorTree>
 
   <!--
@@ -79,7 +78,6 @@
     <SubTree ID="RecogniseFace">
       <output_port name="username" type="std::string">name of the recognised person</output_port>
     </SubTree>
-    <SubTree ID="LoginAfterTimeout"/>
     <SubTree ID="WaitForInteractionEnd"/>
   </TreeNodesModel>
 </root>
