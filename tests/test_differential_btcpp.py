@@ -139,11 +139,13 @@ def with_conditions(draw, tree):
 def render(tree, names, subtree_call) -> str:
     tag, attrs, children = tree
     if tag == "SUBTREE":
-        return subtree_call
+        return subtree_call + "\n"
     names.append(f"n{len(names) + 1}")
     text = "".join(f" {key}={quoteattr(value)}" for key, value in attrs.items())
+    if not children:
+        return f'<{tag} name="{names[-1]}"{text}/>\n'
     inner = "".join(render(child, names, subtree_call) for child in children)
-    return f'<{tag} name="{names[-1]}"{text}>{inner}</{tag}>'
+    return f'<{tag} name="{names[-1]}"{text}>\n{inner}</{tag}>\n'
 
 
 def attach_subtree(tree, where: int):
@@ -172,10 +174,11 @@ def scenarios(draw):
                                  '<SubTree ID="Sub" name="sub" x="{x}" v="7"/>']))
     names: list[str] = []
     body = render(main, names, call)
-    xml = f'<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Main">{body}</BehaviorTree>'
+    xml = ('<root BTCPP_format="4" main_tree_to_execute="Main">\n'
+           f'<BehaviorTree ID="Main">\n{body}</BehaviorTree>\n')
     if use_subtree and call in body:
-        xml += f'<BehaviorTree ID="Sub">{render(sub, names, call)}</BehaviorTree>'
-    xml += "</root>"
+        xml += f'<BehaviorTree ID="Sub">\n{render(sub, names, call)}</BehaviorTree>\n'
+    xml += "</root>\n"
     instances = {}
     for name in names:
         instances[name] = {

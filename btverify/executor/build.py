@@ -70,6 +70,7 @@ class TreeBuilder:
             self.open_scope(instance, blackboard)
             context = NodeContext(self.runtime, blackboard, dict(instance.node.ports), None)
             return BUILTIN_NODES["SubTree"](instance, context)
+        self.check_children(instance)
         manifest = manifest_of(self.tree.document, instance)
         ports = dict(instance.node.ports)
         if manifest is not None:
@@ -91,6 +92,27 @@ class TreeBuilder:
             scope.set(key, value, STRING_TYPE)
         scope.autoremap = bool(remapping and remapping.autoremap)
         self.scopes[instance.uid] = scope
+
+    def check_children(self, instance: Instance) -> None:
+        """BT.CPP `VerifyXML`: decorators have one child, controls at least one, leaves
+        none (the line is that of the element; BT.CPP counts lines of its re-printed
+        XML, which is the same for a file written one element per line)."""
+        node = instance.node
+        count = len(node.children)
+        known = BUILTIN_NODES.get(instance.id) is not None or instance.id in self.leaves
+        if not known:
+            return
+        if instance.kind is NodeKind.DECORATOR and count != 1:
+            problem = "must have exactly 1 child"
+        elif instance.kind is NodeKind.CONTROL and count == 0:
+            problem = "must have 1 or more children"
+        elif instance.kind in (NodeKind.ACTION, NodeKind.CONDITION) and count:
+            problem = "must not have any child"
+        else:
+            return
+        raise CreationError(f"Error at line {node.location.line}: -> The node "
+                            f"'{instance.id}' {problem}", path=instance.path,
+                            location=node.location)
 
     @staticmethod
     def check_ports(instance: Instance, manifest: Mapping[str, PortInfo]) -> None:

@@ -18,7 +18,7 @@ BT.CPP's `SimpleConditionNode` / `SimpleActionNode`, stateful ones `StatefulActi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Mapping
 
 from btverify.errors import InputError
