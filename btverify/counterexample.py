@@ -20,6 +20,7 @@ from typing import Any, Mapping
 
 from btverify.document import Location
 from btverify.errors import InputError
+from btverify.ir.expr import evaluate
 
 TRACE_FORMAT = "btverify-trace"
 TRACE_VERSION = 1
@@ -194,3 +195,156 @@ def describe(trace: Trace) -> str:
         parts.extend(f"  {n.location}: {n.xml.strip() or n.id}  [{n.path}]"
                      for n in trace.nodes)
     return "\n".join(parts)
+
+
+# -- building a trace from an engine result ---------------------------------------------------
+
+
+_EVENT_KINDS = ("ticked", "started", "halted")
+
+
+def _group(name: str) -> str | None:
+    """The timeline group of a state variable of a compiled tree (None: internal)."""
+    head, _, rest = name.partition(".")
+    if head == "status":
+        return "status"
+    if head == "bb":
+        return "blackboard"
+    if head == "world":
+        return "world"
+    if head == "obs":
+        kind = rest.partition(".")[0]
+        if kind == "sensor":
+            return "sensor"
+        return "event" if kind in _EVENT_KINDS else "status"
+    return None
+
+
+def build_trace(compilation, result, translation, nodes, *, property_name: str,
+                formula: str, tree_path: str, spec_path: str) -> Trace:
+    """The `Trace` of a VIOLATED engine result on `compilation`.
+
+    Shown: the statuses of `nodes` (the property's) and of every leaf whose status
+    changes, every observation the property reads, the world and blackboard variables
+    that change, and the inputs that mattered (an input whose guard is false in a tick
+    is shown as `-`). Monitor variables and node memories are left out.
+    """
+    system = translation.query.system
+    hidden = set(translation.monitor_names)
+    initial = {k: v for k, v in result.trace_init.items() if k not in hidden}
+    steps: list[TraceStep] = []
+    before = dict(result.trace_init)
+    for index, step in enumerate(result.trace):
+        known = {**before, **step.inputs}
+        inputs = {i.name: (step.inputs[i.name] if evaluate(i.guard, known) else None)
+                  for i in system.inputs if i.name in step.inputs}
+        state = {k: v for k, v in step.state.items() if k not in hidden}
+        steps.append(TraceStep(index + 1, inputs, state))
+        before = dict(step.state)
+    relevant = {f"status.{inst.uid}" for inst in nodes}
+    leaves = {f"status.{inst.uid}" for inst in compilation.tree.nodes if not inst.children}
+    variables = []
+    for var in system.state_vars:
+        group = _group(var.name)
+        if group is None or var.name in hidden:
+            continue
+        changes = any(s.state.get(var.name) != initial.get(var.name) for s in steps)
+        if (var.name in relevant or var.name.startswith("obs.")
+                or (changes and (group in ("world", "blackboard") or var.name in leaves))):
+            variables.append(Variable(var.name, var.label or var.name, group))
+    for var in system.inputs:
+        if any(s.inputs.get(var.name) is not None for s in steps):
+            variables.append(Variable(var.name, var.label or var.name, "input"))
+    choices = []
+    before = dict(result.trace_init)
+    for step in result.trace:
+        view = compilation.choices(before, step.inputs)
+        choices.append(_json_keys(view))
+        before = dict(step.state)
+    return Trace(
+        property=property_name, formula=formula, tree=tree_path, spec=spec_path,
+        main_tree=compilation.tree.main_tree, kind=translation.kind, initial=initial,
+        steps=tuple(steps), variables=tuple(variables),
+        nodes=tuple(_node_ref(inst) for inst in nodes), loop_start=result.loop_start,
+        replay={"choices": choices})
+
+
+def _json_keys(value):
+    if isinstance(value, dict):
+        return {str(k): _json_keys(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_keys(v) for v in value]
+    return value
+
+
+def _node_ref(inst) -> NodeRef:
+    return NodeRef(inst.path, inst.id, inst.node.location, source_line(inst.node.location))
+
+
+def source_line(location: Location) -> str:
+    """The text of the line `location` points at ("" when the file cannot be read)."""
+    try:
+        with open(location.file, encoding="utf-8", errors="replace") as handle:
+            for number, line in enumerate(handle, 1):
+                if number == location.line:
+                    return line.strip()
+    except OSError:
+        return ""
+    return ""
+
+
+# -- replay on the reference executor --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ReplayOutcome:
+    """`reproduced`, else the first tick (1-based) where the executor differs and how."""
+
+    reproduced: bool
+    tick: int = 0
+    difference: str = ""
+
+
+def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
+    """Re-run `trace` on the reference executor with the spec's leaf models answering
+    the trace's choices, and compare every tick's node statuses, world variables and
+    root blackboard with the trace. `tree` and `env` default to loading the trace's
+    files again (what `btverify replay` does)."""
+    from btverify import leafmodels
+    from btverify.executor import Executor
+
+    if tree is None or env is None:
+        from btverify.expand import expand
+        from btverify.loader import load as load_tree
+        from btverify.spec.load import load as load_spec
+        env = load_spec(trace.spec)
+        tree = expand(load_tree(trace.tree), trace.main_tree)
+    oracle = leafmodels.ReplayOracle(trace.replay["choices"])
+    world = leafmodels.World(env)
+    executor = Executor(tree, leaves=leafmodels.factory(env, oracle, world),
+                        blackboard=leafmodels.initial_blackboard(env))
+    for index, step in enumerate(trace.steps):
+        if index:
+            executor.advance(env.tick_period_ms)
+        oracle.begin_tick(index)
+        record = executor.tick()
+        if record.error is not None:
+            return ReplayOutcome(False, step.tick, f"the executor raised {record.error}")
+        difference = _difference(step.state, executor, world)
+        if difference:
+            return ReplayOutcome(False, step.tick, difference)
+    return ReplayOutcome(True)
+
+
+def _difference(state: Mapping[str, Any], executor, world) -> str:
+    for name, expected in state.items():
+        head, _, rest = name.partition(".")
+        if head == "status":
+            actual = executor.status(int(rest)).name
+        elif head == "world":
+            actual = world.get(rest)
+        else:
+            continue
+        if actual != expected:
+            return f"{name} is {_show(actual)} on the executor, {_show(expected)} in the trace"
+    return ""

@@ -312,3 +312,13 @@ def test_known_formulas_on_known_lassos():
         aut = automaton(formula, manager, encoder.now)
         unrolled = stable_unrolling(formula, lasso)
         assert accepts(aut, monitor_trace(encoder, unrolled), unrolled) == holds, text
+
+
+def test_bounded_obligations_are_decided_as_early_as_possible():
+    """`G (p -> G[<=3] q)` fails as soon as q fails, not three ticks after p."""
+    bad = bad_formula(parse_formula("G (p -> G[<=3] q)"))
+    manager, encoder = make_encoder()
+    bad_expr = encoder.now(bad)
+    lasso = Lasso(_word("pq", "", "q", "q", "q"), 4)
+    trace = monitor_trace(encoder, lasso)
+    assert [evaluate(bad_expr, state) for state in trace].index(True) == 1

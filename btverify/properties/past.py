@@ -8,6 +8,7 @@ value at the current position, and each operand φ of a `Y` a variable `W_φ` th
 the value the recurrences need "before position 0":
 
     (Y φ)_i = W_φ before the tick            W_φ starts false, then φ_i
+                                             (V_φ itself when φ is Y, O or S)
     (O φ)_i = φ_i || (O φ)_{i-1}             V starts false
     (H φ)_i = φ_i && (H φ)_{i-1}             V starts true
     (φ S ψ)_i = ψ_i || (φ_i && (φ S ψ)_{i-1})   V starts false
@@ -107,7 +108,12 @@ class PastEncoder:
             return self.update(node)
         before = m.var(var.name, BOOL)
         if node.op == ast.YESTERDAY:
-            return m.var(self._variable(node.operand, "value of", False).name, BOOL)
+            operand = node.operand
+            if ast.is_past_operator(operand) and operand.op != ast.HISTORICALLY:
+                held = self._variable(operand, "past", False)  # already starts false
+            else:
+                held = self._variable(operand, "value of", False)
+            return m.var(held.name, BOOL)
         if node.op == ast.ONCE:
             return m.or_(self.update(node.operand), before)
         if node.op == ast.HISTORICALLY:

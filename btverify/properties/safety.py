@@ -11,7 +11,9 @@ A bounded-future φ of future depth d (how far ahead it looks) is decided d posi
 later, so it is rewritten into a past formula read d positions late, `shift(φ, d)`:
 `(shift(φ, d))_j = φ_{j-d}` for j >= d. Then `G φ` is violated exactly when, at some
 position j, `Y^d true && !shift(φ, d)` holds (`Y^d true`: at least d ticks have passed),
-and φ alone when that happens at j = d. `bad_formula` returns that past formula;
+and φ alone when that happens at j = d. φ is first split into the conjunction of its
+`obligations`, each with its own depth, so that a violation is reported at the first
+position where it is certain. `bad_formula` returns that past formula;
 `btverify.properties.past` turns it into monitors.
 """
 
@@ -81,22 +83,49 @@ def conjuncts(formula: ast.Formula) -> list[ast.Formula]:
     return [formula]
 
 
+def obligations(formula: ast.Formula) -> list[ast.Formula]:
+    """Bounded-future formulas whose conjunction is `formula`, split so that each looks
+    no further ahead than it must: `p -> G[<=n] q` becomes `p -> q`, `p -> X q`, ...
+    `p -> X^n q`, each decided as soon as its own last position is seen (which is what
+    makes the counterexample of `G (p -> G[<=n] q)` stop at the first position where q
+    fails, not n ticks after p)."""
+    if ast.is_past(formula):
+        return [formula]
+    if isinstance(formula, ast.Binary) and formula.op == ast.AND:
+        return obligations(formula.left) + obligations(formula.right)
+    if isinstance(formula, ast.Binary) and formula.op == ast.IMPLIES:
+        return [ast.Binary(ast.IMPLIES, formula.left, term)
+                for term in obligations(formula.right)]
+    if isinstance(formula, ast.Unary) and formula.op == ast.NEXT:
+        return [ast.Unary(ast.NEXT, term) for term in obligations(formula.operand)]
+    if isinstance(formula, ast.Unary) and formula.op == ast.GLOBALLY \
+            and formula.bound is not None:
+        terms = obligations(formula.operand)
+        return [_next(term, k) for k in range(formula.bound + 1) for term in terms]
+    return [formula]
+
+
+def _next(formula: ast.Formula, times: int) -> ast.Formula:
+    for _ in range(times):
+        formula = ast.Unary(ast.NEXT, formula)
+    return formula
+
+
 def bad_formula(formula: ast.Formula) -> ast.Formula | None:
     """A past formula that holds at some position of a run iff the run violates
     `formula`, or None when `formula` is not of the safety shapes above."""
     bad_terms = []
     for term in conjuncts(formula):
-        if (isinstance(term, ast.Unary) and term.op == ast.GLOBALLY and term.bound is None
-                and is_bounded_future(term.operand)):
-            body = term.operand
-            d = depth(body)
-            when = yesterday(ast.TRUE, d)
-        elif is_bounded_future(term):
-            body = term
-            d = depth(body)
-            when = ast.Binary(ast.AND, yesterday(ast.TRUE, d),
-                              ast.Unary(ast.NOT, yesterday(ast.TRUE, d + 1)))
-        else:
+        always = (isinstance(term, ast.Unary) and term.op == ast.GLOBALLY
+                  and term.bound is None)
+        body = term.operand if always else term
+        if not is_bounded_future(body):
             return None
-        bad_terms.append(ast.Binary(ast.AND, when, ast.Unary(ast.NOT, shift(body, d))))
+        for obligation in obligations(body):
+            d = depth(obligation)
+            when = yesterday(ast.TRUE, d)
+            if not always:
+                when = ast.Binary(ast.AND, when, ast.Unary(ast.NOT, yesterday(ast.TRUE, d + 1)))
+            bad_terms.append(ast.Binary(ast.AND, when,
+                                        ast.Unary(ast.NOT, shift(obligation, d))))
     return _join(ast.OR, bad_terms)

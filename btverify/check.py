@@ -1,0 +1,156 @@
+"""`verify(tree, spec, options) -> Report`: the whole of `btverify check`, as an API.
+
+1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
+2. parse every selected property and its assumptions, and compile their atoms, before
+   any search starts (so a typo in the last property fails at once);
+3. per property: translate to a safety or Büchi query (`btverify.properties.translate`),
+   run the engine within the limits, and for a violation build the trace and replay it
+   on the reference executor (`btverify.counterexample.replay`). A counterexample the
+   executor does not reproduce is an `InternalError`, never a reported violation.
+
+Benchmarks call `verify` directly; the command line is `btverify.commands.check`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import time
+from dataclasses import dataclass
+
+from btverify import engines
+from btverify.compiler import compile_tree
+from btverify.counterexample import (
+    NodeRef, Trace, build_trace, replay, source_line, write_trace,
+)
+from btverify.errors import InputError, InternalError
+from btverify.expand import expand
+from btverify.loader import load as load_tree
+from btverify.properties import ast
+from btverify.properties.atoms import AtomCompiler
+from btverify.properties.parser import parse_formula
+from btverify.properties.translate import query_for
+from btverify.report.model import PropertyResult, Report
+from btverify.spec.discover import find_spec
+from btverify.spec.load import load as load_spec
+from btverify.spec.model import Environment, PropertySpec
+
+ENGINES = ("auto", "explicit")
+
+
+@dataclass(frozen=True)
+class Options:
+    """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
+    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
+
+    properties: tuple[str, ...] = ()
+    engine: str = "auto"
+    max_states: int | None = None
+    timeout_s: float | None = None
+    main_tree: str | None = None
+    trace_dir: str | None = None
+
+
+@dataclass
+class _Plan:
+    spec: PropertySpec
+    formula: ast.Formula
+    assumptions: list[tuple[str, ast.Formula]]
+    atoms: dict[ast.Atom, object]
+    nodes: list
+
+
+def verify(tree_path: str, spec_path: str | None = None,
+           options: Options = Options()) -> Report:
+    started = time.perf_counter()
+    if options.engine not in ENGINES:
+        raise InputError(f"unknown engine {options.engine!r}",
+                         hint="engines: " + ", ".join(ENGINES))
+    spec_file = find_spec(tree_path, spec_path)
+    env = load_spec(spec_file)
+    document = load_tree(tree_path)
+    tree = expand(document, options.main_tree or env.main_tree)
+    compilation = compile_tree(tree, env)
+    plans = [_plan(compilation, env, spec) for spec in _selected(env, options.properties)]
+    if options.trace_dir:
+        os.makedirs(options.trace_dir, exist_ok=True)
+    results = tuple(_check(compilation, env, plan, options, tree_path, spec_file)
+                    for plan in plans)
+    system = compilation.system
+    return Report(
+        tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=results,
+        havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
+        notes=tuple(f"{note.location}: {note.message}" for note in document.notes
+                    if note.severity == "warning"),
+        state_variables=len(system.state_vars), inputs=len(system.inputs),
+        seconds=time.perf_counter() - started)
+
+
+def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
+    if not names:
+        return list(env.properties.values())
+    for name in names:
+        if name not in env.properties:
+            close = difflib.get_close_matches(name, env.properties, n=1)
+            hint = (f"did you mean `{close[0]}`?" if close else
+                    "properties: " + ", ".join(env.properties) if env.properties
+                    else f"{env.path} declares no property")
+            raise InputError(f"no property named `{name}` in {env.path}", hint=hint)
+    return [env.properties[name] for name in dict.fromkeys(names)]
+
+
+def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
+    """Parse a property and its assumptions and compile their atoms."""
+    formula = parse_formula(spec.formula.text, spec.formula.location)
+    compiler = AtomCompiler(compilation, spec.formula)
+    for name in spec.nodes:
+        compiler.node_named(name, spec.location)
+    atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
+    assumptions = []
+    names = env.assumptions if spec.assumptions is None else spec.assumptions
+    for name in names:
+        assumption = env.assumptions[name]
+        parsed = parse_formula(assumption.formula.text, assumption.formula.location)
+        assumption_atoms = AtomCompiler(compilation, assumption.formula)
+        for a in ast.walk(parsed):
+            if isinstance(a, ast.Atom) and a not in atoms:
+                atoms[a] = assumption_atoms(a)
+        assumptions.append((name, parsed))
+    return _Plan(spec, formula, assumptions, atoms, compiler.nodes)
+
+
+def _check(compilation, env: Environment, plan: _Plan, options: Options,
+           tree_path: str, spec_file: str) -> PropertyResult:
+    translation = query_for(compilation.system, plan.formula,
+                            [f for _, f in plan.assumptions], plan.atoms.__getitem__)
+    limits = engines.Limits(options.max_states, options.timeout_s)
+    result = engines.check(translation.query, limits, engine="explicit")
+    spec = plan.spec
+    used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
+        else ()
+    trace: Trace | None = None
+    trace_file = None
+    if result.verdict is engines.Verdict.VIOLATED:
+        trace = build_trace(compilation, result, translation, plan.nodes,
+                            property_name=spec.name, formula=spec.formula.text,
+                            tree_path=tree_path, spec_path=spec_file)
+        outcome = replay(trace, compilation.tree, env)
+        if not outcome.reproduced:
+            raise InternalError(
+                f"the counterexample to {spec.name} does not replay on the reference "
+                f"executor (tick {outcome.tick}: {outcome.difference})")
+        if options.trace_dir:
+            trace_file = os.path.join(options.trace_dir, f"{spec.name}.json")
+            write_trace(trace, trace_file)
+    return PropertyResult(
+        name=spec.name, sentence=spec.text, formula=spec.formula.text,
+        location=spec.formula.location, kind=translation.kind, verdict=result.verdict,
+        engine=result.engine or "explicit", states=result.states_explored,
+        transitions=result.transitions, depth=result.max_depth, seconds=result.seconds,
+        reason=result.reason, sliced=result.sliced, assumptions=used,
+        nodes=tuple(_ref(inst) for inst in plan.nodes), trace=trace,
+        trace_file=trace_file)
+
+
+def _ref(inst) -> NodeRef:
+    return NodeRef(inst.path, inst.id, inst.node.location, source_line(inst.node.location))
