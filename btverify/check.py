@@ -3,7 +3,8 @@
 1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
-3. per property: translate to a safety or Büchi query (`btverify.properties.translate`),
+3. per property, on its own compilation of the tree (so that its system carries only the
+   observations it reads, and engine variables never meet another query's): translate to a safety or Büchi query (`btverify.properties.translate`),
    run the engine within the limits, and for a violation build the trace and replay it
    on the reference executor (`btverify.counterexample.replay`). A counterexample the
    executor does not reproduce is an `InternalError`, never a reported violation.
@@ -71,14 +72,19 @@ def verify(tree_path: str, spec_path: str | None = None,
     document = load_tree(tree_path)
     tree = expand(document, options.main_tree or env.main_tree)
     compilation = compile_tree(tree, env)
-    plans = [_plan(compilation, env, spec) for spec in _selected(env, options.properties)]
+    selected = _selected(env, options.properties)
+    for spec in selected:
+        _plan(compilation, env, spec)
     if options.trace_dir:
         os.makedirs(options.trace_dir, exist_ok=True)
-    results = tuple(_check(compilation, env, plan, options, tree_path, spec_file)
-                    for plan in plans)
+    results = []
+    for spec in selected:
+        own = compile_tree(tree, env)
+        results.append(_check(own, env, _plan(own, env, spec), options, tree_path,
+                              spec_file))
     system = compilation.system
     return Report(
-        tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=results,
+        tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(f"{note.location}: {note.message}" for note in document.notes
                     if note.severity == "warning"),

@@ -210,3 +210,17 @@ def test_bool_domains_and_blackboard_inference(tmp_path):
     env = load(write(tmp_path, "s.toml", '[blackboard]\nflag = true\nname = "bob"\n'))
     assert env.blackboard_domains == {"flag": BoolDomain(),
                                       "name": EnumDomain(("bob",), True)}
+
+
+@pytest.mark.parametrize("text,line,column", [
+    ('[leaves.A]\nkind = "condition"\noutcomes = { SUCCESS = "sensor.x &&" }\n', 3, 36),
+    ('[leaves.A]\nkind = "async_action"\non_start = "world.x = = 1"\n', 3, 23),
+    ('[sensors.s]\ntype = "bool"\nconstraint = "sensor.s == (prev(sensor.s)"\n', 3, 42),
+    ('[property.p]\nformula = "G (p -> F)"\n', 2, 21),
+    ('[assume.a]\nformula = "G F F[<=x] p"\n', 2, 20),
+])
+def test_expression_syntax_errors_are_reported_at_load(tmp_path, text, line, column):
+    path = tmp_path / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    error = error_of(path)
+    assert (error.location.line, error.location.column) == (line, column), str(error)

@@ -5,7 +5,9 @@ imports depth-first (each file once; a cycle or a name defined in two files is a
 error), and checks every key against the format of `docs/spec-format.md`. Every problem
 is an `InputError` at the `file:line:col` of the offending key or value; a misspelt key
 comes with the key that was probably meant. Expressions and scripts are kept as
-`Source`s, positioned at their first character, for the stages that parse them.
+`Source`s, positioned at their first character; they are parsed here once, so that a
+syntax error is reported when the spec is loaded (its meaning is checked by the compiler
+and the property checker, which know the tree).
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from btverify.spec.model import (
     Assumption, BoolDomain, Domain, Duration, EnumDomain, Environment, IntDomain,
     LeafModel, Outcome, PropertySpec, Sensor, Source, Value, WorldVariable,
 )
+from btverify.properties.parser import parse_formula
+from btverify.script.lexer import Dialect
+from btverify.script.parser import parse_expression, parse_script
 from btverify.spec.positions import Path, Positions, locate
 
 DEFAULT_TICK_PERIOD_MS = 100
@@ -215,11 +220,21 @@ class _Entry:
             item.expect(kind, description)
         return items
 
-    def source(self) -> Source:
+    def source(self, syntax: Callable[[str, Location], object]) -> Source:
+        """A string parsed by `syntax` (an expression, script or formula parser)."""
         text = self.expect(str, "a string (an expression or script)")
         if not text.strip():
             raise self.error(f"`{self.dotted}` is empty")
+        syntax(text, self.location)
         return Source(text, self.location)
+
+
+def _expression(text: str, where: Location) -> object:
+    return parse_expression(text, where, Dialect.SPEC)
+
+
+def _script(text: str, where: Location) -> object:
+    return parse_script(text, where, Dialect.SPEC)
 
 
 def _did_you_mean(word: str, choices: Iterable[str]) -> str:
@@ -382,7 +397,7 @@ class _Builder:
                 raise fields["change"].error("give either `change` or `constraint`, not both",
                                              at_key=True)
             if "constraint" in fields:
-                constraint = fields["constraint"].source()
+                constraint = fields["constraint"].source(_expression)
             elif "change" in fields:
                 change = fields["change"].expect(str, "a string")
                 if change not in SENSOR_CHANGES:
@@ -439,14 +454,14 @@ class _Builder:
         for name, entry in section.named_tables("assumption").items():
             self._define("assumption", name, entry)
             entry.table(ASSUME_KEYS, f"assumption `{name}`")
-            formula = entry.required("formula", "an LTL formula").source()
+            formula = entry.required("formula", "an LTL formula").source(parse_formula)
             self.assumptions[name] = Assumption(name, formula, entry.key_location)
 
     def _property(self, section: _Entry) -> None:
         for name, entry in section.named_tables("property").items():
             self._define("property", name, entry)
             fields = entry.table(PROPERTY_KEYS, f"property `{name}`")
-            formula = entry.required("formula", "an LTL formula").source()
+            formula = entry.required("formula", "an LTL formula").source(parse_formula)
             sentence = fields["sentence"].expect(str, "a string") if "sentence" in fields else ""
             nodes = ()
             if "nodes" in fields:
@@ -479,7 +494,7 @@ def _leaf(node_id: str, entry: _Entry) -> LeafModel:
     if kind == "async_action":
         running = _duration(fields["running"]) if "running" in fields else Duration(1, None)
     writes = _writes(fields["writes"]) if "writes" in fields else {}
-    effects = {key: fields[key].source()
+    effects = {key: fields[key].source(_script)
                for key in (*ASYNC_EFFECTS, *COMPLETION_EFFECTS) if key in fields}
     description = (fields["description"].expect(str, "a string")
                    if "description" in fields else "")
@@ -514,7 +529,7 @@ def _outcomes(entry: _Entry, kind: str) -> tuple[Outcome, ...]:
             if guard.value is True:
                 outcomes.append(Outcome(status))
             elif isinstance(guard.value, str):
-                outcomes.append(Outcome(status, guard.source()))
+                outcomes.append(Outcome(status, guard.source(_expression)))
             else:
                 raise guard.error(f"the guard of {status} must be an expression or `true`, "
                                   f"found {_type_name(guard.value)}",
@@ -547,6 +562,6 @@ def _writes(entry: _Entry) -> dict[str, Source | None]:
     if isinstance(value, list):
         return {item.value: None for item in entry.items_of(str, "port name")}
     if isinstance(value, dict):
-        return {port: entry.child(port).source() for port in value}
+        return {port: entry.child(port).source(_expression) for port in value}
     raise entry.error("`writes` must be a list of ports or a table { PORT = \"value\" }, "
                       f"found {_type_name(value)}")
