@@ -24,6 +24,7 @@ from __future__ import annotations
 import sys
 import time
 from collections import deque
+from dataclasses import dataclass
 
 from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Step, Verdict,
@@ -63,21 +64,25 @@ class _Budget:
 
 
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None) -> EngineResult:
+    product = None
     if isinstance(query, SafetyQuery):
         full, labels, hidden = _safety_system(query)
     elif isinstance(query, BuchiQuery):
-        full, labels, hidden = _product_system(query.system, query.automaton)
+        product = _product(query.automaton)
+        full, labels, hidden = query.system, product.guards, set()
     else:
         raise TypeError(f"not a query: {query!r}")
     budget = _Budget(limits, progress)
     cut = cone_of_influence(full, labels)
     compiled = compile_system(cut.system, cut.targets)
-    search = _Search(compiled, budget, len(labels))
-    if isinstance(query, SafetyQuery):
+    search = _Search(compiled, budget)
+    if product is None:
         path = search.reach_bad()
         loop_start = None
     else:
-        path, loop_start = search.fair_lasso()
+        path, loop_start = search.fair_lasso(product)
+        if path is not None:
+            path = [state[:-1] for state in path]
     result = EngineResult(Verdict.HOLDS, states_explored=search.states,
                           transitions=search.transitions, max_depth=search.depth,
                           sliced=cut.describe(), engine="explicit",
@@ -111,49 +116,51 @@ def _safety_system(query: SafetyQuery) -> tuple[TransitionSystem, list[Expr], se
     return combined, [query.bad], {v.name for v in query.monitor}
 
 
-AUTOMATON_STATE = "__automaton"
-AUTOMATON_EDGE = "__edge"
+@dataclass(frozen=True)
+class _Product:
+    """The automaton side of a Büchi search: edge guards are labels of the system's
+    new state (`guards`), `edges[q]` lists (guard index, destination) out of state q
+    (state `pre` = before the first tick), `accepting[q]` the bit mask of the accepting
+    sets q belongs to."""
+
+    guards: list[Expr]
+    edges: list[list[tuple[int, int]]]
+    accepting: list[int]
+    pre: int
+    sets: int
 
 
-def _product_system(system: TransitionSystem, automaton: Automaton
-                    ) -> tuple[TransitionSystem, list[Expr], set[str]]:
-    m = system.manager
+def _product(automaton: Automaton) -> _Product:
     index = {q: k for k, q in enumerate(automaton.states)}
     pre = len(automaton.states)
-    edges = [(index[src], guard, index[dst]) for src, guard, dst in automaton.edges]
-    edges += [(pre, guard, index[dst]) for src, guard, dst in automaton.edges
-              if src in automaton.initial]
-    q = m.var(AUTOMATON_STATE, IntSort(0, pre))
-    edge = m.var(AUTOMATON_EDGE, IntSort(0, max(len(edges) - 1, 0)))
-    valid = []
-    for k, (src, guard, _dst) in enumerate(edges):
-        taken = m.eq(edge, m.const(k))
-        valid.append(m.implies(taken, m.and_(m.eq(q, m.const(src)),
-                                             substitute(guard, system.next))))
-    if not edges:
-        valid.append(m.FALSE)
-    next_q = m.ite_chain([(m.eq(edge, m.const(k)), m.const(dst))
-                          for k, (_s, _g, dst) in enumerate(edges)], m.const(pre))
-    nexts = dict(system.next)
-    nexts[AUTOMATON_STATE] = next_q
-    init = dict(system.init)
-    init[AUTOMATON_STATE] = m.const(pre)
-    product = TransitionSystem(
-        m, system.state_vars + (StateVar(AUTOMATON_STATE, q.sort, "automaton state"),),
-        system.inputs + (InputVar(AUTOMATON_EDGE, edge.sort, "automaton edge", m.TRUE),),
-        init, nexts, m.and_(system.input_constraint, *valid))
-    labels = [m.or_(*(m.eq(q, m.const(index[s])) for s in accepting))
-              for accepting in automaton.accepting] or [m.TRUE]
-    return product, labels, {AUTOMATON_STATE, AUTOMATON_EDGE}
+    guards: list[Expr] = []
+    guard_index: dict[int, int] = {}
+    edges: list[list[tuple[int, int]]] = [[] for _ in range(pre + 1)]
+    for src, guard, dst in automaton.edges:
+        if guard.uid not in guard_index:
+            guard_index[guard.uid] = len(guards)
+            guards.append(guard)
+        edge = (guard_index[guard.uid], index[dst])
+        edges[index[src]].append(edge)
+        if src in automaton.initial:
+            edges[pre].append(edge)
+    accepting = [0] * (pre + 1)
+    for bit, members in enumerate(automaton.accepting):
+        for q in members:
+            accepting[index[q]] |= 1 << bit
+    sets = max(len(automaton.accepting), 1)
+    if not automaton.accepting:
+        accepting = [1] * pre + [0]
+    return _Product(guards, edges, accepting, pre, sets)
 
 
 # --------------------------------------------------------------------------- search
 
 class _Search:
-    def __init__(self, compiled: CompiledSystem, budget: _Budget, label_count: int):
+    def __init__(self, compiled: CompiledSystem, budget: _Budget):
         self.compiled = compiled
         self.budget = budget
-        self.all_labels = (1 << label_count) - 1
+        self.all_labels = 1
         self.states = 0
         self.transitions = 0
         self.depth = 0
@@ -198,16 +205,19 @@ class _Search:
         self.depth -= 1
         return None
 
-    def fair_lasso(self) -> tuple[list[bytes] | None, int | None]:
-        """The reachable graph, its SCCs, and a lasso through a fair one."""
+    def fair_lasso(self, product: _Product) -> tuple[list[bytes] | None, int | None]:
+        """The reachable product graph (system state bytes + one byte of automaton
+        state), its SCCs, and a lasso through a fair one."""
         successors, limits = self.compiled.successors, self.compiled.limits
+        out_edges, accepting = product.edges, product.accepting
+        self.all_labels = (1 << product.sets) - 1
         ids: dict[bytes, int] = {}
         states: list[bytes] = []
         labels: list[int] = []
         edges: list[list[int]] = []
         parent: list[int] = []
         queue = deque()
-        for s in self.compiled.initial_states():
+        for s in (s + bytes([product.pre]) for s in self.compiled.initial_states()):
             if s not in ids:
                 ids[s] = len(states)
                 states.append(s)
@@ -220,19 +230,25 @@ class _Search:
         while queue:
             s, depth = queue.popleft()
             self.depth = max(self.depth, depth)
-            out = edges[ids[s]]
-            for t, bits in successors(s, limits):
-                self.transitions += 1
-                k = ids.get(t)
-                if k is None:
-                    k = len(states)
-                    ids[t] = k
-                    states.append(t)
-                    labels.append(bits)
-                    edges.append([])
-                    parent.append(ids[s])
-                    queue.append((t, depth + 1))
-                out.append(k)
+            here = ids[s]
+            out = edges[here]
+            moves = out_edges[s[-1]]
+            for t, bits in successors(s[:-1], limits):
+                for guard, dst in moves:
+                    if not bits >> guard & 1:
+                        continue
+                    self.transitions += 1
+                    u = t + bytes([dst])
+                    k = ids.get(u)
+                    if k is None:
+                        k = len(states)
+                        ids[u] = k
+                        states.append(u)
+                        labels.append(accepting[dst])
+                        edges.append([])
+                        parent.append(here)
+                        queue.append((u, depth + 1))
+                    out.append(k)
             if len(queue) & 255 == 0 and not budget.check(len(states), self.depth):
                 self.states = len(states)
                 return None, None

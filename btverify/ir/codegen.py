@@ -25,7 +25,8 @@ Inside, the generated code
 * `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
   freezes input k at its first value (used when rebuilding traces on a full system).
 
-`with_inputs=True` adds to each result the tuple of input codes and the tuple of the
+`with_inputs=True` makes the function a generator (so that a caller looking for one
+particular successor can stop early) and adds to each result the tuple of input codes and the tuple of the
 indices of the inputs that were active (the others were fixed, not chosen).
 """
 
@@ -256,10 +257,13 @@ class _Generator:
             for listed in ("ch", "act"):
                 item.append(ast.Call(ast.Name("tuple", ast.Load()),
                                      [ast.Name(listed, ast.Load())], []))
-        emit = ast.Expr(ast.Call(ast.Attribute(ast.Name("out", ast.Load()), "append", ast.Load()),
-                                 [ast.Tuple(item, ast.Load())], []))
+        if self.with_inputs:
+            emit = ast.Expr(ast.Yield(ast.Tuple(item, ast.Load())))
+        else:
+            emit = ast.Expr(ast.Call(ast.Attribute(ast.Name("out", ast.Load()), "append",
+                                                   ast.Load()), [ast.Tuple(item, ast.Load())], []))
         loop.append(ast.If(self.expr(system.input_constraint), [emit], []))
-        loop.extend(_odometer())
+        loop.extend(_odometer(self.with_inputs))
         body = pre + [
             _assign("out", ast.List([], ast.Load())),
             _assign("ch", ast.BinOp(ast.List([ast.Constant(0)], ast.Load()), ast.Mult(),
@@ -320,8 +324,11 @@ def advance():
 """
 
 
-def _odometer() -> list[ast.stmt]:
+def _odometer(generator: bool) -> list[ast.stmt]:
     """Advance the choice vector: the last active input that can still grow grows, the
     active inputs after it restart; when none can grow, every choice has been made and
-    the function returns. (A fixed template, parsed once per generated function.)"""
-    return ast.parse(_ODOMETER).body[0].body
+    the function returns (a generator just stops). A fixed template, parsed per use."""
+    body = ast.parse(_ODOMETER).body[0].body
+    if generator:
+        body[-1].orelse = [ast.Return(None)]
+    return body

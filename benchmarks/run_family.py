@@ -1,0 +1,100 @@
+"""Time the explicit engine on the benchmark family (see `family.py`).
+
+    .venv/bin/python benchmarks/run_family.py [--n 1,2,4,...] [--k 0,4,8,12]
+
+For each cell (N, K) and each property it compiles the tree, builds the query, and
+checks it; it prints states, transitions, states/s, bytes per state (the encoding of one
+state), the time to compile and the time to the verdict (compile + check).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from benchmarks.family import write  # noqa: E402
+from btverify.compiler import compile_tree  # noqa: E402
+from btverify.engines import Automaton, BuchiQuery, SafetyQuery, check  # noqa: E402
+from btverify.expand import expand  # noqa: E402
+from btverify.ir.expr import BOOL  # noqa: E402
+from btverify.ir.system import StateVar  # noqa: E402
+from btverify.loader import load  # noqa: E402
+from btverify.spec.load import load as load_spec  # noqa: E402
+
+ACTIONS = ("undock", "dock")
+
+
+def safety_query(comp) -> SafetyQuery:
+    """G((navigating & face) -> X !navigating): a monitor remembers the premise."""
+    m = comp.manager
+    nav, face = comp.world("navigating"), comp.sensor("face")
+    seen = m.var("monitor.premise", BOOL)
+    monitor = (StateVar("monitor.premise", BOOL, "navigating while a face was seen"),)
+    return SafetyQuery(comp.system, m.and_(seen, nav), monitor,
+                       {"monitor.premise": m.FALSE}, {"monitor.premise": m.and_(nav, face)})
+
+
+def liveness_query(comp, n: int) -> BuchiQuery:
+    """The negation of F(face_found | docked again) under fairness G F !running(a):
+    an automaton that waits for the robot to leave the dock, then accepts the runs
+    that never reach the goal while every action infinitely often does not run."""
+    m = comp.manager
+    goal = m.or_(comp.world("face_found"), comp.world("docked"))
+    names = list(ACTIONS) + [f"goto_{i}" for i in range(1, n + 1)]
+    idle = [m.not_(m.eq(comp.status(inst), m.const("RUNNING", comp.status(inst).sort)))
+            for inst in (comp.resolve_node(x) for x in names)]
+    states = ["docked"] + [f"wait{j}" for j in range(len(idle))]
+    edges = [("docked", comp.world("docked"), "docked"),
+             ("docked", m.not_(comp.world("docked")), "wait0")]
+    avoid = m.not_(goal)
+    for j, not_running in enumerate(idle):
+        here, after = f"wait{j}", f"wait{(j + 1) % len(idle)}"
+        edges.append((here, m.and_(avoid, not_running), after))
+        edges.append((here, m.and_(avoid, m.not_(not_running)), here))
+    return BuchiQuery(comp.system, Automaton(tuple(states), ("docked",), tuple(edges),
+                                             (frozenset({"wait0"}),)))
+
+
+def run_cell(directory: Path, n: int, k: int) -> list[dict]:
+    tree_path, spec_path = write(directory, n, k)
+    rows = []
+    for prop in ("safety", "liveness"):
+        start = time.perf_counter()
+        comp = compile_tree(expand(load(str(tree_path))), load_spec(str(spec_path)))
+        query = safety_query(comp) if prop == "safety" else liveness_query(comp, n)
+        compiled_at = time.perf_counter()
+        result = check(query)
+        total = time.perf_counter() - start
+        rows.append(dict(n=n, k=k, prop=prop, verdict=result.verdict.value,
+                         states=result.states_explored, transitions=result.transitions,
+                         rate=result.states_explored / max(result.seconds, 1e-9),
+                         bytes=result.bytes_per_state, compile=compiled_at - start,
+                         total=total))
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", default="1,2,4,8,16,32,64,128")
+    parser.add_argument("--k", default="0,4,8,12")
+    args = parser.parse_args()
+    print("| N | K | property | verdict | states | transitions | states/s | bytes/state "
+          "| compile s | verdict s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in (int(x) for x in args.k.split(",")):
+            for n in (int(x) for x in args.n.split(",")):
+                for r in run_cell(Path(tmp), n, k):
+                    print(f"| {r['n']} | {r['k']} | {r['prop']} | {r['verdict']} | "
+                          f"{r['states']} | {r['transitions']} | {r['rate']:.0f} | "
+                          f"{r['bytes']:.0f} | {r['compile']:.2f} | {r['total']:.2f} |",
+                          flush=True)
+
+
+if __name__ == "__main__":
+    main()
