@@ -3,7 +3,8 @@
 Each subcommand module exposes `HELP` (one line), `add_arguments(parser)` and
 `run(args) -> int`. This module owns only what is common to all of them: argument
 parsing, turning an `InputError` into `file:line:col: error: ...` with exit code 2,
-and an `InternalError` into exit code 4. Exit codes (DESIGN.md): 0 all hold / clean,
+and an `InternalError` (or any exception that escapes, which is a bug of ours) into
+exit code 4, with the traceback only when `BTVERIFY_DEBUG` is set. Exit codes (DESIGN.md): 0 all hold / clean,
 1 a violation / error findings, 2 bad input or usage, 3 inconclusive, 4 internal error.
 """
 
@@ -11,7 +12,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+import traceback
 
 from btverify import __version__
 from btverify.errors import InputError, InternalError
@@ -54,6 +57,14 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("btverify: interrupted", file=sys.stderr)
         return 130
+    except Exception as error:  # a bug of ours: say so, briefly, unless asked for detail
+        print(f"btverify: internal error: {type(error).__name__}: {error}", file=sys.stderr)
+        if os.environ.get("BTVERIFY_DEBUG"):
+            traceback.print_exc()
+        else:
+            print("  this is a btverify bug; set BTVERIFY_DEBUG=1 for the traceback and "
+                  "please report it with the files involved", file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
 
 
 if __name__ == "__main__":
