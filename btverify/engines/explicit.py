@@ -179,7 +179,6 @@ class _Search:
             frontier.append(s)
         self.sample = frontier[0] if frontier else None
         budget = self.budget
-        expanded = 0
         while frontier:
             self.depth += 1
             following = []
@@ -196,8 +195,7 @@ class _Search:
                         self.states = len(parent)
                         return _path(parent, t)
                     following.append(t)
-                expanded += 1
-                if expanded & 255 == 0 and not budget.check(len(parent), self.depth):
+                if not budget.check(len(parent), self.depth):
                     self.states = len(parent)
                     return None
             frontier = following
@@ -249,7 +247,7 @@ class _Search:
                         parent.append(here)
                         queue.append((u, depth + 1))
                     out.append(k)
-            if len(queue) & 255 == 0 and not budget.check(len(states), self.depth):
+            if not budget.check(len(states), self.depth):
                 self.states = len(states)
                 return None, None
         self.states = len(states)
