@@ -19,8 +19,14 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from btverify.document import Location
+from btverify.compiler.scripts import domain_sort
 from btverify.errors import InputError
+from btverify.executor import Blackboard, Executor
+from btverify.expand import expand
 from btverify.ir.expr import evaluate
+from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
+from btverify.loader import load as load_tree
+from btverify.spec.load import load as load_spec
 
 TRACE_FORMAT = "btverify-trace"
 TRACE_VERSION = 1
@@ -266,7 +272,8 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
         main_tree=compilation.tree.main_tree, kind=translation.kind, initial=initial,
         steps=tuple(steps), variables=tuple(variables),
         nodes=tuple(_node_ref(inst) for inst in nodes), loop_start=result.loop_start,
-        replay={"choices": choices})
+        replay={"choices": choices,
+                "havoc": sorted({inst.id for inst in compilation.havoc_nodes})})
 
 
 def _json_keys(value):
@@ -301,42 +308,59 @@ class ReplayOutcome:
     """`reproduced`, else the first tick (1-based) where the executor differs and how."""
 
     reproduced: bool
-    tick: int = 0
+    tick: int | str = 0
     difference: str = ""
 
 
 def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
-    """Re-run `trace` on the reference executor with the spec's leaf models answering
-    the trace's choices, and compare every tick's node statuses, world variables and
-    root blackboard with the trace. `tree` and `env` default to loading the trace's
-    files again (what `btverify replay` does)."""
-    from btverify import leafmodels
-    from btverify.executor import Executor
-
+    """Re-run `trace` on the reference executor, the spec's leaf models
+    (`btverify.leafmodels`) answering from the trace's choices, and compare every tick's
+    node statuses and world variables with the trace. A lasso's loop is run twice, so
+    that going round it again is checked too. `tree` and `env` default to loading the
+    trace's files again (what `btverify replay` does)."""
     if tree is None or env is None:
-        from btverify.expand import expand
-        from btverify.loader import load as load_tree
-        from btverify.spec.load import load as load_spec
         env = load_spec(trace.spec)
         tree = expand(load_tree(trace.tree), trace.main_tree)
-    oracle = leafmodels.ReplayOracle(trace.replay["choices"])
-    world = leafmodels.World(env)
-    executor = Executor(tree, leaves=leafmodels.factory(env, oracle, world),
-                        blackboard=leafmodels.initial_blackboard(env))
-    for index, step in enumerate(trace.steps):
+    steps = list(trace.steps)
+    choices = [_choices_from_json(c) for c in trace.replay.get("choices", [])]
+    if len(choices) != len(steps):
+        raise InputError("the trace has no replay data for every tick",
+                         Location(trace.tree, 1), hint="write traces with btverify check")
+    if trace.is_lasso:
+        steps += steps[trace.loop_start:]
+        choices += choices[trace.loop_start:]
+    defaults = {name: domain_sort(f"sensor.{name}", sensor.domain).values()[0]
+                for name, sensor in env.sensors.items()}
+    oracle = ScriptedOracle(choices, defaults)
+    world = initial_world(env)
+    board = Blackboard()
+    for key, value in env.blackboard.items():
+        board.set(key, value)
+    leaves = model_leaves(env, world, oracle, tuple(trace.replay.get("havoc", ())))
+    executor = Executor(tree, leaves, blackboard=board)
+    for index, step in enumerate(steps):
         if index:
             executor.advance(env.tick_period_ms)
-        oracle.begin_tick(index)
+        oracle.next_tick()
         record = executor.tick()
+        tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
         if record.error is not None:
-            return ReplayOutcome(False, step.tick, f"the executor raised {record.error}")
+            return ReplayOutcome(False, tick, f"the executor raised: {record.error}")
         difference = _difference(step.state, executor, world)
         if difference:
-            return ReplayOutcome(False, step.tick, difference)
+            return ReplayOutcome(False, tick, difference)
     return ReplayOutcome(True)
 
 
-def _difference(state: Mapping[str, Any], executor, world) -> str:
+def _choices_from_json(view: Mapping[str, Any]) -> dict:
+    """`Compilation.choices` as it was before JSON turned its uid keys into strings."""
+    return {"sensors": dict(view.get("sensors", {})),
+            "outcomes": {int(uid): list(answers)
+                         for uid, answers in view.get("outcomes", {}).items()},
+            "writes": dict(view.get("writes", {}))}
+
+
+def _difference(state: Mapping[str, Any], executor, world: Mapping[str, Any]) -> str:
     for name, expected in state.items():
         head, _, rest = name.partition(".")
         if head == "status":

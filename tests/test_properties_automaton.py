@@ -14,7 +14,7 @@ from hypothesis import given, settings, strategies as st
 
 from btverify.ir.expr import BOOL, ExprManager, evaluate
 from btverify.properties import ast
-from btverify.properties.buchi import INITIAL, automaton
+from btverify.properties.buchi import automaton
 from btverify.properties.parser import parse_formula
 from btverify.properties.past import PastEncoder
 from btverify.properties.safety import bad_formula
@@ -152,8 +152,8 @@ def monitor_trace(encoder: PastEncoder, lasso: Lasso) -> list[dict]:
 def accepts(aut, trace: list[dict], lasso: Lasso) -> bool:
     """Whether the automaton has an accepting run on the lasso."""
     graph = nx.DiGraph()
-    start = (INITIAL, -1)
-    frontier, seen = [start], {start}
+    frontier = [(q, -1) for q in aut.initial]
+    seen = set(frontier)
     by_source = {}
     for src, guard, dst in aut.edges:
         by_source.setdefault(src, []).append((guard, dst))

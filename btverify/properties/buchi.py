@@ -12,13 +12,16 @@ Tableau nodes become automaton states. The automaton starts in `INITIAL` before 
 first tick; entering a node reads the new state, so every edge into a node is guarded by
 the conjunction of the node's literals. A node whose literals contradict each other (the
 IR simplifies their conjunction to false) is dropped. Each `a U b` in the closure gives
-an acceptance set: the nodes that do not promise `a U b` or already have `b`.
+an acceptance set: the nodes that do not promise `a U b` or already have `b`. The
+result is then `reduce`d: useless states pruned, equivalent states merged.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Callable
+
+import networkx as nx
 
 from btverify.engines import Automaton
 from btverify.ir.expr import Expr, ExprManager
@@ -187,5 +190,73 @@ def automaton(formula: ast.Formula, manager: ExprManager,
         frozenset(node.name for node in nodes if u not in node.old or u.args[1] in node.old)
         for u in untils)
     states = (INITIAL,) + tuple(node.name for node in nodes)
-    return Automaton(states=states, initial=(INITIAL,), edges=tuple(edges),
-                     accepting=accepting)
+    return reduce(Automaton(states=states, initial=(INITIAL,), edges=tuple(edges),
+                            accepting=accepting))
+
+
+# -- reduction ------------------------------------------------------------------------------
+
+
+def reduce(aut: Automaton) -> Automaton:
+    """A smaller automaton with the same language.
+
+    1. Prune the states from which no accepting cycle can be reached (no accepted run
+       goes through them).
+    2. Merge states that read the same guard, belong to the same acceptance sets and
+       have successors in the same merged states (the coarsest such partition, by
+       refinement). Every edge into a state carries that state's guard, so merged states
+       have identical futures.
+    """
+    useful = _useful_states(aut)
+    edges = [(src, guard, dst) for src, guard, dst in aut.edges
+             if src in useful and dst in useful]
+    states = [q for q in aut.states if q in useful or q in aut.initial]
+    guard_of = {dst: guard for _, guard, dst in edges}
+    successors = {q: set() for q in states}
+    for src, _, dst in edges:
+        successors[src].add(dst)
+    label = {q: (q in aut.initial, guard_of[q].uid if q in guard_of else None,
+                 tuple(q in acc for acc in aut.accepting)) for q in states}
+    block = _refine(states, label, successors)
+    merged_edges = sorted({(block[src], dst_block, guard)
+                           for src, guard, dst in edges
+                           for dst_block in (block[dst],)}, key=lambda e: (e[0], e[1]))
+    return Automaton(
+        states=tuple(sorted(set(block.values()))),
+        initial=tuple(sorted({block[q] for q in aut.initial})),
+        edges=tuple((src, guard, dst) for src, dst, guard in merged_edges),
+        accepting=tuple(frozenset(block[q] for q in acc if q in block)
+                        for acc in aut.accepting))
+
+
+def _refine(states: list, label: dict, successors: dict) -> dict:
+    """The coarsest partition refining `label` in which merged states have successors
+    in the same blocks; block numbers follow the order of `states`."""
+    block = _number(states, lambda q: label[q])
+    while True:
+        refined = _number(states, lambda q: (block[q],
+                                             frozenset(block[s] for s in successors[q])))
+        if len(set(refined.values())) == len(set(block.values())):
+            return refined
+        block = refined
+
+
+def _number(states: list, key) -> dict:
+    ids: dict = {}
+    return {q: ids.setdefault(key(q), len(ids)) for q in states}
+
+
+def _useful_states(aut: Automaton) -> set:
+    """States from which a run can reach a cycle meeting every acceptance set."""
+    graph = nx.DiGraph()
+    graph.add_nodes_from(aut.states)
+    graph.add_edges_from((src, dst) for src, _, dst in aut.edges)
+    good = set()
+    for component in nx.strongly_connected_components(graph):
+        cyclic = len(component) > 1 or any(graph.has_edge(q, q) for q in component)
+        if cyclic and all(component & acc for acc in aut.accepting):
+            good |= component
+    useful = set(good)
+    for q in good:
+        useful |= nx.ancestors(graph, q)
+    return useful
