@@ -236,7 +236,7 @@ class ExprManager:
                 if a.value is zero:
                     return self.const(zero)
                 continue
-            if a.op is op:
+            if a.op is op and len(a.args) <= _FLATTEN_LIMIT:
                 stack.extend(a.args)
                 continue
             flat[a.uid] = a
@@ -394,6 +394,11 @@ class ExprManager:
         for cond, value in reversed(list(cases)):
             result = self.ite(cond, value, result)
         return result
+
+
+_FLATTEN_LIMIT = 4
+"""Nested and/or nodes with more arguments are kept as one argument: flattening a chain
+built one disjunct at a time would make it quadratic."""
 
 
 def _need_bool(*exprs: Expr) -> None:
