@@ -22,10 +22,16 @@ Operators (the core set; every other connective is a smart constructor over thes
     conditions, nested `ite` on the same condition, and equality pushed through an `ite`
     whose branches are constants (so `status' == RUNNING` reduces to a boolean guard).
 
+Support
+    Every node carries `support`, the set of variables it reads as a bit mask over the
+    manager's variables (bit k = the k-th variable created), computed when the node is
+    interned. `free_vars` decodes it; `ExprManager.mask(names)` builds masks to test
+    against, so "does e read one of these?" is one `&`, whatever the size of the DAG.
+
 Walking
     `Walker` evaluates a DAG bottom-up, once per distinct node, without recursion;
-    subclasses define `walk_<op>(expr, args)`. `free_vars`, `evaluate` and `substitute`
-    are walkers.
+    subclasses define `walk_<op>(expr, args)`. `evaluate` and `substitute` walk the
+    same way.
 """
 
 from __future__ import annotations
@@ -119,18 +125,20 @@ class Op(enum.Enum):
 class Expr:
     """One interned node. `value` is the constant (bool, int, or enum string) of a CONST,
     the name of a VAR, None otherwise. `uid` orders nodes by creation (arguments before
-    the nodes that use them). Do not construct directly: use an `ExprManager`."""
+    the nodes that use them); `support` is the mask of the variables the node reads (see
+    the module docstring). Do not construct directly: use an `ExprManager`."""
 
-    __slots__ = ("op", "args", "sort", "value", "uid", "manager")
+    __slots__ = ("op", "args", "sort", "value", "uid", "manager", "support")
 
     def __init__(self, op: Op, args: tuple["Expr", ...], sort: Sort, value, uid: int,
-                 manager: "ExprManager"):
+                 manager: "ExprManager", support: int):
         self.op = op
         self.args = args
         self.sort = sort
         self.value = value
         self.uid = uid
         self.manager = manager
+        self.support = support
 
     def is_const(self, value=None) -> bool:
         if self.op is not Op.CONST:
@@ -159,6 +167,7 @@ class ExprManager:
     def __init__(self):
         self._table: dict[tuple, Expr] = {}
         self._vars: dict[str, Expr] = {}
+        self._var_list: list[Expr] = []  # bit k of a support mask = _var_list[k]
         self.TRUE = self._make(Op.CONST, (), BOOL, True)
         self.FALSE = self._make(Op.CONST, (), BOOL, False)
 
@@ -169,9 +178,35 @@ class ExprManager:
         key = (op, args, sort, value, type(value))
         node = self._table.get(key)
         if node is None:
-            node = Expr(op, args, sort, value, len(self._table), self)
+            if op is Op.VAR:
+                support = 1 << len(self._var_list)
+            else:
+                support = 0
+                for a in args:
+                    support |= a.support
+            node = Expr(op, args, sort, value, len(self._table), self, support)
             self._table[key] = node
+            if op is Op.VAR:
+                self._var_list.append(node)
         return node
+
+    def mask(self, names: Iterable[str]) -> int:
+        """The support mask of the variables named (names never built are left out)."""
+        mask = 0
+        for name in names:
+            var = self._vars.get(name)
+            if var is not None:
+                mask |= var.support
+        return mask
+
+    def variables_of(self, mask: int) -> list[Expr]:
+        """The VAR nodes of a support mask, in creation order."""
+        found = []
+        while mask:
+            low = mask & -mask
+            found.append(self._var_list[low.bit_length() - 1])
+            mask ^= low
+        return found
 
     def _own(self, *exprs: Expr) -> None:
         for e in exprs:
@@ -471,9 +506,14 @@ class Walker:
 
 
 def free_vars(expr: Expr | Iterable[Expr]) -> frozenset[Expr]:
-    """The VAR nodes an expression (or several) depends on."""
+    """The VAR nodes an expression (or several, of one manager) depends on."""
     roots = [expr] if isinstance(expr, Expr) else list(expr)
-    return frozenset(n for n in postorder(roots) if n.op is Op.VAR)
+    if not roots:
+        return frozenset()
+    mask = 0
+    for root in roots:
+        mask |= root.support
+    return frozenset(roots[0].manager.variables_of(mask))
 
 
 _PY_OPS: dict[Op, Callable] = {

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from btverify.document import Location
-from btverify.ir.expr import Expr, ExprManager, Op, Sort, free_vars, postorder
+from btverify.ir.expr import Expr, ExprManager, Op, Sort, postorder
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,16 +96,19 @@ class TransitionSystem:
             if init is not None and (init.op is not Op.CONST
                                      or init.value not in v.sort.values()):
                 raise ValueError(f"init of {v.name} is not a constant of {v.sort}: {init!r}")
+        m = self.manager
+        outside = ~m.mask(known)
         for e in list(self.next.values()) + [self.input_constraint]:
-            unknown = {x.value for x in free_vars(e)} - known
-            if unknown:
-                raise ValueError(f"expression over unknown variables {sorted(unknown)}")
-        for k, i in enumerate(self.inputs):
-            allowed = names | set(inputs[:k])
-            unknown = {x.value for x in free_vars(i.guard)} - allowed
-            if unknown:
-                raise ValueError(f"guard of input {i.name} reads {sorted(unknown)}, "
+            if e.support & outside:
+                unknown = sorted(x.value for x in m.variables_of(e.support & outside))
+                raise ValueError(f"expression over unknown variables {unknown}")
+        allowed = m.mask(names)
+        for i in self.inputs:
+            if i.guard.support & ~allowed:
+                unknown = sorted(x.value for x in m.variables_of(i.guard.support & ~allowed))
+                raise ValueError(f"guard of input {i.name} reads {unknown}, "
                                  "which are neither state variables nor earlier inputs")
+            allowed |= m.mask([i.name])
 
     def var(self, name: str) -> Expr:
         """The expression of the state or input variable `name`."""
