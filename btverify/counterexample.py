@@ -24,6 +24,7 @@ from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
 from btverify.expand import expand
 from btverify.ir.expr import evaluate
+from btverify.ir.system import default_value
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.loader import load as load_tree
 from btverify.spec.load import load as load_spec
@@ -232,8 +233,9 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
 
     Shown: the statuses of `nodes` (the property's) and of every leaf whose status
     changes, every observation the property reads, the world and blackboard variables
-    that change, and the inputs that mattered (an input whose guard is false in a tick
-    is shown as `-`). Monitor variables and node memories are left out.
+    that change, and the inputs that mattered (an input the engine did not report, or
+    whose guard is false in a tick, is shown as `-`). Monitor variables and node
+    memories are left out.
     """
     system = translation.query.system
     hidden = set(translation.monitor_names)
@@ -241,9 +243,12 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
     steps: list[TraceStep] = []
     before = dict(result.trace_init)
     for index, step in enumerate(result.trace):
-        known = {**before, **step.inputs}
-        inputs = {i.name: (step.inputs[i.name] if evaluate(i.guard, known) else None)
-                  for i in system.inputs if i.name in step.inputs}
+        chosen = {i.name: step.inputs.get(i.name, default_value(i.sort))
+                  for i in system.inputs}
+        known = {**before, **chosen}
+        inputs = {i.name: (step.inputs[i.name]
+                           if i.name in step.inputs and evaluate(i.guard, known) else None)
+                  for i in system.inputs}
         state = {k: v for k, v in step.state.items() if k not in hidden}
         steps.append(TraceStep(index + 1, inputs, state))
         before = dict(step.state)
@@ -258,7 +263,10 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
         if (var.name in relevant or var.name.startswith("obs.")
                 or (changes and (group in ("world", "blackboard") or var.name in leaves))):
             variables.append(Variable(var.name, var.label or var.name, group))
+    observed = {v.name for v in variables}
     for var in system.inputs:
+        if f"obs.{var.name}" in observed:  # a sensor sample the property reads: shown once
+            continue
         if any(s.inputs.get(var.name) is not None for s in steps):
             variables.append(Variable(var.name, var.label or var.name, "input"))
     choices = []
