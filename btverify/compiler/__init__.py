@@ -22,10 +22,14 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from btverify.compiler.actions.builtin import (
-    ALWAYS_FAILURE, ALWAYS_SUCCESS, SCRIPT, SCRIPT_CONDITION, SET_BLACKBOARD, SleepLeaf,
-)
+from btverify.compiler.actions.always import ALWAYS_FAILURE, ALWAYS_SUCCESS
 from btverify.compiler.actions.models import ModelLeaf, havoc_model
+from btverify.compiler.actions.script import SCRIPT
+from btverify.compiler.actions.script_condition import SCRIPT_CONDITION
+from btverify.compiler.actions.set_blackboard import SET_BLACKBOARD
+from btverify.compiler.actions.sleep import SleepLeaf
+from btverify.compiler.actions.unset_blackboard import UNSET_BLACKBOARD
+from btverify.compiler.actions.was_entry_updated import WAS_ENTRY_UPDATED
 from btverify.compiler.context import RETURNED, STATUS, NodeCompiler, TickContext
 from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
 from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
@@ -36,6 +40,9 @@ from btverify.compiler.controls.sequence import ASYNC_SEQUENCE, SEQUENCE
 from btverify.compiler.controls.sequence_with_memory import SEQUENCE_WITH_MEMORY
 from btverify.compiler.controls.switch import SWITCHES
 from btverify.compiler.controls.while_do_else import WHILE_DO_ELSE
+from btverify.compiler.decorators.delay import DelayCompiler
+from btverify.compiler.decorators.entry_updated import SKIP_UNLESS_UPDATED, WAIT_VALUE_UPDATE
+from btverify.compiler.decorators.loop import LOOPS
 from btverify.compiler.decorators.precondition import PRECONDITION
 from btverify.compiler.decorators.repeat import REPEAT, RETRY
 from btverify.compiler.decorators.run_once import RUN_ONCE
@@ -43,8 +50,9 @@ from btverify.compiler.decorators.simple import (
     FORCE_FAILURE, FORCE_SUCCESS, INVERTER, KEEP_RUNNING_UNTIL_FAILURE,
 )
 from btverify.compiler.decorators.subtree import SUBTREE
-from btverify.compiler.decorators.timers import DelayCompiler, TimeoutCompiler
-from btverify.compiler.scripts import ScriptCompiler, domain_sort, value_of
+from btverify.compiler.decorators.timeout import TimeoutCompiler
+from btverify.compiler.domains import domain_sort, value_of
+from btverify.compiler.scripts import ScriptCompiler
 from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
@@ -62,13 +70,13 @@ _BUILTINS: dict[str, NodeCompiler] = {
     "Inverter": INVERTER, "ForceSuccess": FORCE_SUCCESS, "ForceFailure": FORCE_FAILURE,
     "KeepRunningUntilFailure": KEEP_RUNNING_UNTIL_FAILURE,
     "Repeat": REPEAT, "RetryUntilSuccessful": RETRY, "RunOnce": RUN_ONCE,
-    "Precondition": PRECONDITION,
+    "Precondition": PRECONDITION, **LOOPS,
+    "SkipUnlessUpdated": SKIP_UNLESS_UPDATED, "WaitValueUpdate": WAIT_VALUE_UPDATE,
     "AlwaysSuccess": ALWAYS_SUCCESS, "AlwaysFailure": ALWAYS_FAILURE,
     "Script": SCRIPT, "ScriptCondition": SCRIPT_CONDITION, "SetBlackboard": SET_BLACKBOARD,
+    "UnsetBlackboard": UNSET_BLACKBOARD, "WasEntryUpdated": WAS_ENTRY_UPDATED,
 }
 _TIMED = {"Delay": DelayCompiler, "Timeout": TimeoutCompiler, "Sleep": SleepLeaf}
-_UNSUPPORTED = {"LoopInt", "LoopBool", "LoopDouble", "LoopString", "SkipUnlessUpdated",
-                "WaitValueUpdate", "WasEntryUpdated", "UnsetBlackboard"}
 
 EVENT_KINDS = ("ticked", "started", "halted")
 
@@ -112,10 +120,6 @@ class Compilation:
             model = _BUILTINS[node_id]
         elif node_id in self._timed:
             model = self._timed[node_id]
-        elif node_id in _UNSUPPORTED:
-            raise InputError(f"{node_id} is not supported by the compiler yet",
-                             inst.node.location,
-                             hint="check this tree with the executor (btverify run) instead")
         elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
             leaf = self.env.leaves.get(node_id)
             if leaf is None:

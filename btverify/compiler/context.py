@@ -47,23 +47,32 @@ class Events:
     returned: Expr  # of sort STATUS; meaningful where `ticked` holds
 
 
+ERROR_KINDS = ("runtime", "range")
+
+
 @dataclass
 class ErrorSite:
-    """A run-time error of the tree (an integer leaving its range, a script that BT.CPP
-    would reject) and the condition under which it happens in this tick."""
+    """A run-time error and the condition (over the state before the tick and the
+    tick's inputs) under which it happens in this tick. `kind` "runtime": BT.CPP throws
+    there (the tick aborts); "range": an integer leaves the range the spec gives it, a
+    limit of the abstraction that BT.CPP does not share."""
 
     message: str
     location: Location | None
     condition: Expr
+    kind: str = "runtime"
 
 
 class NodeCompiler:
     """The symbolic model of one node kind. `declare` creates the node's memory (state
     variables), `tick` runs its `tick()` under a guard and returns its result (sort
     STATUS), `halt` clears its memory and resets what it owns (the generic part of
-    halting, status IDLE and `_onHalted`, is `TickContext.halt`)."""
+    halting, status IDLE and `_onHalted`, is `TickContext.halt`). A kind whose `halt()`
+    leaves its own status alone (`halt_resets_status` False) is set IDLE only by the
+    reset that follows a halt."""
 
     source = ""
+    halt_resets_status = True
 
     def declare(self, c: "TickContext", inst: Instance) -> None:
         pass
@@ -123,9 +132,12 @@ class TickContext:
         if not constraint.is_true:
             self.constraints.append(constraint)
 
-    def error(self, message: str, condition: Expr, location: Location | None) -> None:
+    def error(self, message: str, condition: Expr, location: Location | None,
+              kind: str = "runtime") -> None:
+        if kind not in ERROR_KINDS:
+            raise ValueError(f"error kind {kind!r} is not one of {ERROR_KINDS}")
         if not condition.is_false:
-            self.errors.append(ErrorSite(message, location, condition))
+            self.errors.append(ErrorSite(message, location, condition, kind))
 
     # ---- the store
     def get(self, name: str) -> Expr:
@@ -155,6 +167,7 @@ class TickContext:
         return name
 
     def bool_state(self, inst: Instance, what: str, label: str, init: bool = False) -> str:
+        """Declare a per-instance flag `what.uid`, initially `init`."""
         name = f"{what}.{inst.uid}"
         self.state(name, BOOL, f"{label} of {inst.path}", init, inst.node.location)
         return name
@@ -216,8 +229,10 @@ class TickContext:
         ev = self.events[inst.uid]
         was_running = m.and_(g, self.is_(self.status(inst), "RUNNING"))
         ev.halted = m.or_(ev.halted, was_running)
-        self.models(inst).halt(self, inst, g)
-        self.set_status(inst, self.S("IDLE"), g)
+        model = self.models(inst)
+        model.halt(self, inst, g)
+        if model.halt_resets_status:
+            self.set_status(inst, self.S("IDLE"), g)
         if self.scripts:
             self.scripts.on_halted(self, inst, g)
 

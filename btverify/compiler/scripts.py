@@ -30,6 +30,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
+from btverify.compiler.domains import OTHER, domain_sort, value_of
+from btverify.compiler.entries import (
+    Entries, EntryKey, entries_created_by_ports, pointer_key,
+)
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
@@ -37,26 +41,9 @@ from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
 from btverify.script import ast
 from btverify.script.lexer import Dialect
 from btverify.script.parser import parse_expression, parse_script
-from btverify.spec.model import BoolDomain, Domain, Environment, IntDomain
+from btverify.spec.model import Environment
 
-OTHER = "<other>"
-
-
-def domain_sort(name: str, domain: Domain) -> Sort:
-    if isinstance(domain, BoolDomain):
-        return BOOL
-    if isinstance(domain, IntDomain):
-        return IntSort(domain.low, domain.high)
-    values = tuple(domain.values) + ((OTHER,) if domain.open else ())
-    return EnumSort(name, values)
-
-
-def value_of(sort: Sort, value):
-    """A spec value (bool, int, str) as a value of `sort`."""
-    if isinstance(sort, EnumSort):
-        text = str(value)
-        return text if text in sort.values_ else OTHER
-    return value
+__all__ = ["OTHER", "ScriptCompiler", "Text", "domain_sort", "value_of"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +73,10 @@ class ScriptCompiler:
         self.subtrees = {inst.uid: inst for inst in tree.nodes if inst.remapping is not None}
         self._parsed: dict[tuple[str, str], object] = {}
         self.previous = None  # sensor name -> Expr of its previous sample, in constraints
+        removable = {target for inst in tree.nodes if inst.id == "UnsetBlackboard"
+                     and (target := self.local_entry(inst, inst.node.port("key") or ""))}
+        self.entries = Entries(c, env, entries_created_by_ports(tree.nodes, self.resolve),
+                               removable)
 
     # ---- names
     def scope_of(self, inst: Instance) -> int:
@@ -112,22 +103,28 @@ class ScriptCompiler:
                 break
         return scope, key
 
+    def local_entry(self, inst: Instance, key: str) -> EntryKey | None:
+        """The entry `Blackboard::unset(key)` removes from the scope of `inst`: only a
+        local one (BT.CPP's unset follows neither remapping nor `@`), None otherwise."""
+        if key.startswith("@") or pointer_key(key) is not None:
+            return None
+        target = self.resolve(inst.scope, key, False, inst.node.location)
+        if isinstance(target, Text):
+            raise InputError(f"UnsetBlackboard of \"{key}\", which this SubTree remaps "
+                             "to a literal, is not supported by the verifier",
+                             inst.node.location, hint="remap the key to an entry instead")
+        return target if target == (inst.scope, key) else None
+
+    def target(self, inst: Instance, key_text: str):
+        """The entry a key written in a port of `inst` names (`{key}`, `@key` or bare),
+        or a `Text` for a key remapped to a literal."""
+        key = pointer_key(key_text) or key_text.strip()
+        return self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
+                            inst.node.location)
+
     def entry(self, scope: int, key: str, where: Location | None) -> Expr:
         """The state variable of a blackboard entry, declared on first use."""
-        name = f"bb.{key}" if scope == 0 else f"bb.{scope}.{key}"
-        if name in self.c.state_vars:
-            return self.c.m.var(name, self.c.state_vars[name].sort)
-        domain = self.env.blackboard_domains.get(key)
-        if domain is None:
-            known = ", ".join(sorted(self.env.blackboard_domains)) or "none"
-            raise InputError(f"blackboard entry \"{key}\" has no domain in the spec",
-                             where, hint=f"declare it under [blackboard] (declared: {known})")
-        sort = domain_sort(name, domain)
-        initial = self.env.blackboard.get(key) if scope == 0 else None
-        var = self.c.state(name, sort, f"blackboard entry {key}"
-                           + (f" (scope {scope})" if scope else ""),
-                           None if initial is None else value_of(sort, initial))
-        return var
+        return self.entries.variable((scope, key), where)
 
     def read_name(self, scope: int, name: ast.Name, g: Expr, where: Location | None):
         key = name.key
@@ -138,8 +135,7 @@ class ScriptCompiler:
         target = self.resolve(scope, key, name.root, where)
         if isinstance(target, Text):
             return target
-        var = self.entry(*target, where)
-        return self.c.get(var.value)
+        return self.entries.read(target, g, where)
 
     def world(self, name: str, where: Location | None) -> str:
         if name not in self.env.world:
@@ -157,38 +153,31 @@ class ScriptCompiler:
         return m.var(f"sensor.{name}", domain_sort(f"sensor.{name}", sensor.domain))
 
     # ---- ports
-    def port_value(self, scope: int, text: str, where: Location | None, g: Expr | None = None):
-        """A port's value: `{key}` reads the entry, anything else is a literal."""
-        stripped = text.strip()
-        if stripped.startswith("{") and stripped.endswith("}"):
-            key = stripped[1:-1]
-            root = key.startswith("@")
-            return self.read_name(scope, ast.Name(key.lstrip("@"), root),
-                                  g if g is not None else self.c.m.TRUE, where)
-        return Text(text)
+    def port_reading(self, inst: Instance, text: str) -> tuple[object, Expr]:
+        """`getInput` of a port of `inst`: its value (`Text` for a literal) and when it
+        can be read (a `{key}` entry that holds a value). Never an error: the caller
+        decides what an unreadable port means."""
+        key = pointer_key(text)
+        if key is None:
+            return Text(text), self.c.m.TRUE
+        target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
+                              inst.node.location)
+        if isinstance(target, Text):
+            return target, self.c.m.TRUE
+        var = self.entries.variable(target, inst.node.location)
+        return self.c.get(var.value), self.entries.is_(target, "set")
 
-    def port_entry(self, inst: Instance, text: str) -> Expr | None:
+    def port_entry(self, inst: Instance, text: str) -> EntryKey | None:
         """The entry an output port `{key}` writes, None for a literal."""
-        stripped = text.strip()
-        if not (stripped.startswith("{") and stripped.endswith("}")):
+        key = pointer_key(text)
+        if key is None:
             return None
-        key = stripped[1:-1]
         target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
                               inst.node.location)
         if isinstance(target, Text):
             return None
-        return self.entry(*target, inst.node.location)
-
-    def set_entry(self, inst: Instance, key_text: str, value_text: str, g: Expr) -> None:
-        """SetBlackboard: `output_key` names the entry, `value` a literal or `{src}`."""
-        key = key_text.strip().strip("{}")
-        target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
-                              inst.node.location)
-        if isinstance(target, Text):
-            return
-        var = self.entry(*target, inst.node.location)
-        value = self.port_value(inst.scope, value_text, inst.node.location, g)
-        self.assign(var, value, g, inst.node.location)
+        self.entries.variable(target, inst.node.location)
+        return target
 
     def matches(self, value, case_text: str) -> Expr:
         """Switch matching of a port value against `case_i` (equal strings, or equal
@@ -235,15 +224,18 @@ class ScriptCompiler:
     def as_bool(self, value, where: Location | None) -> Expr:
         return self.coerce(value, BOOL, where)
 
-    def assign(self, var: Expr, value, g: Expr, where: Location | None) -> Expr:
+    def assign(self, entry: EntryKey, value, g: Expr, where: Location | None) -> Expr:
+        """Store `value` into `entry` under `g`. An integer outside the entry's range is
+        reported (an error of the abstraction, not of BT.CPP) and leaves it unchanged."""
         m = self.c.m
+        var = self.entries.variable(entry, where)
         stored = self.coerce(value, var.sort, where)
         if isinstance(var.sort, IntSort):
             fits = m.in_range(stored, var.sort)
             self.c.error(f"{var.value} leaves its range {var.sort.low}..{var.sort.high}",
-                         m.and_(g, m.not_(fits)), where)
-            stored = m.ite(fits, stored, self.c.get(var.value))
-        self.c.set(var.value, stored, g)
+                         m.and_(g, m.not_(fits)), where, kind="range")
+            g = m.and_(g, fits)
+        self.entries.write(entry, stored, g)
         return stored
 
     # ---- expressions
@@ -364,26 +356,47 @@ class ScriptCompiler:
 
     def assignment(self, scope: int, node: ast.Assign, g: Expr, text: str,
                    where: Location | None, at: Location | None):
+        """`x := v` creates the entry; `x = v` needs it to exist; `x += v` (and `-=`,
+        `*=`) needs a value in it (BT.CPP script_parser / operators.hpp)."""
+        m = self.c.m
         if not isinstance(node.target, ast.Name):
             raise InputError("the left side of an assignment must be a name", at)
         key = node.target.key
-        if key.startswith("world."):
-            var = self.c.m.var(self.world(key[len("world."):], at),
-                               self.c.state_vars[f"world.{key[len('world.'):]}"].sort)
-        elif key.startswith("sensor."):
+        if node.op == "/=":
+            raise InputError("operator /= is not supported by the verifier", at)
+        if key.startswith("sensor."):
             raise InputError("a script cannot assign a sensor", at)
-        else:
-            target = self.resolve(scope, key, node.target.root, at)
-            if isinstance(target, Text):
-                raise InputError(f"\"{key}\" is remapped to a literal and cannot be assigned", at)
-            var = self.entry(*target, at)
+        if key.startswith("world."):
+            name = self.world(key[len("world."):], at)
+            value = self.expr(scope, node.value, g, text, where)
+            if node.op in ("+=", "-=", "*="):
+                value = self.expr_arith(node.op[0], self.c.get(name), value, at)
+            return self.assign_world(name, value, g, at)
+        target = self.resolve(scope, key, node.target.root, at)
+        if isinstance(target, Text):
+            raise InputError(f"\"{key}\" is remapped to a literal and cannot be assigned", at)
+        self.entries.variable(target, at)
+        if node.op != ":=":
+            self.c.error(f"The blackboard entry [{key}] doesn't exist, yet",
+                         m.and_(g, self.entries.is_(target, "absent")), at)
         value = self.expr(scope, node.value, g, text, where)
         if node.op in ("+=", "-=", "*="):
-            current = self.c.get(var.value)
+            current = self.entries.read(target, g, at)
             value = self.expr_arith(node.op[0], current, value, at)
-        elif node.op == "/=":
-            raise InputError("operator /= is not supported by the verifier", at)
-        return self.assign(var, value, g, at)
+        return self.assign(target, value, g, at)
+
+    def assign_world(self, name: str, value, g: Expr, where: Location | None) -> Expr:
+        """A leaf effect on a world variable (out of range: reported, left unchanged)."""
+        m = self.c.m
+        sort = self.c.state_vars[name].sort
+        stored = self.coerce(value, sort, where)
+        if isinstance(sort, IntSort):
+            fits = m.in_range(stored, sort)
+            self.c.error(f"{name} leaves its range {sort.low}..{sort.high}",
+                         m.and_(g, m.not_(fits)), where, kind="range")
+            g = m.and_(g, fits)
+        self.c.set(name, stored, g)
+        return stored
 
     def expr_arith(self, op: str, a, b, where: Location | None) -> Expr:
         m = self.c.m

@@ -72,16 +72,17 @@ class ModelLeaf(NodeCompiler):
         if g.is_false:
             return
         for port, (text, value) in self.outputs.items():
-            var = c.scripts.port_entry(inst, text)
-            if var is None:
+            entry = c.scripts.port_entry(inst, text)
+            if entry is None:
                 continue
             if value is None:
-                written = c.input(f"write.{inst.uid}.{port}", var.sort,
+                sort = c.scripts.entries.variable(entry, inst.node.location).sort
+                written = c.input(f"write.{inst.uid}.{port}", sort,
                                   f"value {inst.path} writes to {port}", g,
                                   site=f"write.{inst.uid}.{port}")
             else:
                 written = c.scripts.value(inst.scope, value.text, g, value.location)
-            c.scripts.assign(var, written, g, inst.node.location)
+            c.scripts.assign(entry, written, g, inst.node.location)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         if self.asynchronous:

@@ -1,7 +1,8 @@
 """Switch2 .. Switch6 (BT.CPP include/behaviortree_cpp/controls/switch_node.h).
 
 Each tick reads `variable`; the first `case_i` equal to it selects child i-1, otherwise
-the last child (the default). A different child that was RUNNING is halted first; then
+the last child (the default; also when `variable` cannot be read: an entry without a
+value). A different child that was RUNNING is halted first; then
 the selected child is ticked. RUNNING is remembered, SKIPPED returned as is, a completed
 result resets all children. The node does not set itself RUNNING before its child.
 """
@@ -27,17 +28,16 @@ class SwitchCompiler(NodeCompiler):
         m = c.m
         if len(inst.children) != self.cases + 1:
             c.error(f"{inst.id} needs {self.cases + 1} children", g, inst.node.location)
-        scope = c.scripts.scope_of(inst)
         variable = inst.node.port("variable")
-        matches = []
+        matches: list[tuple[Expr, Expr]] = []
         if variable is not None:
-            value = c.scripts.port_value(scope, variable, inst.node.location)
+            value, readable = c.scripts.port_reading(inst, variable)
             for k in range(self.cases):
                 case = inst.node.port(f"case_{k + 1}")
                 if case is not None:
-                    matches.append(c.scripts.matches(value, case))
-        selected = m.ite_chain([(match, m.const(k)) for k, match in enumerate(matches)],
-                               m.const(self.cases))
+                    matches.append((m.and_(readable, c.scripts.matches(value, case)),
+                                    m.const(k)))
+        selected = m.ite_chain(matches, m.const(self.cases))
         running = f"running_child.{inst.uid}"
         before = c.get(running)
         for k, child in enumerate(inst.children):

@@ -1,0 +1,206 @@
+"""Blackboard entries as state: a value, whether the entry exists and holds a value,
+and which nodes have seen its latest write.
+
+BT.CPP's blackboard (src/blackboard.cpp, `btverify.executor.blackboard`) distinguishes
+three conditions of an entry, and the difference is observable:
+
+* **absent**: no entry. A script reading it throws `Variable not found`, `x = v` throws
+  (only `:=` creates), `SetBlackboard value="{x}"` throws, a port `{x}` cannot be read;
+* **empty**: the entry exists without a value. `createTree` creates one for every port
+  remapped to a key (`in="{x}"`); using its value in a script throws (`... is not
+  initialized`), `SetBlackboard value="{x}"` returns FAILURE;
+* **set**: it holds a value.
+
+An entry starts *set* when the spec gives it an initial value (written before the tree
+is built), else *empty* when some node's port is remapped to it, else *absent*. It
+becomes set by every write and absent by `UnsetBlackboard`. The compiler keeps a
+`presence.<entry>` state variable (sort `PRESENCE`) only for entries that can be other
+than set; the value variable `bb.<entry>` of an entry that is not set holds its sort's
+first value, so that states do not differ by what cannot be read.
+
+Watchers (WasEntryUpdated, SkipUnlessUpdated, WaitValueUpdate) compare the entry's
+sequence id, which every write increments, with the one they saw last. The compiler
+keeps one flag `updated.<watcher uid>` per watcher: "written since this node last
+looked", set by every write of the watched entry, cleared when the node looks at an
+existing entry, initially true when the entry was written before the tree was built.
+This is exact as long as the watched entry is never removed (a removed entry restarts
+its sequence ids); `Entries.watch` refuses a watched entry that an UnsetBlackboard of
+the tree can remove.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from btverify.compiler.context import TickContext
+from btverify.compiler.domains import domain_sort, value_of
+from btverify.document import Location, NodeKind
+from btverify.errors import InputError
+from btverify.instance import Instance
+from btverify.ir.expr import EnumSort, Expr
+from btverify.spec.model import Environment
+
+PRESENCE = EnumSort("presence", ("absent", "empty", "set"))
+
+EntryKey = tuple[int, str]
+"""(scope, key): scope 0 is the root blackboard, else the uid of a SubTree instance."""
+
+
+def variable_name(entry: EntryKey) -> str:
+    scope, key = entry
+    return f"bb.{key}" if scope == 0 else f"bb.{scope}.{key}"
+
+
+def pointer_key(text: str) -> str | None:
+    """BT.CPP `getRemappedKey` of a port value: `{key}` -> key, `{=}` handled by the
+    caller; None for a literal."""
+    stripped = text.strip(" ")
+    if len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}":
+        return stripped[1:-1]
+    return None
+
+
+@dataclass
+class Watcher:
+    """A node watching an entry: its flag variable and the entry."""
+
+    flag: str
+    entry: EntryKey
+
+
+class Entries:
+    """The blackboard entries of one compilation. `resolve(scope, key, root, where)` is
+    the remapping (`ScriptCompiler.resolve`); `port_entries` and `removable` are the
+    entries created by ports at build time and those an UnsetBlackboard can remove."""
+
+    def __init__(self, c: TickContext, env: Environment, port_entries: set[EntryKey],
+                 removable: set[EntryKey]):
+        self.c = c
+        self.env = env
+        self.port_entries = port_entries
+        self.removable = removable
+        self.watchers: dict[EntryKey, list[Watcher]] = {}
+        self.watcher_of: dict[int, Watcher] = {}  # by uid of the watching node
+
+    # ---- declaration
+    def initially_set(self, entry: EntryKey) -> bool:
+        return entry[0] == 0 and entry[1] in self.env.blackboard
+
+    def variable(self, entry: EntryKey, where: Location | None) -> Expr:
+        """The value variable of `entry`, declared (with its presence) on first use."""
+        name = variable_name(entry)
+        c = self.c
+        if name in c.state_vars:
+            return c.m.var(name, c.state_vars[name].sort)
+        scope, key = entry
+        domain = self.env.blackboard_domains.get(key)
+        if domain is None:
+            known = ", ".join(sorted(self.env.blackboard_domains)) or "none"
+            raise InputError(f"blackboard entry \"{key}\" has no domain in the spec",
+                             where, hint=f"declare it under [blackboard] (declared: {known})")
+        sort = domain_sort(name, domain)
+        label = f"blackboard entry {key}" + (f" (scope {scope})" if scope else "")
+        if self.initially_set(entry):
+            initial, presence = value_of(sort, self.env.blackboard[key]), "set"
+        else:
+            initial = sort.values()[0]
+            presence = "empty" if entry in self.port_entries else "absent"
+        var = c.state(name, sort, label, initial)
+        if presence != "set" or entry in self.removable:
+            c.state(self.presence_name(entry), PRESENCE, f"whether {label} exists and "
+                    "holds a value", presence)
+        return var
+
+    @staticmethod
+    def presence_name(entry: EntryKey) -> str:
+        return "presence." + variable_name(entry)[len("bb."):]
+
+    def presence(self, entry: EntryKey) -> Expr:
+        """The presence of `entry` now (the constant "set" when it is always set)."""
+        name = self.presence_name(entry)
+        if name in self.c.state_vars:
+            return self.c.get(name)
+        return self.c.m.const("set", PRESENCE)
+
+    def is_(self, entry: EntryKey, *conditions: str) -> Expr:
+        m = self.c.m
+        now = self.presence(entry)
+        return m.or_(*(m.eq(now, m.const(s, PRESENCE)) for s in conditions))
+
+    # ---- reading and writing
+    def read(self, entry: EntryKey, g: Expr, where: Location | None) -> Expr:
+        """The value, for a script: reading an entry that does not hold one is the
+        run-time error BT.CPP throws there."""
+        var = self.variable(entry, where)
+        c, m = self.c, self.c.m
+        key = entry[1]
+        c.error(f"Variable not found: {key}", m.and_(g, self.is_(entry, "absent")), where)
+        c.error(f"the blackboard entry [{key}] has no value (it is not initialized)",
+                m.and_(g, self.is_(entry, "empty")), where)
+        return c.get(var.value)
+
+    def write(self, entry: EntryKey, value: Expr, g: Expr) -> None:
+        """Store `value` (already of the entry's sort) under `g`: the entry is set and
+        every watcher of it sees a new write."""
+        c = self.c
+        name = variable_name(entry)
+        c.set(name, value, g)
+        presence = self.presence_name(entry)
+        if presence in c.state_vars:
+            c.set(presence, c.m.const("set", PRESENCE), g)
+        for watcher in self.watchers.get(entry, ()):
+            c.set(watcher.flag, c.m.TRUE, g)
+
+    def remove(self, entry: EntryKey, g: Expr, where: Location | None) -> None:
+        """`Blackboard::unset` under `g`: absent, value back to the sort's first value."""
+        var = self.variable(entry, where)
+        c = self.c
+        c.set(self.presence_name(entry), c.m.const("absent", PRESENCE), g)
+        c.set(var.value, c.m.const(var.sort.values()[0], var.sort), g)
+
+    # ---- watchers
+    def watch(self, inst: Instance, entry: EntryKey) -> Watcher:
+        """Declare the "written since last looked" flag of `inst` for `entry`."""
+        if entry in self.removable:
+            raise InputError(f"{inst.id} watches the entry \"{entry[1]}\", which an "
+                             "UnsetBlackboard of this tree can remove",
+                             inst.node.location,
+                             hint="BT.CPP restarts the sequence ids of a re-created entry; "
+                                  "the verifier does not model that: check this tree "
+                                  "with the executor (btverify run)")
+        self.variable(entry, inst.node.location)
+        flag = self.c.bool_state(inst, "updated", f"{entry[1]} written since last looked",
+                                 self.initially_set(entry))
+        watcher = Watcher(flag, entry)
+        self.watchers.setdefault(entry, []).append(watcher)
+        self.watcher_of[inst.uid] = watcher
+        return watcher
+
+    def look(self, inst: Instance, g: Expr) -> Expr:
+        """What the watcher `inst` sees under `g`: TRUE when the entry exists and was
+        written since it last looked (it then has looked). An absent entry is not updated
+        and is not looked at."""
+        c, m = self.c, self.c.m
+        watcher = self.watcher_of[inst.uid]
+        exists = m.not_(self.is_(watcher.entry, "absent"))
+        updated = m.and_(exists, c.get(watcher.flag))
+        c.set(watcher.flag, m.FALSE, m.and_(g, exists))
+        return updated
+
+
+def entries_created_by_ports(tree_nodes, resolve) -> set[EntryKey]:
+    """The entries `createTree` creates empty: every port `{key}` / `{=}` of a node that
+    is not a SubTree, resolved through remapping (`btverify.executor.build`)."""
+    created: set[EntryKey] = set()
+    for inst in tree_nodes:
+        if inst.kind is NodeKind.SUBTREE:
+            continue
+        for port, text in inst.node.ports:
+            key = port if text in ("{=}", "=") else pointer_key(text)
+            if key is None:
+                continue
+            target = resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
+                             inst.node.location)
+            if isinstance(target, tuple):
+                created.add(target)
+    return created
