@@ -11,7 +11,11 @@ follows the same rules as the compiler (`btverify.compiler.actions.models`):
   continuing is refused after `running.high`); with no outcome enabled it keeps RUNNING;
 * effects: `on_start`, `on_running`, `on_success`/`on_failure` (after the `writes` to
   output ports), `on_halted`; scripts run on the node's blackboard and on `world`, a
-  plain dict (`world.x` in a script), and read sensors from the oracle (`sensor.x`).
+  plain dict (`world.x` in a script), and read sensors from the oracle (`sensor.x`);
+  a script error (reading an entry that does not exist, ...) is a run-time error of the
+  tick (`TickError`), as the compiler's error flag says;
+* a node without a model (havoc) writes any value to each of its output ports when it
+  completes, as the compiler's havoc leaf does.
 
 The `Oracle` decides everything nondeterministic, per tick: `sensor(name)` gives the
 sample of the current tick, `outcome(instance, allowed)` picks one of `allowed`
@@ -24,13 +28,16 @@ from __future__ import annotations
 
 from typing import Mapping, Protocol, Sequence
 
+from btverify.executor.errors import runtime_error
 from btverify.executor.leaves import (
     ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
 )
 from btverify.executor.node import NodeContext
+from btverify.executor.scripting import BlackboardEnvironment
 from btverify.executor.status import Status
 from btverify.instance import Instance
 from btverify.script import parse_expression, parse_script
+from btverify.script.errors import ScriptRuntimeError
 from btverify.script.evaluator import evaluate, evaluate_condition
 from btverify.script.lexer import Dialect
 from btverify.script.types import Entry
@@ -47,10 +54,10 @@ class Oracle(Protocol):
 
 class _Environment:
     """What a model's scripts see: `sensor.x` from the oracle, `world.x` in the world
-    dict, other names on the node's blackboard."""
+    dict, other names on the node's blackboard scope, as a script node sees them."""
 
     def __init__(self, node, world: dict, oracle: Oracle):
-        self.node = node
+        self.board = BlackboardEnvironment(node.blackboard)
         self.world = world
         self.oracle = oracle
 
@@ -60,15 +67,13 @@ class _Environment:
         if key.startswith("world."):
             name = key[len("world."):]
             return Entry(self.world[name]) if name in self.world else None
-        board = self.node.blackboard.root() if root else self.node.blackboard
-        return board.get_entry(key)
+        return self.board.entry(key, root)
 
     def store(self, key: str, root: bool, entry: Entry) -> None:
         if key.startswith("world."):
             self.world[key[len("world."):]] = entry.value
             return
-        board = self.node.blackboard.root() if root else self.node.blackboard
-        board.set(key, entry.value)
+        self.board.store(key, root, entry)
 
     def enum_value(self, name: str) -> int | None:
         return None
@@ -81,6 +86,7 @@ class _ModelBehaviour:
     world: dict
     oracle: Oracle
     instance: Instance
+    havoc: bool = False  # no model: writes any value to every output port
 
     def _env(self) -> _Environment:
         return _Environment(self, self.world, self.oracle)
@@ -93,23 +99,36 @@ class _ModelBehaviour:
         for outcome in self._outcomes():
             if outcome.status in enabled:
                 continue
-            if outcome.when is None or evaluate_condition(
+            if outcome.when is None or _run(lambda: evaluate_condition(
                     parse_expression(outcome.when.text, outcome.when.location, Dialect.SPEC),
-                    self._env()):
+                    self._env())):
                 enabled.append(outcome.status)
         return [s for s in ("SUCCESS", "FAILURE") if s in enabled]
 
     def _effect(self, name: str) -> None:
         script: Source | None = self.model.effects.get(name)
         if script is not None:
-            evaluate(parse_script(script.text, script.location, Dialect.SPEC), self._env())
+            _run(lambda: evaluate(parse_script(script.text, script.location, Dialect.SPEC),
+                                  self._env()))
+
+    def _writes(self) -> dict[str, Source | None]:
+        """Output port -> value written on completion (None: any value). A node without
+        a model writes every output port, as the compiler's havoc leaf does: ports its
+        `<TreeNodesModel>` declares output/inout, or with no model every `{key}` port."""
+        if not self.havoc:
+            return {port: value for port, value in self.model.writes.items()
+                    if self.instance.node.port(port) is not None}
+        if self.manifest is None:
+            return {port: None for port, text in self.instance.node.ports if "{" in text}
+        return {port: None for port, _ in self.instance.node.ports
+                if port in self.manifest
+                and self.manifest[port].direction in ("output", "inout")}
 
     def _complete(self, status: str) -> Status:
-        for port, value in self.model.writes.items():
-            if self.instance.node.port(port) is None:
-                continue
-            written = self.oracle.write(self.instance, port) if value is None else evaluate(
-                parse_expression(value.text, value.location, Dialect.SPEC), self._env())
+        for port, value in self._writes().items():
+            written = self.oracle.write(self.instance, port) if value is None else _run(
+                lambda: evaluate(parse_expression(value.text, value.location, Dialect.SPEC),
+                                 self._env()))
             self.set_output(port, written)
         self._effect("on_success" if status == "SUCCESS" else "on_failure")
         return Status[status]
@@ -117,6 +136,15 @@ class _ModelBehaviour:
     def _sync_tick(self) -> Status:
         allowed = self._enabled() or ["FAILURE"]
         return self._complete(self.oracle.outcome(self.instance, allowed))
+
+
+def _run(evaluation):
+    """Evaluate a model's expression or script: a script error (an entry that does not
+    exist, ...) is the run-time error of the tick it happens in, as in the compiler."""
+    try:
+        return evaluation()
+    except ScriptRuntimeError as error:
+        raise runtime_error(error.message) from None
 
 
 class ModelCondition(_ModelBehaviour, ConditionNode):
@@ -176,6 +204,7 @@ def model_leaves(env: Environment, world: dict, oracle: Oracle,
                    "async_action": ModelAsyncAction}[leaf_model.kind]
             node = cls(instance, context)
             node.model, node.world, node.oracle, node.instance = leaf_model, world, oracle, instance
+            node.havoc = model is None
             return node
         return build
 

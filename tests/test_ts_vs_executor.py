@@ -1,71 +1,313 @@
 """The compiled transition system and the reference executor agree tick by tick.
 
-Hypothesis draws a path through the compiled system (which successor to take at each
-tick); the executor then replays the same choices (sensor samples, leaf outcomes)
-through `btverify.leafmodels`, and after every tick both must show the same status for
-every node and the same world variables.
+Hypothesis draws a tree over every builtin node and a spec (`tests/ts_strategies.py`),
+then a path through the compiled system: at each tick, inputs chosen in the system's
+order, each active input (guard true) taking a value in an order seeded by the draw,
+backtracking where the input constraint fails; the next state is the concrete value of
+every next-state expression (`ConcreteSystem`, independent of the engine's generated
+code). The executor replays the same choices (sensor samples, leaf outcomes, values written)
+through `btverify.leafmodels`, answering strictly: a choice the executor's leaf would
+not allow is a disagreement. After every tick both must show the same status of every
+node, the same events (ticked, started, halted while RUNNING, what it returned), the
+same blackboard (every entry the system tracks: absent, empty, or its value) and the
+same world. A tick in which the system's error flag rises must be one in which the
+executor raises, and the other way round; the comparison ends there. An integer leaving
+the range the spec gives it is a limit of the abstraction, not of BT.CPP: the
+comparison ends there too.
 """
 
 from __future__ import annotations
 
+import random
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
-from btverify.executor.executor import Executor
+from btverify.compiler.domains import OTHER, domain_sort
+from btverify.executor import Blackboard, Executor
 from btverify.expand import expand
-from btverify.ir.codegen import compile_system
-from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
+from btverify.ir.expr import BoolSort, EnumSort, Op, free_vars, postorder
+from btverify.ir.system import default_value
+from btverify.leafmodels import initial_world, model_leaves
 from btverify.loader import load
+from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
+from ts_strategies import Case, cases
 
 DATA = Path(__file__).parent / "data" / "engine"
+TICKS = 10
+
+_OPS = {
+    Op.NOT: lambda a: not a, Op.AND: lambda *a: all(a), Op.OR: lambda *a: any(a),
+    Op.EQ: lambda a, b: a == b, Op.LT: lambda a, b: a < b, Op.LE: lambda a, b: a <= b,
+    Op.ADD: lambda a, b: a + b, Op.SUB: lambda a, b: a - b, Op.MUL: lambda a, b: a * b,
+    Op.NEG: lambda a: -a, Op.ITE: lambda c, t, e: t if c else e,
+}
 
 
-def _cases():
+def values_of(roots, assignment) -> dict[int, object]:
+    """The value of every node under `roots` (by uid) when the variables are `assignment`."""
+    values: dict[int, object] = {}
+    for node in postorder(roots):
+        if node.op is Op.CONST:
+            values[node.uid] = node.value
+        elif node.op is Op.VAR:
+            values[node.uid] = assignment[node.value]
+        else:
+            values[node.uid] = _OPS[node.op](*(values[a.uid] for a in node.args))
+    return values
+
+
+class ConcreteSystem:
+    """Concrete steps of a transition system: `initial()`, and `step(state, rng)`: one
+    valid valuation of the inputs (guards decide which inputs are chosen, `rng` the order
+    values are tried in) and the next state."""
+
+    def __init__(self, system, constraints):
+        self.system = system
+        names = [i.name for i in system.inputs]
+        position = {name: k for k, name in enumerate(names)}
+        self.checks: list[list] = [[] for _ in names]
+        self.state_checks = []
+        for conjunct in constraints:
+            read = [position[v.value] for v in free_vars(conjunct) if v.value in position]
+            (self.checks[max(read)] if read else self.state_checks).append(conjunct)
+        self.next = [system.next[v.name] for v in system.state_vars]
+
+    def initial(self) -> dict:
+        return {v.name: self.system.init[v.name].value for v in self.system.state_vars}
+
+    def step(self, state: dict, rng) -> tuple[dict, dict, set[str]]:
+        inputs = self.system.inputs
+        assignment = dict(state)
+        active: set[str] = set()
+
+        def holds(exprs) -> bool:
+            values = values_of(exprs, assignment)
+            return all(values[e.uid] for e in exprs)
+
+        def choose(k: int) -> bool:
+            if k == len(inputs):
+                return True
+            var = inputs[k]
+            if holds([var.guard]):
+                active.add(var.name)
+                candidates = list(var.sort.values())
+                rng.shuffle(candidates)
+            else:
+                active.discard(var.name)
+                candidates = [default_value(var.sort)]
+            for value in candidates:
+                assignment[var.name] = value
+                if holds(self.checks[k]) and choose(k + 1):
+                    return True
+            del assignment[var.name]
+            return False
+
+        assert holds(self.state_checks) and choose(0), "no valid inputs in this state"
+        values = values_of(self.next, assignment)
+        after = {v.name: values[e.uid] for v, e in zip(self.system.state_vars, self.next)}
+        return after, {i.name: assignment[i.name] for i in inputs}, active
+
+
+class StrictOracle:
+    """Answers the executor's leaves from the system's inputs of the current tick;
+    an outcome the leaf does not allow, or one the system did not choose where the
+    leaf has a choice, fails the test."""
+
+    def __init__(self, comp, sensors: dict):
+        self.comp = comp
+        self.sensors = sensors
+        self.choices: dict = {}
+        self.used: dict[int, int] = {}
+
+    def next_tick(self, choices: dict, sensors: dict) -> None:
+        self.choices, self.sensors, self.used = choices, sensors, {}
+
+    def sensor(self, name: str):
+        return self.sensors[name]
+
+    def outcome(self, instance, allowed):
+        answers = self.choices["outcomes"].get(instance.uid, [])
+        k = self.used.get(instance.uid, 0)
+        self.used[instance.uid] = k + 1
+        if k < len(answers):
+            answer = answers[k]
+            assert answer in allowed, \
+                f"{instance.path}: the system chose {answer}, the executor allows {allowed}"
+            return answer
+        assert len(allowed) == 1, \
+            f"{instance.path}: the system made no choice, the executor allows {allowed}"
+        return allowed[0]
+
+    def write(self, instance, port):
+        key = f"{instance.uid}.{port}"
+        assert key in self.choices["writes"], f"{instance.path}: no value written to {port}"
+        return self.choices["writes"][key]
+
+
+class Instrumented:
+    """Records, per executor step, what each node did: ticked, started (ticked while
+    IDLE), halted while RUNNING, and what it returned last."""
+
+    def __init__(self, executor: Executor):
+        self.ticked: set[int] = set()
+        self.started: set[int] = set()
+        self.halted: set[int] = set()
+        self.returned: dict[int, str] = {}
+        for node in executor.nodes:
+            self._wrap(node)
+
+    def clear(self) -> None:
+        self.ticked, self.started, self.halted, self.returned = set(), set(), set(), {}
+
+    def _wrap(self, node) -> None:
+        execute_tick, halt_node = node.execute_tick, node.halt_node
+
+        def ticked():
+            self.ticked.add(node.uid)
+            if node.status.name == "IDLE":
+                self.started.add(node.uid)
+            result = execute_tick()
+            self.returned[node.uid] = result.name
+            return result
+
+        def halted():
+            if node.status.name == "RUNNING":
+                self.halted.add(node.uid)
+            halt_node()
+
+        node.execute_tick, node.halt_node = ticked, halted
+
+
+def same_value(sort, ts_value, actual) -> bool:
+    if isinstance(sort, EnumSort):
+        if ts_value == OTHER:
+            return isinstance(actual, str) and actual not in sort.values_[:-1]
+        return actual == ts_value
+    if isinstance(actual, str) or actual is None:
+        return False
+    if isinstance(sort, BoolSort):
+        return actual in (0, 1) and bool(actual) == ts_value
+    return float(actual) == float(ts_value)
+
+
+def executor_entry(executor: Executor, name: str):
+    """(presence, value) of the entry behind the system's variable `bb.<...>`."""
+    rest = name[len("bb."):]
+    scope, _, key = rest.partition(".") if rest.split(".")[0].isdigit() else ("0", "", rest)
+    entry = executor.blackboard(int(scope)).storage.get(key)
+    if entry is None:
+        return "absent", None
+    if entry.value is EMPTY:
+        return "empty", None
+    return "set", entry.value
+
+
+def run_case(tree, env, picks, custom_ids=()) -> str:
+    """Walk the system along `picks` and replay on the executor, comparing every tick.
+    Returns how the comparison ended ("end", "error", "range")."""
+    comp = compile_tree(tree, env)
+    for inst in tree.nodes:
+        for kind in ("ticked", "started", "halted"):
+            comp.event(kind, inst)
+        comp.returned(inst)
+    system = comp.system
+    concrete = ConcreteSystem(system, comp.context.constraints)
+    runtime_sites = [e for e in comp.error_sites if e.kind == "runtime"]
+    range_sites = [e for e in comp.error_sites if e.kind == "range"]
+
+    world = initial_world(env)
+    board = Blackboard()
+    for key, value in env.blackboard.items():
+        board.set(key, value)
+    defaults = {name: domain_sort(f"sensor.{name}", s.domain).values()[0]
+                for name, s in env.sensors.items()}
+    oracle = StrictOracle(comp, defaults)
+    executor = Executor(tree, model_leaves(env, world, oracle, custom_ids), blackboard=board)
+    record_of = Instrumented(executor)
+
+    state = concrete.initial()
+    for tick, pick in enumerate(picks, start=1):
+        before = state
+        state, inputs, active = concrete.step(before, random.Random(pick))
+        after = state
+        where = {**before, **inputs}
+        sites = runtime_sites + range_sites
+        values = values_of([e.condition for e in sites], where)
+        fired = [e for e in runtime_sites if values[e.condition.uid]]
+        out_of_range = [e for e in range_sites if values[e.condition.uid]]
+        choices = comp.choices(after, {name: inputs[name] for name in active})
+        oracle.next_tick(choices, {name: inputs.get(f"sensor.{name}", defaults[name])
+                                   for name in env.sensors})
+        if tick > 1:
+            executor.advance(env.tick_period_ms)
+        record = executor.tick()
+        if record.error is not None or fired:
+            assert record.error is not None, \
+                f"tick {tick}: the system says {fired[0].message}, the executor ran on"
+            assert fired, f"tick {tick}: the executor raised {record.error.message}, " \
+                          "the system has no error"
+            return "error"
+        if out_of_range:
+            return "range"
+        compare(tick, comp, tree, after, executor, record_of, world)
+        record_of.clear()
+    return "end"
+
+
+def compare(tick, comp, tree, after, executor, events, world) -> None:
+    view = comp.decode(after)
+    for inst in tree.nodes:
+        at = f"tick {tick}: {inst.path} (uid {inst.uid})"
+        assert executor.status(inst.uid).name == view["status"][inst.uid], f"{at}: status"
+        ev = view["events"][inst.uid]
+        assert ev["ticked"] == (inst.uid in events.ticked), f"{at}: ticked"
+        assert ev["started"] == (inst.uid in events.started), f"{at}: started"
+        assert ev["halted"] == (inst.uid in events.halted), f"{at}: halted"
+        assert ev["returned"] == events.returned.get(inst.uid, "NONE"), f"{at}: returned"
+    for var in comp.system.state_vars:
+        if var.name.startswith("bb."):
+            presence = after.get("presence." + var.name[len("bb."):], "set")
+            actual_presence, actual = executor_entry(executor, var.name)
+            assert actual_presence == presence, f"tick {tick}: {var.name} is {presence} in " \
+                                                f"the system, {actual_presence} on the executor"
+            if presence == "set":
+                assert same_value(var.sort, after[var.name], actual), \
+                    f"tick {tick}: {var.name} = {after[var.name]!r}, executor {actual!r}"
+        elif var.name.startswith("world."):
+            actual = world[var.name[len("world."):]]
+            assert same_value(var.sort, after[var.name], actual), \
+                f"tick {tick}: {var.name} = {after[var.name]!r}, executor {actual!r}"
+
+
+def build(case: Case, tmp_path: Path):
+    path = tmp_path / "tree.xml"
+    path.write_text(case.xml)
+    return expand(load(str(path)))
+
+
+@settings(max_examples=200, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
+                                 HealthCheck.data_too_large])
+@given(case=cases(), picks=st.lists(st.integers(0, 10_000), min_size=1, max_size=TICKS))
+def test_random_trees_agree(case, picks, tmp_path):
+    tree = build(case, tmp_path)
+    run_case(tree, case.env, picks, case.custom_ids)
+
+
+def _fixed_cases():
     yield DATA / "reactive_goto.xml", DATA / "reactive_goto.toml"
     yield DATA / "patrol_n3_k2.xml", DATA / "patrol_k2.toml"
 
 
-@pytest.fixture(scope="module")
-def compiled():
-    out = []
-    for tree_path, spec_path in _cases():
-        tree = expand(load(str(tree_path)))
-        env = load_spec(str(spec_path))
-        comp = compile_tree(tree, env)
-        out.append((tree, env, comp, compile_system(comp.system, with_inputs=True)))
-    return out
-
-
-def _walk(code, picks):
-    """A path of the compiled system: at each tick the successor `pick % count`."""
-    state = code.initial_states()[0]
-    steps = []
-    for pick in picks:
-        succ = list(code.successors(state, code.limits))
-        state, _bits, codes, active = succ[pick % len(succ)]
-        steps.append((code.decode_inputs(codes, active), code.decode_state(state)))
-    return steps
-
-
-@settings(max_examples=60, deadline=None)
-@given(case=st.integers(0, 1), picks=st.lists(st.integers(0, 1000), min_size=1, max_size=12))
-def test_statuses_and_world_agree(compiled, case, picks):
-    tree, env, comp, code = compiled[case]
-    steps = _walk(code, picks)
-    world = initial_world(env)
-    defaults = {name: False for name in env.sensors}
-    oracle = ScriptedOracle([comp.choices(state, inputs) for inputs, state in steps], defaults)
-    executor = Executor(tree, model_leaves(env, world, oracle))
-    for tick, (inputs, state) in enumerate(steps):
-        oracle.next_tick()
-        executor.tick()
-        view = comp.decode(state)
-        for inst in tree.nodes:
-            assert executor.status(inst.uid).name == view["status"][inst.uid], \
-                f"tick {tick + 1}: status of {inst.path}"
-        assert world == view["world"], f"tick {tick + 1}: world"
-        executor.advance(env.tick_period_ms)
+@pytest.mark.parametrize("tree_path,spec_path", list(_fixed_cases()),
+                         ids=lambda p: Path(p).stem)
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(picks=st.lists(st.integers(0, 1000), min_size=1, max_size=12))
+def test_engine_trees_agree(tree_path, spec_path, picks):
+    tree = expand(load(str(tree_path)))
+    run_case(tree, load_spec(str(spec_path)), picks)

@@ -1,0 +1,367 @@
+"""Hypothesis strategies for random BT.CPP 4.8 trees over every builtin node, with a
+spec (`Environment`) of leaf models, sensors and world variables to run them in.
+
+`cases()` draws a `Case`: the XML text of a document (a main tree, up to two subtrees
+instantiated with `{key}` / `{=}` remapping, literal remapping and `_autoremap`), the
+environment, and the custom node IDs. The trees use
+
+* controls: Sequence, Fallback, ReactiveSequence, ReactiveFallback, AsyncSequence,
+  AsyncFallback, SequenceWithMemory, Parallel (thresholds from -3 to 3, some out of
+  reach), ParallelAll, IfThenElse, WhileDoElse, Switch2..Switch6;
+* decorators: Inverter, ForceSuccess, ForceFailure, KeepRunningUntilFailure, Repeat,
+  RetryUntilSuccessful, RunOnce, Precondition, Delay, Timeout, LoopInt, LoopBool,
+  LoopDouble, LoopString, SkipUnlessUpdated, WaitValueUpdate, SubTree;
+* leaves: AlwaysSuccess, AlwaysFailure, Script, ScriptCondition, SetBlackboard,
+  UnsetBlackboard, WasEntryUpdated, Sleep (multiples of the tick period), and three
+  custom IDs (condition, sync action, async action) with random models: guarded
+  outcomes over sensors, the blackboard and the world, durations, effects on world
+  variables, writes to an output port (an expression, or any value);
+* pre/post-condition attributes on any node.
+
+The scripts stay in the fragment where the verifier's typed abstraction and BT.CPP's
+dynamic types agree (DESIGN.md): integer entries hold integers, booleans come from
+comparisons and `true`/`false`, strings are compared and assigned as strings;
+SetBlackboard literals go to string entries. Entries that an UnsetBlackboard removes are
+never watched (the compiler refuses that combination, `btverify.compiler.entries`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from hypothesis import strategies as st
+
+from btverify.document import Location
+from btverify.spec.model import (
+    BoolDomain, Duration, EnumDomain, Environment, IntDomain, LeafModel, Outcome, Sensor,
+    Source, WorldVariable,
+)
+
+TICK_MS = 100
+HERE = Location("<generated spec>", 1, 1)
+
+INT_KEYS = ("i0", "i1")
+BOOL_KEYS = ("b0",)
+STRING_KEYS = ("s0", "s1")
+REMOVABLE_KEYS = ("u0", "s1")      # UnsetBlackboard targets: never watched
+WATCHED_KEYS = ("i0", "i1", "b0", "s0")
+STRINGS = ("a", "b")
+DOMAINS = {"i0": IntDomain(0, 9), "i1": IntDomain(0, 9), "u0": IntDomain(0, 9),
+           "d0": IntDomain(-3, 3), "b0": BoolDomain(), "s0": EnumDomain(STRINGS),
+           "s1": EnumDomain(STRINGS), "mode": EnumDomain(STRINGS)}
+INITIAL = {"i0": 0, "b0": False, "s0": "a", "mode": "a"}
+"""`i1`, `u0`, `d0`, `s1` start without a value (absent, or empty when a port names
+them); `mode` is only read, and SubTrees may remap it to a literal."""
+
+SENSORS = {"f": BoolDomain(), "n": IntDomain(0, 2)}
+WORLD = {"w": (IntDomain(0, 3), 0), "moving": (BoolDomain(), False)}
+CUSTOM = {"Check": "condition", "Act": "sync_action", "Job": "async_action"}
+
+
+@dataclass(frozen=True)
+class Case:
+    xml: str
+    env: Environment
+    custom_ids: tuple[str, ...]
+
+
+# ---------------------------------------------------------------- expressions
+
+int_atoms = st.one_of(st.sampled_from(INT_KEYS + ("u0",)), st.integers(0, 3).map(str))
+
+
+@st.composite
+def conditions(draw, depth: int = 0):
+    """A boolean script expression (BT.CPP syntax)."""
+    kind = draw(st.sampled_from(["cmp", "cmp", "bool", "string", "const"]
+                                + (["and", "or", "not"] if depth < 2 else [])))
+    if kind == "cmp":
+        op = draw(st.sampled_from(["<", ">", "==", "!=", "<=", ">="]))
+        return f"{draw(int_atoms)} {op} {draw(int_atoms)}"
+    if kind == "bool":
+        return draw(st.sampled_from(BOOL_KEYS))
+    if kind == "string":
+        key = draw(st.sampled_from(STRING_KEYS + ("mode",)))
+        return f"{key} {draw(st.sampled_from(['==', '!=']))} '{draw(st.sampled_from(STRINGS))}'"
+    if kind == "const":
+        return draw(st.sampled_from(["true", "false"]))
+    if kind == "not":
+        return f"!({draw(conditions(depth + 1))})"
+    op = "&&" if kind == "and" else "||"
+    return f"({draw(conditions(depth + 1))}) {op} ({draw(conditions(depth + 1))})"
+
+
+@st.composite
+def assignments(draw):
+    kind = draw(st.sampled_from(["int", "int", "bool", "string", "compound"]))
+    op = draw(st.sampled_from([":=", ":=", "="]))
+    if kind == "int":
+        key = draw(st.sampled_from(INT_KEYS + ("u0",)))
+        value = draw(st.one_of(int_atoms, st.builds(lambda a: f"{a} + 1", int_atoms)))
+        return f"{key} {op} {value}"
+    if kind == "compound":
+        return f"{draw(st.sampled_from(INT_KEYS))} {draw(st.sampled_from(['+=', '-=']))} 1"
+    if kind == "bool":
+        return f"b0 {op} {draw(st.sampled_from(['true', 'false']))}"
+    key = draw(st.sampled_from(STRING_KEYS))
+    return f"{key} {op} '{draw(st.sampled_from(STRINGS + ('c',)))}'"
+
+
+@st.composite
+def scripts(draw):
+    return "; ".join(draw(st.lists(assignments(), min_size=1, max_size=2)))
+
+
+# ---------------------------------------------------------------- leaf models
+
+@st.composite
+def leaf_model(draw, node_id: str, kind: str) -> LeafModel:
+    model_conditions = st.one_of(
+        st.sampled_from(["sensor.f", "!sensor.f", "sensor.n > 0", "sensor.n == 2",
+                         "world.moving", "world.w < 2"]),
+        conditions())
+    outcomes = []
+    for status in draw(st.lists(st.sampled_from(["SUCCESS", "FAILURE"]), min_size=0,
+                                max_size=2, unique=True)):
+        when = draw(st.one_of(st.none(), model_conditions))
+        outcomes.append(Outcome(status, None if when is None else Source(when, HERE)))
+    effects = {}
+    effect_names = ["on_success", "on_failure"]
+    if kind == "async_action":
+        effect_names += ["on_start", "on_running", "on_halted"]
+    world_scripts = st.sampled_from(["world.moving = true", "world.moving = false",
+                                     "world.w := 1", "world.w += 1", "world.w = 0"])
+    for name in draw(st.lists(st.sampled_from(effect_names), max_size=3, unique=True)):
+        effects[name] = Source(draw(st.one_of(world_scripts, assignments())), HERE)
+    writes = {}
+    if kind != "condition" and draw(st.booleans()):
+        written = draw(st.one_of(st.none(), st.sampled_from(["2", "i0", "sensor.n"])))
+        if kind == "async_action":
+            written = None
+        writes["out"] = None if written is None else Source(written, HERE)
+    running = None
+    if kind == "async_action":
+        low = draw(st.integers(0, 2))
+        high = draw(st.one_of(st.none(), st.integers(low, low + 2)))
+        running = Duration(low, high)
+    return LeafModel(node_id, kind, HERE, outcomes=tuple(outcomes), running=running,
+                     writes=writes, effects=effects)
+
+
+@st.composite
+def environments(draw) -> Environment:
+    leaves = {node_id: draw(leaf_model(node_id, kind)) for node_id, kind in CUSTOM.items()
+              if draw(st.integers(0, 4)) > 0}
+    sensors = {name: Sensor(name, domain, HERE) for name, domain in SENSORS.items()}
+    world = {name: WorldVariable(name, domain, initial, HERE)
+             for name, (domain, initial) in WORLD.items()}
+    return Environment(path="<generated>", tree=None, main_tree=None,
+                       tick_period_ms=TICK_MS, blackboard=dict(INITIAL),
+                       blackboard_domains=dict(DOMAINS), sensors=sensors, world=world,
+                       leaves=leaves, assumptions={}, properties={})
+
+
+# ---------------------------------------------------------------- trees
+
+def _attributes(pairs) -> str:
+    def quoted(text: str) -> str:
+        return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+                .replace('"', "&quot;"))
+    return "".join(f' {name}="{quoted(value)}"' for name, value in pairs)
+
+
+class _Names:
+    def __init__(self):
+        self.count = 0
+
+    def next(self) -> str:
+        self.count += 1
+        return f"n{self.count}"
+
+
+@st.composite
+def _condition_attributes(draw):
+    pairs = []
+    if draw(st.integers(0, 5)) == 0:
+        for attribute in draw(st.lists(st.sampled_from(
+                ["_skipIf", "_failureIf", "_successIf", "_while"]), max_size=2, unique=True)):
+            pairs.append((attribute, draw(conditions())))
+    if draw(st.integers(0, 5)) == 0:
+        for attribute in draw(st.lists(st.sampled_from(
+                ["_onSuccess", "_onFailure", "_post", "_onHalted"]), max_size=2, unique=True)):
+            pairs.append((attribute, draw(scripts())))
+    return pairs
+
+
+LEAVES = ("AlwaysSuccess", "AlwaysFailure", "Script", "ScriptCondition", "SetBlackboard",
+          "UnsetBlackboard", "WasEntryUpdated", "Sleep", "Check", "Act", "Job")
+CONTROLS = ("Sequence", "Fallback", "ReactiveSequence", "ReactiveFallback",
+            "AsyncSequence", "AsyncFallback", "SequenceWithMemory", "Parallel",
+            "ParallelAll", "IfThenElse", "WhileDoElse", "Switch")
+DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailure",
+              "Repeat", "RetryUntilSuccessful", "RunOnce", "Precondition", "Delay",
+              "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
+              "SkipUnlessUpdated", "WaitValueUpdate")
+
+
+@st.composite
+def _leaf(draw, names: _Names, indent: str) -> str:
+    kind = draw(st.sampled_from(LEAVES))
+    pairs = [("name", names.next())]
+    if kind in ("Script",):
+        pairs.append(("code", draw(scripts())))
+    elif kind == "ScriptCondition":
+        pairs.append(("code", draw(conditions())))
+    elif kind == "SetBlackboard":
+        key = draw(st.sampled_from(STRING_KEYS + INT_KEYS))
+        if key in STRING_KEYS:
+            value = draw(st.one_of(st.sampled_from(STRINGS + ("c",)),
+                                   st.sampled_from(STRING_KEYS).map(lambda k: f"{{{k}}}")))
+        else:
+            value = "{" + draw(st.sampled_from(INT_KEYS + ("u0",))) + "}"
+        pairs += [("output_key", key), ("value", value)]
+    elif kind == "UnsetBlackboard":
+        pairs.append(("key", draw(st.sampled_from(REMOVABLE_KEYS))))
+    elif kind == "WasEntryUpdated":
+        key = draw(st.sampled_from(WATCHED_KEYS))
+        pairs.append(("entry", draw(st.sampled_from([key, f"{{{key}}}"]))))
+    elif kind == "Sleep":
+        pairs.append(("msec", str(TICK_MS * draw(st.integers(0, 2)))))
+    elif kind in ("Act", "Job") and draw(st.booleans()):
+        key = draw(st.sampled_from(INT_KEYS if kind == "Act" else STRING_KEYS))
+        pairs.append(("out", f"{{{key}}}"))
+    pairs += draw(_condition_attributes())
+    return f"{indent}<{kind}{_attributes(pairs)}/>\n"
+
+
+@st.composite
+def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...]) -> str:
+    choices = ["leaf"] * 3
+    if depth > 0:
+        choices += ["control"] * 2 + ["decorator"] * 2
+        if subtrees:
+            choices.append("subtree")
+    what = draw(st.sampled_from(choices))
+    if what == "leaf":
+        return draw(_leaf(names, indent))
+    if what == "subtree":
+        return draw(_subtree_instance(names, indent, subtrees))
+    inner = indent + "  "
+
+    def children(low: int, high: int) -> str:
+        count = draw(st.integers(low, high))
+        return "".join(draw(_node(names, depth - 1, inner, subtrees)) for _ in range(count))
+
+    pairs = [("name", names.next())]
+    if what == "decorator":
+        kind = draw(st.sampled_from(DECORATORS))
+        pairs += draw(_decorator_ports(kind))
+        body = children(1, 1)
+    else:
+        kind = draw(st.sampled_from(CONTROLS))
+        if kind == "Switch":
+            cases = draw(st.integers(2, 6))
+            kind = f"Switch{cases}"
+            pairs.append(("variable", "{" + draw(st.sampled_from(("s0", "s1", "mode"))) + "}"))
+            for k in range(cases):
+                if draw(st.integers(0, 5)):
+                    pairs.append((f"case_{k + 1}", draw(st.sampled_from(STRINGS + ("c",)))))
+            body = children(cases + 1, cases + 1)
+        elif kind in ("IfThenElse", "WhileDoElse"):
+            body = children(2, 3)
+        else:
+            if kind == "Parallel":
+                for port in ("success_count", "failure_count"):
+                    if draw(st.booleans()):
+                        pairs.append((port, str(draw(st.integers(-3, 3)))))
+            elif kind == "ParallelAll" and draw(st.booleans()):
+                pairs.append(("max_failures", str(draw(st.integers(-2, 3)))))
+            body = children(1, 3)
+    pairs += draw(_condition_attributes())
+    return f"{indent}<{kind}{_attributes(pairs)}>\n{body}{indent}</{kind}>\n"
+
+
+@st.composite
+def _decorator_ports(draw, kind: str):
+    if kind == "Repeat":
+        return [("num_cycles", str(draw(st.integers(-1, 3))))]
+    if kind == "RetryUntilSuccessful":
+        return [("num_attempts", str(draw(st.integers(-1, 3))))]
+    if kind == "RunOnce":
+        return [("then_skip", draw(st.sampled_from(["true", "false"])))]
+    if kind == "Precondition":
+        pairs = [("if", draw(conditions()))]
+        if draw(st.booleans()):
+            pairs.append(("else", draw(st.sampled_from(["SUCCESS", "FAILURE", "RUNNING",
+                                                        "SKIPPED"]))))
+        return pairs
+    if kind == "Delay":
+        return [("delay_msec", str(TICK_MS * draw(st.integers(0, 2))))]
+    if kind == "Timeout":
+        return [("msec", str(TICK_MS * draw(st.integers(0, 3))))]
+    if kind.startswith("Loop"):
+        items, key = {
+            "LoopInt": (st.sampled_from(["1", "2", "7"]), st.sampled_from(INT_KEYS)),
+            "LoopBool": (st.sampled_from(["true", "false", "1", "0"]), st.just("b0")),
+            "LoopDouble": (st.sampled_from(["-1", "2", "3"]), st.just("d0")),
+            "LoopString": (st.sampled_from(STRINGS + ("c",)), st.sampled_from(STRING_KEYS)),
+        }[kind]
+        pairs = [("queue", ";".join(draw(st.lists(items, max_size=3)))),
+                 ("value", "{" + draw(key) + "}")]
+        if draw(st.booleans()):
+            pairs.append(("if_empty", draw(st.sampled_from(["SUCCESS", "FAILURE",
+                                                            "SKIPPED"]))))
+        return pairs
+    if kind in ("SkipUnlessUpdated", "WaitValueUpdate"):
+        key = draw(st.sampled_from(WATCHED_KEYS))
+        return [("entry", draw(st.sampled_from([key, f"{{{key}}}"])))]
+    return []
+
+
+@st.composite
+def _subtree_instance(draw, names: _Names, indent: str, subtrees: tuple[str, ...]) -> str:
+    tree_id = draw(st.sampled_from(subtrees))
+    pairs = [("ID", tree_id), ("name", names.next())]
+    for key in draw(st.lists(st.sampled_from(INT_KEYS + BOOL_KEYS + STRING_KEYS + ("u0",)),
+                             max_size=3, unique=True)):
+        same_domain = [k for k in DOMAINS if DOMAINS[k] == DOMAINS[key] and k != "mode"]
+        target = draw(st.sampled_from(same_domain))
+        pairs.append((key, "{=}" if target == key and draw(st.booleans()) else f"{{{target}}}"))
+    if draw(st.booleans()):
+        pairs.append(("mode", draw(st.sampled_from(STRINGS))))
+    if draw(st.booleans()):
+        pairs.append(("_autoremap", "true"))
+    return f"{indent}<SubTree{_attributes(pairs)}/>\n"
+
+
+MODELS = """  <TreeNodesModel>
+    <Condition ID="Check"/>
+    <Action ID="Act"><output_port name="out"/></Action>
+    <Action ID="Job"><output_port name="out"/></Action>
+  </TreeNodesModel>
+"""
+
+
+@st.composite
+def documents(draw, max_depth: int = 3) -> str:
+    """The XML of a document: `Main`, and subtrees `Sub0` (leaves and Sub-free nodes)
+    and `Sub1` (which may instantiate `Sub0`)."""
+    names = _Names()
+    count = draw(st.integers(0, 2))
+    trees = []
+    available: tuple[str, ...] = ()
+    for k in range(count):
+        body = draw(_node(names, draw(st.integers(0, 2)), "    ", available))
+        trees.append(f'  <BehaviorTree ID="Sub{k}">\n{body}  </BehaviorTree>\n')
+        available += (f"Sub{k}",)
+    main = draw(_node(names, max_depth, "    ", available))
+    return (f'<root BTCPP_format="4" main_tree_to_execute="Main">\n'
+            f'  <BehaviorTree ID="Main">\n{main}  </BehaviorTree>\n'
+            + "".join(trees) + MODELS + "</root>\n")
+
+
+@st.composite
+def cases(draw, max_depth: int = 3) -> Case:
+    env = draw(environments())
+    xml = draw(documents(max_depth))
+    return Case(xml, env, tuple(CUSTOM))
