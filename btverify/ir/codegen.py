@@ -10,24 +10,37 @@ value minus its lower bound, an Enum the index of its value (every sort must hav
 most 256 values). The function returns each successor with a bit mask of `labels`
 (boolean expressions over the state variables, evaluated on the successor).
 
-Inside, the generated code
+Levels. Every node of the expressions has a *level*: -1 when it reads only the current
+state, else the index of the last input it reads. The generated code is one segment per
+level, in input order:
 
-* unpacks the state into locals and computes every sub-expression that depends only on
-  the state once, before enumerating inputs;
-* enumerates inputs with an odometer over the inputs that are *active*: an input whose
-  guard is false is fixed to its first value and not enumerated, so a state branches only
-  on the choices of what is actually ticked in it (guards may read earlier inputs; the
-  odometer always advances the last active input first, which keeps earlier guards
-  unchanged);
-* evaluates the input-dependent sub-expressions in topological order, with
-  sub-expressions used more than once as locals and the others inlined, so `ite`,
-  `and`, `or` stay lazy;
-* `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
-  freezes input k at its first value (used when rebuilding traces on a full system).
+* level -1 runs once per call: unpack the state, compute every state-only value that is
+  used at a higher level or more than once;
+* segment k reads input k (its code `ch[k]` when its guard holds, the sort's first value
+  otherwise: an input whose guard is false is fixed, not enumerated, so a state branches
+  only on the choices of what is actually ticked in it), then computes the level-k
+  values, then checks the conjuncts of the input constraint of level k;
+* after the last segment, the successor is emitted.
+
+The inputs are enumerated by an odometer over the active ones (the last active input
+that can still grow grows, the ones after it restart). After input k changed only the
+segments from k on run again (`start`): what depends only on the state and the inputs
+before k keeps its value. A constraint conjunct that fails at level k rejects every
+choice of the later inputs at once: the odometer advances from k.
+
+Within a segment, values used more than once (or by a later level) are locals, the others
+are inlined in their single user, so `ite`, `and`, `or` stay lazy. Code generation walks
+expressions with explicit stacks (deep DAGs cannot overflow Python's stack), and an
+inlined expression taller than `_MAX_INLINE_HEIGHT` is split into locals so that Python's
+own compiler does not recurse too deep either.
+
+`limits[k]` is the largest code input k may take (its sort size minus one); passing 0
+freezes input k at its first value (used when rebuilding traces on a full system).
 
 `with_inputs=True` makes the function a generator (so that a caller looking for one
-particular successor can stop early) and adds to each result the tuple of input codes and the tuple of the
-indices of the inputs that were active (the others were fixed, not chosen).
+particular successor can stop early) and adds to each result the tuple of input codes
+and the tuple of the indices of the inputs that were active (the others were fixed, not
+chosen).
 """
 
 from __future__ import annotations
@@ -41,7 +54,12 @@ from btverify.ir.expr import (
 )
 from btverify.ir.system import TransitionSystem
 
-_MAX_INLINE_DEPTH = 30
+_MAX_INLINE_HEIGHT = 40
+"""Taller inlined expressions are cut into locals (CPython's compiler recurses on the
+expression tree)."""
+
+_STATE = -1
+"""The level of what reads no input."""
 
 
 def encode(sort: Sort, value) -> int:
@@ -70,12 +88,17 @@ def _runtime(sort: Sort, value) -> int:
 
 @dataclass
 class CompiledSystem:
-    """The generated successor function of a system and what it needs."""
+    """The generated successor function of a system and what it needs; `module` is the
+    generated code (`source` renders it)."""
 
     system: TransitionSystem
     successors: Callable
     limits: list[int]
-    source: str
+    module: ast.Module
+
+    @property
+    def source(self) -> str:
+        return ast.unparse(self.module)
 
     def initial_states(self) -> list[bytes]:
         """Every initial state (variables without `init` take every value)."""
@@ -108,227 +131,268 @@ def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                              "by the explicit engine")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
-    return _Generator(system, label_exprs, with_inputs).build()
+    module = _Generator(system, label_exprs, with_inputs).module()
+    namespace: dict = {}
+    exec(compile(module, "<btverify successors>", "exec"), namespace)
+    limits = [sort_size(i.sort) - 1 for i in system.inputs]
+    return CompiledSystem(system, namespace["successors"], limits, module)
 
 
-class _Generator:
-    def __init__(self, system: TransitionSystem, labels: list[Expr], with_inputs: bool):
-        self.system = system
-        self.labels = labels
-        self.with_inputs = with_inputs
-        self.state_index = {v.name: k for k, v in enumerate(system.state_vars)}
-        self.input_index = {i.name: k for k, i in enumerate(system.inputs)}
-        self.names: dict[int, str] = {}
+def _conjuncts(e: Expr) -> list[Expr]:
+    if e.is_true:
+        return []
+    return list(e.args) if e.op is Op.AND else [e]
 
-    # ---- analysis
-    def build(self) -> CompiledSystem:
-        system = self.system
-        roots = [system.next[v.name] for v in system.state_vars] + self.labels \
-            + [system.input_constraint] + [i.guard for i in system.inputs]
-        order = postorder(roots)
-        depends: dict[int, bool] = {}
-        uses: dict[int, int] = {}
-        for node in order:
-            if node.op is Op.VAR:
-                depends[node.uid] = node.value in self.input_index
-            else:
-                depends[node.uid] = any(depends[a.uid] for a in node.args)
-            for a in node.args:
-                uses[a.uid] = uses.get(a.uid, 0) + 1
-        for root in roots:
-            uses[root.uid] = uses.get(root.uid, 0) + 1
-        for i in system.inputs:
-            uses[i.guard.uid] = uses.get(i.guard.uid, 0) + 1
-        self.depends = depends
-        self.shared = {n.uid for n in order
-                       if n.op not in (Op.CONST,) and (uses.get(n.uid, 0) > 1 or n.op is Op.VAR)}
-        self.order = order
-        module = self.module()
-        source = ast.unparse(module)
-        namespace: dict = {}
-        exec(compile(module, "<btverify successors>", "exec"), namespace)
-        limits = [sort_size(i.sort) - 1 for i in system.inputs]
-        return CompiledSystem(system, namespace["successors"], limits, source)
 
-    # ---- expressions
-    def name_of(self, node: Expr) -> str:
-        name = self.names.get(node.uid)
-        if name is None:
-            name = f"e{node.uid}"
-            self.names[node.uid] = name
-        return name
-
-    def expr(self, node: Expr, depth: int = 0) -> ast.expr:
-        if node.op is Op.CONST:
-            return ast.Constant(_runtime(node.sort, node.value))
-        if node.uid in self.shared and node.uid in self.defined:
-            return ast.Name(self.name_of(node), ast.Load())
-        if depth > _MAX_INLINE_DEPTH:
-            self.define(node)
-            return ast.Name(self.name_of(node), ast.Load())
-        args = [self.expr(a, depth + 1) for a in node.args]
-        op = node.op
-        if op is Op.NOT:
-            return ast.UnaryOp(ast.Not(), args[0])
-        if op is Op.AND:
-            return ast.BoolOp(ast.And(), args)
-        if op is Op.OR:
-            return ast.BoolOp(ast.Or(), args)
-        if op in (Op.EQ, Op.LT, Op.LE):
-            cmp = {Op.EQ: ast.Eq(), Op.LT: ast.Lt(), Op.LE: ast.LtE()}[op]
-            return ast.Compare(args[0], [cmp], [args[1]])
-        if op in (Op.ADD, Op.SUB, Op.MUL):
-            binop = {Op.ADD: ast.Add(), Op.SUB: ast.Sub(), Op.MUL: ast.Mult()}[op]
-            return ast.BinOp(args[0], binop, args[1])
-        if op is Op.NEG:
-            return ast.UnaryOp(ast.USub(), args[0])
-        if op is Op.ITE:
-            return ast.IfExp(args[0], args[1], args[2])
-        raise AssertionError(op)
-
-    def define(self, node: Expr) -> None:
-        """Emit `eN = <expr>` into the current block (once)."""
-        if node.uid in self.defined:
-            return
-        value = self.expr_body(node)
-        self.block.append(ast.Assign([ast.Name(self.name_of(node), ast.Store())], value))
-        self.defined.add(node.uid)
-
-    def expr_body(self, node: Expr) -> ast.expr:
-        saved = node.uid in self.shared
-        self.shared.discard(node.uid)
-        try:
-            return self.expr(node, 0)
-        finally:
-            if saved:
-                self.shared.add(node.uid)
-
-    # ---- the function
-    def module(self) -> ast.Module:
-        system = self.system
-        self.defined: set[int] = set()
-        pre: list[ast.stmt] = []
-        loop: list[ast.stmt] = []
-        state_names = [f"s{k}" for k in range(len(system.state_vars))]
-        if state_names:
-            target = ast.Tuple([ast.Name(n, ast.Store()) for n in state_names], ast.Store()) \
-                if len(state_names) > 1 else ast.Tuple([ast.Name(state_names[0], ast.Store())],
-                                                      ast.Store())
-            pre.append(ast.Assign([target], ast.Name("state", ast.Load())))
-        for k, v in enumerate(system.state_vars):
-            var = system.manager.var(v.name, v.sort)
-            self.names[var.uid] = f"s{k}"
-            if isinstance(v.sort, IntSort) and v.sort.low != 0:
-                pre.append(_assign(f"s{k}", ast.BinOp(ast.Name(f"s{k}", ast.Load()), ast.Add(),
-                                                      ast.Constant(v.sort.low))))
-            elif isinstance(v.sort, BoolSort):
-                pre.append(_assign(f"s{k}", ast.Compare(ast.Name(f"s{k}", ast.Load()),
-                                                        [ast.Eq()], [ast.Constant(1)])))
-            self.defined.add(var.uid)
-        guard_of = {i.name: i.guard for i in system.inputs}
-        self.block = pre
-        for node in self.order:
-            if node.op in (Op.CONST, Op.VAR) or self.depends[node.uid]:
-                continue
-            if node.uid in self.shared:
-                self.define(node)
-        self.block = loop
-        loop.append(_assign("act", ast.List([], ast.Load())))
-        for node in self.order:
-            if not self.depends[node.uid]:
-                continue
-            if node.op is Op.VAR:
-                self.read_input(node, guard_of[node.value])
-            elif node.uid in self.shared:
-                self.define(node)
-        packed = []
-        for v in system.state_vars:
-            value = self.expr(system.next[v.name])
-            if isinstance(v.sort, IntSort) and v.sort.low != 0:
-                value = ast.BinOp(value, ast.Sub(), ast.Constant(v.sort.low))
-            packed.append(value)
-        label_bits: ast.expr = ast.Constant(0)
-        for j, label in enumerate(self.labels):
-            bit = ast.IfExp(self.expr(label), ast.Constant(1 << j), ast.Constant(0))
-            label_bits = ast.BinOp(label_bits, ast.BitOr(), bit)
-        item = [ast.Call(ast.Name("bytes", ast.Load()), [ast.Tuple(packed, ast.Load())], []),
-                label_bits]
-        if self.with_inputs:
-            for listed in ("ch", "act"):
-                item.append(ast.Call(ast.Name("tuple", ast.Load()),
-                                     [ast.Name(listed, ast.Load())], []))
-        if self.with_inputs:
-            emit = ast.Expr(ast.Yield(ast.Tuple(item, ast.Load())))
-        else:
-            emit = ast.Expr(ast.Call(ast.Attribute(ast.Name("out", ast.Load()), "append",
-                                                   ast.Load()), [ast.Tuple(item, ast.Load())], []))
-        loop.append(ast.If(self.expr(system.input_constraint), [emit], []))
-        loop.extend(_odometer(self.with_inputs))
-        body = pre + [
-            _assign("out", ast.List([], ast.Load())),
-            _assign("ch", ast.BinOp(ast.List([ast.Constant(0)], ast.Load()), ast.Mult(),
-                                    ast.Constant(len(system.inputs)))),
-            ast.While(ast.Constant(True), loop, []),
-        ]
-        func = ast.FunctionDef(
-            "successors",
-            ast.arguments([], [ast.arg("state"), ast.arg("limits")], None, [], [], None, []),
-            body, [], None)
-        module = ast.Module([func], [])
-        return ast.fix_missing_locations(module)
-
-    def read_input(self, var: Expr, guard: Expr) -> None:
-        """`if guard: x = ch[k] (+low); act.append(k)  else: x = first value`."""
-        k = self.input_index[var.value]
-        sort = var.sort
-        name = self.name_of(var)
-        code = ast.Subscript(ast.Name("ch", ast.Load()), ast.Constant(k), ast.Load())
-        if isinstance(sort, IntSort) and sort.low != 0:
-            value = ast.BinOp(code, ast.Add(), ast.Constant(sort.low))
-        elif isinstance(sort, BoolSort):
-            value = ast.Compare(code, [ast.Eq()], [ast.Constant(1)])
-        else:
-            value = code
-        default = _runtime(sort, sort.values()[0])
-        active = [_assign(name, value),
-                  ast.Expr(ast.Call(ast.Attribute(ast.Name("act", ast.Load()), "append",
-                                                  ast.Load()), [ast.Constant(k)], []))]
-        if guard.is_true:
-            self.block.extend(active)
-        elif guard.is_false:
-            self.block.append(_assign(name, ast.Constant(default)))
-        else:
-            self.block.append(ast.If(self.expr(guard), active,
-                                     [_assign(name, ast.Constant(default))]))
-        self.defined.add(var.uid)
+def _name(identifier: str) -> ast.Name:
+    return ast.Name(identifier, ast.Load())
 
 
 def _assign(name: str, value: ast.expr) -> ast.stmt:
     return ast.Assign([ast.Name(name, ast.Store())], value)
 
 
-_ODOMETER = """
-def advance():
-    if len(act) > 1:
-        act.sort()
-    k = len(act) - 1
-    while k >= 0:
-        j = act[k]
-        if ch[j] < limits[j]:
-            ch[j] += 1
-            break
-        ch[j] = 0
-        k -= 1
-    else:
+class _Generator:
+    """One system's generated function. Analysis (`levels`, which nodes become locals)
+    happens in the constructor, emission in `module`."""
+
+    def __init__(self, system: TransitionSystem, labels: list[Expr], with_inputs: bool):
+        self.system = system
+        self.labels = labels
+        self.with_inputs = with_inputs
+        self.nexts = [system.next[v.name] for v in system.state_vars]
+        self.constraint = _conjuncts(system.input_constraint)
+        self.guards = [i.guard for i in system.inputs]
+        self.names: dict[int, str] = {}
+        for k, v in enumerate(system.state_vars):
+            self.names[system.manager.var(v.name, v.sort).uid] = f"s{k}"
+        input_index = {}
+        for k, i in enumerate(system.inputs):
+            var = system.manager.var(i.name, i.sort)
+            self.names[var.uid] = f"i{k}"
+            input_index[var.uid] = k
+        roots = self.nexts + labels + self.constraint + self.guards
+        self.order = postorder(roots)
+        level: dict[int, int] = {}
+        for node in self.order:
+            if node.op is Op.VAR:
+                level[node.uid] = input_index.get(node.uid, _STATE)
+            else:
+                level[node.uid] = max((level[a.uid] for a in node.args), default=_STATE)
+        self.level = level
+        self.local = self._locals(roots)
+        self.defined: set[int] = set()
+
+    def _locals(self, roots: list[Expr]) -> set[int]:
+        """Nodes computed into a local: roots, nodes with several users, and nodes read
+        by a user of a higher level (computed once at their own level)."""
+        uses: dict[int, int] = {}
+        crossing: set[int] = set()
+        level = self.level
+        for node in self.order:
+            for a in node.args:
+                uses[a.uid] = uses.get(a.uid, 0) + 1
+                if level[a.uid] < level[node.uid]:
+                    crossing.add(a.uid)
+        local = {n.uid for n in self.order
+                 if n.op not in (Op.CONST, Op.VAR)
+                 and (uses.get(n.uid, 0) > 1 or n.uid in crossing)}
+        local.update(r.uid for r in roots if r.op not in (Op.CONST, Op.VAR))
+        return local
+
+    # ---- expressions
+    def ref(self, node: Expr) -> ast.expr:
+        """A reference to a value already computed: a constant, a variable, a local."""
+        if node.op is Op.CONST:
+            return ast.Constant(_runtime(node.sort, node.value))
+        return _name(self.names[node.uid])
+
+    def is_leaf(self, node: Expr) -> bool:
+        return node.op in (Op.CONST, Op.VAR) or node.uid in self.defined
+
+    def define(self, node: Expr, block: list[ast.stmt]) -> None:
+        """Append `eN = <node>` to `block`, inlining the arguments that are not locals."""
+        block.append(_assign(self.names.setdefault(node.uid, f"e{node.uid}"),
+                             self.inline(node, block)))
+        self.defined.add(node.uid)
+
+    def inline(self, top: Expr, block: list[ast.stmt]) -> ast.expr:
+        """The expression of `top` with every argument that is not yet a defined local
+        inlined; inlined parts taller than `_MAX_INLINE_HEIGHT` become locals first."""
+        built: dict[int, tuple[ast.expr, int]] = {}
+        stack = [(top, False)]
+        while stack:
+            node, ready = stack.pop()
+            if not ready:
+                stack.append((node, True))
+                stack.extend((a, False) for a in node.args
+                             if not self.is_leaf(a) and a.uid not in built)
+                continue
+            if node.uid in built:
+                continue
+            parts, height = [], 0
+            for a in node.args:
+                if self.is_leaf(a):
+                    parts.append(self.ref(a))
+                    continue
+                code, h = built[a.uid]
+                if h >= _MAX_INLINE_HEIGHT:
+                    self.names.setdefault(a.uid, f"e{a.uid}")
+                    block.append(_assign(self.names[a.uid], code))
+                    self.defined.add(a.uid)
+                    code, h = self.ref(a), 0
+                parts.append(code)
+                height = max(height, h)
+            built[node.uid] = (_operation(node.op, parts), height + 1)
+        return built[top.uid][0]
+
+    # ---- the function
+    def module(self) -> ast.Module:
+        system = self.system
+        inputs = system.inputs
+        last = len(inputs) - 1
+        by_level: dict[int, list[Expr]] = {}
+        for node in self.order:
+            if node.uid in self.local:
+                by_level.setdefault(self.level[node.uid], []).append(node)
+        checks: dict[int, list[Expr]] = {}
+        for c in self.constraint:
+            checks.setdefault(self.level[c.uid], []).append(c)
+        done: ast.stmt = ast.Return(None if self.with_inputs else _name("out"))
+
+        body: list[ast.stmt] = self.unpack()
+        body.append(_assign("out", ast.List([], ast.Load())))
+        for node in by_level.get(_STATE, []):
+            self.define(node, body)
+        for c in checks.get(_STATE, []):
+            body.append(ast.If(ast.UnaryOp(ast.Not(), self.ref(c)), [done], []))
+        body += [_assign("ch", _repeat(0, len(inputs))),
+                 _assign("act", _repeat(False, len(inputs))),
+                 _assign("start", ast.Constant(0))]
+
+        one_pass: list[ast.stmt] = []
+        for k in range(len(inputs)):
+            segment = self.read_input(k)
+            for node in by_level.get(k, []):
+                self.define(node, segment)
+            for c in checks.get(k, []):
+                segment.append(ast.If(ast.UnaryOp(ast.Not(), self.ref(c)),
+                                      [_assign("top", ast.Constant(k)), ast.Break()], []))
+            one_pass.append(ast.If(ast.Compare(_name("start"), [ast.LtE()], [ast.Constant(k)]),
+                                   segment, []))
+        one_pass += [self.emit(), ast.Break()]
+        loop = [_assign("top", ast.Constant(last)),
+                ast.While(ast.Constant(True), one_pass, [])] + _odometer(done)
+        body.append(ast.While(ast.Constant(True), loop, []))
+        func = ast.FunctionDef(
+            "successors",
+            ast.arguments([], [ast.arg("state"), ast.arg("limits")], None, [], [], None, []),
+            body, [], None)
+        return ast.fix_missing_locations(ast.Module([func], []))
+
+    def unpack(self) -> list[ast.stmt]:
+        """`s0, s1, ... = state`, then bools as bools and ints with their offset."""
+        variables = self.system.state_vars
+        if not variables:
+            return []
+        target = ast.Tuple([ast.Name(f"s{k}", ast.Store()) for k in range(len(variables))],
+                           ast.Store())
+        out: list[ast.stmt] = [ast.Assign([target], _name("state"))]
+        for k, v in enumerate(variables):
+            if isinstance(v.sort, IntSort) and v.sort.low != 0:
+                out.append(_assign(f"s{k}", ast.BinOp(_name(f"s{k}"), ast.Add(),
+                                                      ast.Constant(v.sort.low))))
+            elif isinstance(v.sort, BoolSort):
+                out.append(_assign(f"s{k}", ast.Compare(_name(f"s{k}"), [ast.Eq()],
+                                                        [ast.Constant(1)])))
         return out
+
+    def read_input(self, k: int) -> list[ast.stmt]:
+        """`act[k] = guard; ik = ch[k] (as a value) if act[k] else the first value`."""
+        sort = self.system.inputs[k].sort
+        guard = self.guards[k]
+        code = ast.Subscript(_name("ch"), ast.Constant(k), ast.Load())
+        if isinstance(sort, IntSort) and sort.low != 0:
+            value = ast.BinOp(code, ast.Add(), ast.Constant(sort.low))
+        elif isinstance(sort, BoolSort):
+            value = ast.Compare(code, [ast.Eq()], [ast.Constant(1)])
+        else:
+            value = code
+        default = ast.Constant(_runtime(sort, sort.values()[0]))
+        flag = ast.Subscript(_name("act"), ast.Constant(k), ast.Store())
+        if guard.is_true:
+            return [ast.Assign([flag], ast.Constant(True)), _assign(f"i{k}", value)]
+        if guard.is_false:
+            return [ast.Assign([flag], ast.Constant(False)), _assign(f"i{k}", default)]
+        return [ast.Assign([flag], self.ref(guard)),
+                _assign(f"i{k}", ast.IfExp(self.ref(guard), value, default))]
+
+    def emit(self) -> ast.stmt:
+        """Append (or yield) the successor: its bytes, its label bits, and with inputs
+        the choice codes and the active input indices."""
+        packed = []
+        for v, nxt in zip(self.system.state_vars, self.nexts):
+            value = self.ref(nxt)
+            if isinstance(v.sort, IntSort) and v.sort.low != 0:
+                value = ast.BinOp(value, ast.Sub(), ast.Constant(v.sort.low))
+            packed.append(value)
+        bits: ast.expr = ast.Constant(0)
+        for j, label in enumerate(self.labels):
+            bit = ast.IfExp(self.ref(label), ast.Constant(1 << j), ast.Constant(0))
+            bits = ast.BinOp(bits, ast.BitOr(), bit)
+        item = [ast.Call(_name("bytes"), [ast.Tuple(packed, ast.Load())], []), bits]
+        if self.with_inputs:
+            active = ast.parse("tuple(k for k, a in enumerate(act) if a)", mode="eval").body
+            item += [ast.Call(_name("tuple"), [_name("ch")], []), active]
+            return ast.Expr(ast.Yield(ast.Tuple(item, ast.Load())))
+        return ast.Expr(ast.Call(ast.Attribute(_name("out"), "append", ast.Load()),
+                                 [ast.Tuple(item, ast.Load())], []))
+
+
+def _repeat(value, times: int) -> ast.expr:
+    return ast.BinOp(ast.List([ast.Constant(value)], ast.Load()), ast.Mult(),
+                     ast.Constant(times))
+
+
+_BINARY = {Op.ADD: ast.Add, Op.SUB: ast.Sub, Op.MUL: ast.Mult}
+_COMPARE = {Op.EQ: ast.Eq, Op.LT: ast.Lt, Op.LE: ast.LtE}
+
+
+def _operation(op: Op, args: list[ast.expr]) -> ast.expr:
+    if op is Op.NOT:
+        return ast.UnaryOp(ast.Not(), args[0])
+    if op is Op.AND:
+        return ast.BoolOp(ast.And(), args)
+    if op is Op.OR:
+        return ast.BoolOp(ast.Or(), args)
+    if op in _COMPARE:
+        return ast.Compare(args[0], [_COMPARE[op]()], [args[1]])
+    if op in _BINARY:
+        return ast.BinOp(args[0], _BINARY[op](), args[1])
+    if op is Op.NEG:
+        return ast.UnaryOp(ast.USub(), args[0])
+    if op is Op.ITE:
+        return ast.IfExp(args[0], args[1], args[2])
+    raise AssertionError(f"no code for {op}")
+
+
+_ODOMETER = """
+k = top
+while k >= 0:
+    if act[k] and ch[k] < limits[k]:
+        ch[k] += 1
+        break
+    ch[k] = 0
+    k -= 1
+else:
+    DONE
+start = k
 """
 
 
-def _odometer(generator: bool) -> list[ast.stmt]:
-    """Advance the choice vector: the last active input that can still grow grows, the
-    active inputs after it restart; when none can grow, every choice has been made and
-    the function returns (a generator just stops). A fixed template, parsed per use."""
-    body = ast.parse(_ODOMETER).body[0].body
-    if generator:
-        body[-1].orelse = [ast.Return(None)]
+def _odometer(done: ast.stmt) -> list[ast.stmt]:
+    """Advance the choices from input `top` down (see the module docstring); `done` ends
+    the function when every choice has been made. A fixed template, parsed per use."""
+    body = ast.parse(_ODOMETER).body
+    body[1].orelse = [done]
     return body

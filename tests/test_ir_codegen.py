@@ -1,0 +1,143 @@
+"""The generated successor function agrees with the reference evaluator.
+
+Hypothesis draws small transition systems (Bool, Int and Enum state variables; inputs
+whose guards read the state and earlier inputs; next-state functions, labels and a
+conjunctive input constraint over everything) and, for every state, the successors of
+`compile_system` must be exactly those obtained by enumerating every input valuation
+with `btverify.ir.expr.evaluate`: inactive inputs at their first value, the constraint
+true, each valuation once. Both the list and the generator (`with_inputs`) forms are
+checked, the latter also for the active inputs it reports.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+from hypothesis import given, settings, strategies as st
+
+from btverify.ir.codegen import compile_system, decode, encode
+from btverify.ir.expr import BOOL, EnumSort, ExprManager, IntSort, evaluate, sort_size
+from btverify.ir.system import InputVar, StateVar, TransitionSystem, default_value
+
+COLOUR = EnumSort("colour", ("red", "green", "blue"))
+SMALL = IntSort(0, 3)
+OFFSET = IntSort(-1, 1)
+SORTS = (BOOL, SMALL, OFFSET, COLOUR)
+
+
+def _expr(data, m, sort, names, depth):
+    """A random expression of `sort` over the variables `names` (name -> sort)."""
+    same = [n for n, s in names.items() if s == sort
+            or (isinstance(s, IntSort) and isinstance(sort, IntSort))]
+    leaf = depth <= 0 or data.draw(st.integers(0, 3)) == 0
+    if leaf:
+        if same and data.draw(st.booleans()):
+            name = data.draw(st.sampled_from(same))
+            var = m.var(name, names[name])
+            if isinstance(sort, IntSort) and var.sort != sort:
+                return m.ite(m.in_range(var, sort), var, m.const(sort.low))
+            return var
+        return m.const(data.draw(st.sampled_from(sort.values())), sort)
+    sub = depth - 1
+    if isinstance(sort, type(BOOL)):
+        kind = data.draw(st.sampled_from(("not", "and", "or", "eq", "lt", "ite")))
+        if kind == "not":
+            return m.not_(_expr(data, m, BOOL, names, sub))
+        if kind in ("and", "or"):
+            parts = [_expr(data, m, BOOL, names, sub) for _ in range(data.draw(st.integers(2, 4)))]
+            return m.and_(*parts) if kind == "and" else m.or_(*parts)
+        if kind == "eq":
+            other = data.draw(st.sampled_from(SORTS))
+            return m.eq(_expr(data, m, other, names, sub), _expr(data, m, other, names, sub))
+        if kind == "lt":
+            return m.lt(_expr(data, m, SMALL, names, sub), _expr(data, m, SMALL, names, sub))
+    elif isinstance(sort, IntSort) and data.draw(st.booleans()):
+        a, b = _expr(data, m, SMALL, names, sub), _expr(data, m, OFFSET, names, sub)
+        total = m.add(a, b) if data.draw(st.booleans()) else m.sub(a, b)
+        return m.ite(m.in_range(total, sort), total, m.const(sort.high))
+    return m.ite(_expr(data, m, BOOL, names, sub), _expr(data, m, sort, names, sub),
+                 _expr(data, m, sort, names, sub))
+
+
+@st.composite
+def systems(draw):
+    data = draw(st.data())
+    m = ExprManager()
+    state = {f"x{k}": draw(st.sampled_from(SORTS)) for k in range(draw(st.integers(1, 4)))}
+    names = dict(state)
+    inputs = []
+    for k in range(draw(st.integers(0, 4))):
+        sort = draw(st.sampled_from(SORTS))
+        guard = _expr(data, m, BOOL, names, 2) if draw(st.booleans()) else m.TRUE
+        inputs.append(InputVar(f"u{k}", sort, f"input {k}", guard))
+        names[f"u{k}"] = sort
+    nexts = {n: _expr(data, m, s, names, 3) for n, s in state.items()}
+    constraint = m.and_(*(_expr(data, m, BOOL, names, 1)
+                          for _ in range(draw(st.integers(0, 3)))))
+    labels = [_expr(data, m, BOOL, state, 2) for _ in range(draw(st.integers(0, 2)))]
+    init = {n: m.const(default_value(s), s) for n, s in state.items()}
+    system = TransitionSystem(m, tuple(StateVar(n, s) for n, s in state.items()),
+                              tuple(inputs), init, nexts, constraint)
+    return system, labels
+
+
+def _reference(system, labels, values):
+    """Every successor of the state `values` by enumeration: (bytes, label bits,
+    active input indices)."""
+    out = []
+    domains = [i.sort.values() for i in system.inputs]
+    for choice in itertools.product(*domains):
+        env = dict(values)
+        active = []
+        for k, (i, v) in enumerate(zip(system.inputs, choice)):
+            if evaluate(i.guard, env):
+                active.append(k)
+            elif v != default_value(i.sort):
+                break
+            env[i.name] = v
+        else:
+            if not evaluate(system.input_constraint, env):
+                continue
+            new = {v.name: evaluate(system.next[v.name], env) for v in system.state_vars}
+            bits = sum(1 << j for j, label in enumerate(labels) if evaluate(label, new))
+            packed = bytes(encode(v.sort, new[v.name]) for v in system.state_vars)
+            out.append((packed, bits, tuple(active)))
+    return sorted(out)
+
+
+@settings(max_examples=150, deadline=None)
+@given(drawn=systems())
+def test_successors_match_enumeration(drawn):
+    system, labels = drawn
+    plain = compile_system(system, labels)
+    detailed = compile_system(system, labels, with_inputs=True)
+    sizes = [range(sort_size(v.sort)) for v in system.state_vars]
+    for codes in itertools.product(*sizes):
+        state = bytes(codes)
+        values = {v.name: decode(v.sort, c) for v, c in zip(system.state_vars, codes)}
+        expected = _reference(system, labels, values)
+        assert sorted(plain.successors(state, plain.limits)) == \
+            sorted((t, bits) for t, bits, _ in expected)
+        assert sorted((t, bits, active)
+                      for t, bits, _codes, active in detailed.successors(state, detailed.limits)) \
+            == expected
+
+
+def test_deep_chains_compile_without_recursion():
+    """A next-state function 10000 operators deep, each node used once (so inlined)."""
+    m = ExprManager()
+    x, y = m.var("x", BOOL), m.var("y", SMALL)
+    u = m.var("u", BOOL)
+    value = x
+    for k in range(5000):
+        value = m.or_(m.and_(value, m.eq(y, m.const(k % 4))), m.and_(u, m.eq(y, m.const(k % 3))))
+    system = TransitionSystem(m, (StateVar("x", BOOL), StateVar("y", SMALL)),
+                              (InputVar("u", BOOL, "u", m.TRUE),),
+                              {"x": m.FALSE, "y": m.const(0, SMALL)}, {"x": value, "y": y},
+                              m.TRUE)
+    compiled = compile_system(system)
+    for x0, y0 in itertools.product((False, True), range(4)):
+        got = sorted(compiled.successors(bytes([x0, y0]), compiled.limits))
+        expected = sorted((bytes([evaluate(value, {"x": x0, "y": y0, "u": b}), y0]), 0)
+                          for b in (False, True))
+        assert got == expected
