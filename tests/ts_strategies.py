@@ -148,10 +148,8 @@ def leaf_model(draw, node_id: str, kind: str) -> LeafModel:
                      writes=writes, effects=effects)
 
 
-@st.composite
-def environments(draw) -> Environment:
-    leaves = {node_id: draw(leaf_model(node_id, kind)) for node_id, kind in CUSTOM.items()
-              if draw(st.integers(0, 4)) > 0}
+def environment(leaves: dict[str, LeafModel]) -> Environment:
+    """The generated trees' environment with these leaf models."""
     sensors = {name: Sensor(name, domain, HERE) for name, domain in SENSORS.items()}
     world = {name: WorldVariable(name, domain, initial, HERE)
              for name, (domain, initial) in WORLD.items()}
@@ -159,6 +157,12 @@ def environments(draw) -> Environment:
                        tick_period_ms=TICK_MS, blackboard=dict(INITIAL),
                        blackboard_domains=dict(DOMAINS), sensors=sensors, world=world,
                        leaves=leaves, assumptions={}, properties={})
+
+
+@st.composite
+def environments(draw) -> Environment:
+    return environment({node_id: draw(leaf_model(node_id, kind))
+                        for node_id, kind in CUSTOM.items() if draw(st.integers(0, 4)) > 0})
 
 
 # ---------------------------------------------------------------- trees
@@ -236,9 +240,9 @@ def _leaf(draw, names: _Names, indent: str) -> str:
 
 @st.composite
 def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...]) -> str:
-    choices = ["leaf"] * 3
+    choices = ["leaf"]
     if depth > 0:
-        choices += ["control"] * 2 + ["decorator"] * 2
+        choices += ["control"] * 3 + ["decorator"] * 2
         if subtrees:
             choices.append("subtree")
     what = draw(st.sampled_from(choices))
@@ -332,6 +336,15 @@ def _subtree_instance(draw, names: _Names, indent: str, subtrees: tuple[str, ...
     if draw(st.booleans()):
         pairs.append(("_autoremap", "true"))
     return f"{indent}<SubTree{_attributes(pairs)}/>\n"
+
+
+def document(main: str, *subtrees: str) -> str:
+    """A document around the XML of a main tree body (and of `Sub0`, `Sub1`, ...)."""
+    trees = "".join(f'  <BehaviorTree ID="Sub{k}">\n{body}\n  </BehaviorTree>\n'
+                    for k, body in enumerate(subtrees))
+    return (f'<root BTCPP_format="4" main_tree_to_execute="Main">\n'
+            f'  <BehaviorTree ID="Main">\n{main}\n  </BehaviorTree>\n'
+            + trees + MODELS + "</root>\n")
 
 
 MODELS = """  <TreeNodesModel>
