@@ -59,6 +59,7 @@ class _Plan:
     assumptions: list[tuple[str, ast.Formula]]
     atoms: dict[ast.Atom, object]
     nodes: list
+    notes: list[str]
 
 
 def verify(tree_path: str, spec_path: str | None = None,
@@ -73,8 +74,10 @@ def verify(tree_path: str, spec_path: str | None = None,
     tree = expand(document, options.main_tree or env.main_tree)
     compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
+    notes = [f"{note.location}: {note.message}" for note in document.notes
+             if note.severity == "warning"]
     for spec in selected:
-        _plan(compilation, env, spec)
+        notes += _plan(compilation, env, spec).notes
     if options.trace_dir:
         os.makedirs(options.trace_dir, exist_ok=True)
     results = []
@@ -86,8 +89,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
-        notes=tuple(f"{note.location}: {note.message}" for note in document.notes
-                    if note.severity == "warning"),
+        notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         seconds=time.perf_counter() - started)
 
@@ -109,8 +111,8 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     """Parse a property and its assumptions and compile their atoms."""
     formula = parse_formula(spec.formula.text, spec.formula.location)
     compiler = AtomCompiler(compilation, spec.formula)
-    for name in spec.nodes:
-        compiler.node_named(name, spec.location)
+    notes = [note for name in spec.nodes
+             if (note := compiler.node_named(name, spec.location)) is not None]
     atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
     assumptions = []
     names = env.assumptions if spec.assumptions is None else spec.assumptions
@@ -122,7 +124,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
             if isinstance(a, ast.Atom) and a not in atoms:
                 atoms[a] = assumption_atoms(a)
         assumptions.append((name, parsed))
-    return _Plan(spec, formula, assumptions, atoms, compiler.nodes)
+    return _Plan(spec, formula, assumptions, atoms, compiler.nodes, notes)
 
 
 def _check(compilation, env: Environment, plan: _Plan, options: Options,

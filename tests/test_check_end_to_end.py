@@ -159,3 +159,10 @@ def test_a_counterexample_that_does_not_replay_is_an_internal_error(monkeypatch)
     with pytest.raises(InternalError, match="does not replay"):
         check("keeps_moving")
     assert main(["check", TREE, "--spec", SPEC, "--property", "keeps_moving"]) == 4
+
+
+def test_a_missing_node_in_the_nodes_list_is_a_note():
+    report = check("names_a_removed_node")
+    assert only(report).verdict is Verdict.HOLDS
+    assert [n.id for n in only(report).nodes] == ["MoveTo"]
+    assert any('no node is called "Dock"' in note for note in report.notes)

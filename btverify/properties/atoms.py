@@ -167,11 +167,17 @@ class AtomCompiler:
             self.nodes.append(inst)
         return inst
 
-    def node_named(self, text: str, location) -> None:
-        """Resolve a name from a property's `nodes` list (an error at `location`)."""
-        inst = self.compilation.resolve_node(text, location)
+    def node_named(self, text: str, location) -> str | None:
+        """Resolve a name from a property's `nodes` list. Those names only say what to
+        point at in a report, so one that names no node (or several) is not fatal: the
+        message is returned, for the report's notes."""
+        try:
+            inst = self.compilation.resolve_node(text, location)
+        except InputError as error:
+            return f"{location}: `nodes`: {error.message}"
         if inst not in self.nodes:
             self.nodes.append(inst)
+        return None
 
     # -- typing -----------------------------------------------------------------------
 
