@@ -123,3 +123,19 @@ def test_async_leaf_model_effects_reach_the_world(tmp_path):
     _, states, endings = run(tmp_path, '<Job/>', ticks=2, leaves={"Job": job})
     assert [s["world.moving"] for s in states] == [True, False]
     assert endings == {"end"}
+
+
+def test_async_leaf_model_reads_its_conditions_only_when_it_may_complete(tmp_path):
+    job = LeafModel("Job", "async_action", HERE, running=Duration(1, None),
+                    outcomes=(Outcome("SUCCESS", Source("i1 > 0", HERE)),))
+    _, states, endings = run(tmp_path, '<Job/>', ticks=2, leaves={"Job": job})
+    assert [s["error"] for s in states] == [False, True]
+    assert endings == {"error"}
+
+
+def test_a_status_already_enabled_does_not_read_its_later_conditions(tmp_path):
+    check = LeafModel("Check", "condition", HERE, outcomes=(
+        Outcome("SUCCESS", Source("i0 == 0", HERE)),
+        Outcome("SUCCESS", Source("i1 > 0", HERE))))
+    _, states, endings = run(tmp_path, '<Check/>', ticks=1, leaves={"Check": check})
+    assert states[0]["error"] is False and endings == {"end"}

@@ -35,7 +35,8 @@ from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
 from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
 from btverify.compiler.controls.parallel import PARALLEL
 from btverify.compiler.controls.parallel_all import PARALLEL_ALL
-from btverify.compiler.controls.reactive_sequence import REACTIVE_FALLBACK, REACTIVE_SEQUENCE
+from btverify.compiler.controls.reactive_fallback import REACTIVE_FALLBACK
+from btverify.compiler.controls.reactive_sequence import REACTIVE_SEQUENCE
 from btverify.compiler.controls.sequence import ASYNC_SEQUENCE, SEQUENCE
 from btverify.compiler.controls.sequence_with_memory import SEQUENCE_WITH_MEMORY
 from btverify.compiler.controls.switch import SWITCHES
@@ -44,11 +45,12 @@ from btverify.compiler.decorators.delay import DelayCompiler
 from btverify.compiler.decorators.entry_updated import SKIP_UNLESS_UPDATED, WAIT_VALUE_UPDATE
 from btverify.compiler.decorators.loop import LOOPS
 from btverify.compiler.decorators.precondition import PRECONDITION
-from btverify.compiler.decorators.repeat import REPEAT, RETRY
+from btverify.compiler.decorators.force_result import FORCE_FAILURE, FORCE_SUCCESS
+from btverify.compiler.decorators.inverter import INVERTER
+from btverify.compiler.decorators.keep_running_until_failure import KEEP_RUNNING_UNTIL_FAILURE
+from btverify.compiler.decorators.repeat import REPEAT
+from btverify.compiler.decorators.retry import RETRY
 from btverify.compiler.decorators.run_once import RUN_ONCE
-from btverify.compiler.decorators.simple import (
-    FORCE_FAILURE, FORCE_SUCCESS, INVERTER, KEEP_RUNNING_UNTIL_FAILURE,
-)
 from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.decorators.timeout import TimeoutCompiler
 from btverify.compiler.domains import domain_sort, value_of
@@ -166,7 +168,7 @@ class Compilation:
             if sensor.constraint is not None:
                 sort = domain_sort(f"sensor.{name}", sensor.domain)
                 c.state(f"prev.sensor.{name}", sort, f"previous sample of sensor {name}",
-                        None, sensor.location)
+                        sort.values()[0], sensor.location)
 
     def _tick(self) -> None:
         c, m = self.context, self.manager

@@ -7,7 +7,9 @@ Async actions (StatefulActionNode, src/action_node.cpp): ticked IDLE they run
 return it without running anything. Each of `onStart`/`onRunning` chooses to continue
 (RUNNING) or complete with an outcome: completing needs at least `running.low` RUNNING
 ticks behind it, continuing is impossible after `running.high` of them (unbounded: always
-possible), and an action none of whose outcomes is enabled keeps RUNNING. Effects:
+possible), and an action none of whose outcomes is enabled keeps RUNNING; the `when`
+conditions are evaluated only when completing is possible (so only then can reading
+them be a run-time error). Effects:
 `on_start` when started, `on_running` at each `onRunning`, `on_success`/`on_failure` on
 completion (after the `writes` to output ports), `on_halted` when halted while RUNNING.
 
@@ -58,10 +60,21 @@ class ModelLeaf(NodeCompiler):
     def outcomes(self) -> tuple[Outcome, ...]:
         return self.model.outcomes or (Outcome("SUCCESS"), Outcome("FAILURE"))
 
-    def enabled(self, c: TickContext, inst: Instance, outcome: Outcome, g: Expr) -> Expr:
-        if outcome.when is None:
-            return c.m.TRUE
-        return c.scripts.condition(inst.scope, outcome.when.text, g, outcome.when.location)
+    def enabled(self, c: TickContext, inst: Instance, g: Expr) -> dict[str, Expr]:
+        """Which completions the model allows, its `when` conditions evaluated under `g`
+        in the model's order; a status already enabled does not evaluate its later
+        conditions (so cannot fail on them), as `btverify.leafmodels` does."""
+        m = c.m
+        enabled = {"SUCCESS": m.FALSE, "FAILURE": m.FALSE}
+        for outcome in self.outcomes():
+            if outcome.when is None:
+                holds = m.TRUE
+            else:
+                asks = m.and_(g, m.not_(enabled[outcome.status]))
+                holds = c.scripts.condition(inst.scope, outcome.when.text, asks,
+                                            outcome.when.location)
+            enabled[outcome.status] = m.or_(enabled[outcome.status], holds)
+        return enabled
 
     def effect(self, c: TickContext, inst: Instance, name: str, g: Expr) -> None:
         script = self.model.effects.get(name)
@@ -105,10 +118,7 @@ class ModelLeaf(NodeCompiler):
 
     def tick_sync(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
-        enabled = {"SUCCESS": m.FALSE, "FAILURE": m.FALSE}
-        for outcome in self.outcomes():
-            enabled[outcome.status] = m.or_(enabled[outcome.status],
-                                            self.enabled(c, inst, outcome, g))
+        enabled = self.enabled(c, inst, g)
         none = m.not_(m.or_(*enabled.values()))
         allowed = {"SUCCESS": enabled["SUCCESS"], "FAILURE": m.or_(enabled["FAILURE"], none)}
         choice = self.choose(c, inst, SYNC_CHOICE, g, allowed)
@@ -139,10 +149,7 @@ class ModelLeaf(NodeCompiler):
             m.ite(starting, m.const(0), m.const(1))
         may_complete = m.le(m.const(d.low), so_far)
         may_continue = m.TRUE if d.high is None else m.lt(so_far, m.const(d.high))
-        enabled = {"SUCCESS": m.FALSE, "FAILURE": m.FALSE}
-        for outcome in self.outcomes():
-            enabled[outcome.status] = m.or_(enabled[outcome.status],
-                                            self.enabled(c, inst, outcome, acting))
+        enabled = self.enabled(c, inst, m.and_(acting, may_complete))
         finishing = {s: m.and_(may_complete, e) for s, e in enabled.items()}
         allowed = {"RUNNING": m.or_(may_continue, m.not_(m.or_(*finishing.values()))),
                    **finishing}

@@ -1,5 +1,5 @@
-"""ReactiveSequence and ReactiveFallback (BT.CPP src/controls/reactive_sequence.cpp,
-src/controls/reactive_fallback.cpp).
+"""ReactiveSequence (BT.CPP src/controls/reactive_sequence.cpp), and the reactive
+machinery ReactiveFallback shares (`btverify.compiler.controls.reactive_fallback`).
 
 Every tick starts again from child 0. The passing result (SUCCESS for the sequence)
 moves on; SKIPPED resets that child and moves on; RUNNING at child i resets every other
@@ -49,4 +49,3 @@ class ReactiveCompiler(NodeCompiler):
 
 
 REACTIVE_SEQUENCE = ReactiveCompiler("SUCCESS", "FAILURE", "src/controls/reactive_sequence.cpp")
-REACTIVE_FALLBACK = ReactiveCompiler("FAILURE", "SUCCESS", "src/controls/reactive_fallback.cpp")

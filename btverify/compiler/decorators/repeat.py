@@ -1,4 +1,5 @@
-"""Repeat and RetryUntilSuccessful (BT.CPP src/decorators/repeat_node.cpp,
+"""Repeat (BT.CPP src/decorators/repeat_node.cpp; port `num_cycles`), and the looping
+machinery RetryUntilSuccessful shares (`btverify.compiler.decorators.retry`, BT.CPP
 src/decorators/retry_node.cpp).
 
 Both loop within one tick. A counted result (SUCCESS for Repeat, FAILURE for Retry)
@@ -74,4 +75,3 @@ class LoopingDecorator(NodeCompiler):
 
 
 REPEAT = LoopingDecorator("num_cycles", "SUCCESS", "src/decorators/repeat_node.cpp")
-RETRY = LoopingDecorator("num_attempts", "FAILURE", "src/decorators/retry_node.cpp")
