@@ -1,4 +1,4 @@
-"""Compile a transition system into a Python successor function (built with `ast`).
+"""Compile a transition system into a Python successor function.
 
 The explicit engine spends its time computing successors, so each transition system is
 turned into one generated function instead of being interpreted node by node:
@@ -32,7 +32,12 @@ Within a segment, values used more than once (or by a later level) are locals, t
 are inlined in their single user, so `ite`, `and`, `or` stay lazy. Code generation walks
 expressions with explicit stacks (deep DAGs cannot overflow Python's stack), and an
 inlined expression taller than `_MAX_INLINE_HEIGHT` is split into locals so that Python's
-own compiler does not recurse too deep either.
+parser (which limits nesting) accepts it.
+
+The function is emitted as Python source and compiled with `compile` (building the
+same code as `ast` nodes costs several times more than the search itself on the
+benchmark family); every operator is parenthesised, names are `sK` (state variable
+K), `iK` (input K) and `eN` (expression node N).
 
 `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
 freezes input k at its first value (used when rebuilding traces on a full system).
@@ -45,7 +50,6 @@ chosen).
 
 from __future__ import annotations
 
-import ast
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -55,8 +59,8 @@ from btverify.ir.expr import (
 from btverify.ir.system import TransitionSystem
 
 _MAX_INLINE_HEIGHT = 40
-"""Taller inlined expressions are cut into locals (CPython's compiler recurses on the
-expression tree)."""
+"""Taller inlined expressions are cut into locals (CPython's tokenizer accepts at most
+200 nested parentheses)."""
 
 _STATE = -1
 """The level of what reads no input."""
@@ -88,17 +92,12 @@ def _runtime(sort: Sort, value) -> int:
 
 @dataclass
 class CompiledSystem:
-    """The generated successor function of a system and what it needs; `module` is the
-    generated code (`source` renders it)."""
+    """The generated successor function of a system, its source, and what it needs."""
 
     system: TransitionSystem
     successors: Callable
     limits: list[int]
-    module: ast.Module
-
-    @property
-    def source(self) -> str:
-        return ast.unparse(self.module)
+    source: str
 
     def initial_states(self) -> list[bytes]:
         """Every initial state (variables without `init` take every value)."""
@@ -131,11 +130,11 @@ def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                              "by the explicit engine")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
-    module = _Generator(system, label_exprs, with_inputs).module()
+    source = _Generator(system, label_exprs, with_inputs).source()
     namespace: dict = {}
-    exec(compile(module, "<btverify successors>", "exec"), namespace)
+    exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
-    return CompiledSystem(system, namespace["successors"], limits, module)
+    return CompiledSystem(system, namespace["successors"], limits, source)
 
 
 def _conjuncts(e: Expr) -> list[Expr]:
@@ -144,17 +143,9 @@ def _conjuncts(e: Expr) -> list[Expr]:
     return list(e.args) if e.op is Op.AND else [e]
 
 
-def _name(identifier: str) -> ast.Name:
-    return ast.Name(identifier, ast.Load())
-
-
-def _assign(name: str, value: ast.expr) -> ast.stmt:
-    return ast.Assign([ast.Name(name, ast.Store())], value)
-
-
 class _Generator:
-    """One system's generated function. Analysis (`levels`, which nodes become locals)
-    happens in the constructor, emission in `module`."""
+    """One system's generated function. Analysis (levels, which nodes become locals)
+    happens in the constructor, emission in `source`."""
 
     def __init__(self, system: TransitionSystem, labels: list[Expr], with_inputs: bool):
         self.system = system
@@ -195,31 +186,34 @@ class _Generator:
                 if level[a.uid] < level[node.uid]:
                     crossing.add(a.uid)
         local = {n.uid for n in self.order
-                 if n.op not in (Op.CONST, Op.VAR)
+                 if n.op is not Op.CONST and n.op is not Op.VAR
                  and (uses.get(n.uid, 0) > 1 or n.uid in crossing)}
-        local.update(r.uid for r in roots if r.op not in (Op.CONST, Op.VAR))
+        local.update(r.uid for r in roots if r.op is not Op.CONST and r.op is not Op.VAR)
         return local
 
     # ---- expressions
-    def ref(self, node: Expr) -> ast.expr:
-        """A reference to a value already computed: a constant, a variable, a local."""
+    def ref(self, node: Expr) -> str:
+        """A value already computed: a constant, a variable, a defined local."""
         if node.op is Op.CONST:
-            return ast.Constant(_runtime(node.sort, node.value))
-        return _name(self.names[node.uid])
+            return repr(_runtime(node.sort, node.value))
+        return self.names[node.uid]
 
     def is_leaf(self, node: Expr) -> bool:
-        return node.op in (Op.CONST, Op.VAR) or node.uid in self.defined
+        return node.op is Op.CONST or node.op is Op.VAR or node.uid in self.defined
 
-    def define(self, node: Expr, block: list[ast.stmt]) -> None:
+    def define(self, node: Expr, block: list[str], indent: str) -> None:
         """Append `eN = <node>` to `block`, inlining the arguments that are not locals."""
-        block.append(_assign(self.names.setdefault(node.uid, f"e{node.uid}"),
-                             self.inline(node, block)))
-        self.defined.add(node.uid)
+        value = self.inline(node, block, indent)
+        block.append(f"{indent}{self.local_name(node)} = {value}")
 
-    def inline(self, top: Expr, block: list[ast.stmt]) -> ast.expr:
-        """The expression of `top` with every argument that is not yet a defined local
+    def local_name(self, node: Expr) -> str:
+        self.defined.add(node.uid)
+        return self.names.setdefault(node.uid, f"e{node.uid}")
+
+    def inline(self, top: Expr, block: list[str], indent: str) -> str:
+        """The code of `top` with every argument that is not yet a defined local
         inlined; inlined parts taller than `_MAX_INLINE_HEIGHT` become locals first."""
-        built: dict[int, tuple[ast.expr, int]] = {}
+        built: dict[int, tuple[str, int]] = {}
         stack = [(top, False)]
         while stack:
             node, ready = stack.pop()
@@ -237,20 +231,17 @@ class _Generator:
                     continue
                 code, h = built[a.uid]
                 if h >= _MAX_INLINE_HEIGHT:
-                    self.names.setdefault(a.uid, f"e{a.uid}")
-                    block.append(_assign(self.names[a.uid], code))
-                    self.defined.add(a.uid)
-                    code, h = self.ref(a), 0
+                    name = self.local_name(a)
+                    block.append(f"{indent}{name} = {code}")
+                    code, h = name, 0
                 parts.append(code)
                 height = max(height, h)
-            built[node.uid] = (_operation(node.op, parts), height + 1)
+            built[node.uid] = (_OPERATIONS[node.op](parts), height + 1)
         return built[top.uid][0]
 
     # ---- the function
-    def module(self) -> ast.Module:
-        system = self.system
-        inputs = system.inputs
-        last = len(inputs) - 1
+    def source(self) -> str:
+        inputs = self.system.inputs
         by_level: dict[int, list[Expr]] = {}
         for node in self.order:
             if node.uid in self.local:
@@ -258,125 +249,99 @@ class _Generator:
         checks: dict[int, list[Expr]] = {}
         for c in self.constraint:
             checks.setdefault(self.level[c.uid], []).append(c)
-        done: ast.stmt = ast.Return(None if self.with_inputs else _name("out"))
+        done = "return" if self.with_inputs else "return out"
 
-        body: list[ast.stmt] = self.unpack()
-        body.append(_assign("out", ast.List([], ast.Load())))
+        lines = ["def successors(state, limits):"]
+        lines += self.unpack()
+        lines.append("    out = []")
         for node in by_level.get(_STATE, []):
-            self.define(node, body)
+            self.define(node, lines, "    ")
         for c in checks.get(_STATE, []):
-            body.append(ast.If(ast.UnaryOp(ast.Not(), self.ref(c)), [done], []))
-        body += [_assign("ch", _repeat(0, len(inputs))),
-                 _assign("act", _repeat(False, len(inputs))),
-                 _assign("start", ast.Constant(0))]
-
-        one_pass: list[ast.stmt] = []
+            lines.append(f"    if not {self.ref(c)}: {done}")
+        lines += [f"    ch = [0] * {len(inputs)}",
+                  f"    act = [False] * {len(inputs)}",
+                  "    start = 0",
+                  "    while True:",
+                  f"        top = {len(inputs) - 1}",
+                  "        while True:"]
         for k in range(len(inputs)):
-            segment = self.read_input(k)
+            lines.append(f"            if start <= {k}:")
+            lines += self.read_input(k)
             for node in by_level.get(k, []):
-                self.define(node, segment)
+                self.define(node, lines, " " * 16)
             for c in checks.get(k, []):
-                segment.append(ast.If(ast.UnaryOp(ast.Not(), self.ref(c)),
-                                      [_assign("top", ast.Constant(k)), ast.Break()], []))
-            one_pass.append(ast.If(ast.Compare(_name("start"), [ast.LtE()], [ast.Constant(k)]),
-                                   segment, []))
-        one_pass += [self.emit(), ast.Break()]
-        loop = [_assign("top", ast.Constant(last)),
-                ast.While(ast.Constant(True), one_pass, [])] + _odometer(done)
-        body.append(ast.While(ast.Constant(True), loop, []))
-        func = ast.FunctionDef(
-            "successors",
-            ast.arguments([], [ast.arg("state"), ast.arg("limits")], None, [], [], None, []),
-            body, [], None)
-        return ast.fix_missing_locations(ast.Module([func], []))
+                lines += [f"                if not {self.ref(c)}:",
+                          f"                    top = {k}",
+                          "                    break"]
+        lines += ["            " + self.emit(), "            break"]
+        lines += ["        " + line for line in _ODOMETER.format(done=done).splitlines()]
+        return "\n".join(lines) + "\n"
 
-    def unpack(self) -> list[ast.stmt]:
+    def unpack(self) -> list[str]:
         """`s0, s1, ... = state`, then bools as bools and ints with their offset."""
         variables = self.system.state_vars
         if not variables:
             return []
-        target = ast.Tuple([ast.Name(f"s{k}", ast.Store()) for k in range(len(variables))],
-                           ast.Store())
-        out: list[ast.stmt] = [ast.Assign([target], _name("state"))]
+        out = ["    " + "".join(f"s{k}, " for k in range(len(variables))) + "= state"]
         for k, v in enumerate(variables):
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
-                out.append(_assign(f"s{k}", ast.BinOp(_name(f"s{k}"), ast.Add(),
-                                                      ast.Constant(v.sort.low))))
+                out.append(f"    s{k} = s{k} + {v.sort.low}")
             elif isinstance(v.sort, BoolSort):
-                out.append(_assign(f"s{k}", ast.Compare(_name(f"s{k}"), [ast.Eq()],
-                                                        [ast.Constant(1)])))
+                out.append(f"    s{k} = s{k} == 1")
         return out
 
-    def read_input(self, k: int) -> list[ast.stmt]:
+    def read_input(self, k: int) -> list[str]:
         """`act[k] = guard; ik = ch[k] (as a value) if act[k] else the first value`."""
         sort = self.system.inputs[k].sort
         guard = self.guards[k]
-        code = ast.Subscript(_name("ch"), ast.Constant(k), ast.Load())
         if isinstance(sort, IntSort) and sort.low != 0:
-            value = ast.BinOp(code, ast.Add(), ast.Constant(sort.low))
+            value = f"ch[{k}] + {sort.low}"
         elif isinstance(sort, BoolSort):
-            value = ast.Compare(code, [ast.Eq()], [ast.Constant(1)])
+            value = f"ch[{k}] == 1"
         else:
-            value = code
-        default = ast.Constant(_runtime(sort, sort.values()[0]))
-        flag = ast.Subscript(_name("act"), ast.Constant(k), ast.Store())
+            value = f"ch[{k}]"
+        default = repr(_runtime(sort, sort.values()[0]))
+        pad = " " * 16
         if guard.is_true:
-            return [ast.Assign([flag], ast.Constant(True)), _assign(f"i{k}", value)]
+            return [f"{pad}act[{k}] = True", f"{pad}i{k} = {value}"]
         if guard.is_false:
-            return [ast.Assign([flag], ast.Constant(False)), _assign(f"i{k}", default)]
-        return [ast.Assign([flag], self.ref(guard)),
-                _assign(f"i{k}", ast.IfExp(self.ref(guard), value, default))]
+            return [f"{pad}act[{k}] = False", f"{pad}i{k} = {default}"]
+        g = self.ref(guard)
+        return [f"{pad}act[{k}] = {g}", f"{pad}i{k} = ({value}) if {g} else {default}"]
 
-    def emit(self) -> ast.stmt:
+    def emit(self) -> str:
         """Append (or yield) the successor: its bytes, its label bits, and with inputs
         the choice codes and the active input indices."""
         packed = []
         for v, nxt in zip(self.system.state_vars, self.nexts):
             value = self.ref(nxt)
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
-                value = ast.BinOp(value, ast.Sub(), ast.Constant(v.sort.low))
-            packed.append(value)
-        bits: ast.expr = ast.Constant(0)
-        for j, label in enumerate(self.labels):
-            bit = ast.IfExp(self.ref(label), ast.Constant(1 << j), ast.Constant(0))
-            bits = ast.BinOp(bits, ast.BitOr(), bit)
-        item = [ast.Call(_name("bytes"), [ast.Tuple(packed, ast.Load())], []), bits]
+                value = f"{value} - {v.sort.low}"
+            packed.append(value + ", ")
+        bits = " | ".join(f"({1 << j} if {self.ref(label)} else 0)"
+                          for j, label in enumerate(self.labels)) or "0"
+        item = f"bytes(({''.join(packed)})), {bits}"
         if self.with_inputs:
-            active = ast.parse("tuple(k for k, a in enumerate(act) if a)", mode="eval").body
-            item += [ast.Call(_name("tuple"), [_name("ch")], []), active]
-            return ast.Expr(ast.Yield(ast.Tuple(item, ast.Load())))
-        return ast.Expr(ast.Call(ast.Attribute(_name("out"), "append", ast.Load()),
-                                 [ast.Tuple(item, ast.Load())], []))
+            return f"yield {item}, tuple(ch), tuple(k for k, a in enumerate(act) if a)"
+        return f"out.append(({item}))"
 
 
-def _repeat(value, times: int) -> ast.expr:
-    return ast.BinOp(ast.List([ast.Constant(value)], ast.Load()), ast.Mult(),
-                     ast.Constant(times))
+_OPERATIONS = {
+    Op.NOT: lambda a: f"(not {a[0]})",
+    Op.AND: lambda a: "(" + " and ".join(a) + ")",
+    Op.OR: lambda a: "(" + " or ".join(a) + ")",
+    Op.EQ: lambda a: f"({a[0]} == {a[1]})",
+    Op.LT: lambda a: f"({a[0]} < {a[1]})",
+    Op.LE: lambda a: f"({a[0]} <= {a[1]})",
+    Op.ADD: lambda a: f"({a[0]} + {a[1]})",
+    Op.SUB: lambda a: f"({a[0]} - {a[1]})",
+    Op.MUL: lambda a: f"({a[0]} * {a[1]})",
+    Op.NEG: lambda a: f"(-{a[0]})",
+    Op.ITE: lambda a: f"({a[1]} if {a[0]} else {a[2]})",
+}
+"""The code of each operator applied to the code of its arguments."""
 
-
-_BINARY = {Op.ADD: ast.Add, Op.SUB: ast.Sub, Op.MUL: ast.Mult}
-_COMPARE = {Op.EQ: ast.Eq, Op.LT: ast.Lt, Op.LE: ast.LtE}
-
-
-def _operation(op: Op, args: list[ast.expr]) -> ast.expr:
-    if op is Op.NOT:
-        return ast.UnaryOp(ast.Not(), args[0])
-    if op is Op.AND:
-        return ast.BoolOp(ast.And(), args)
-    if op is Op.OR:
-        return ast.BoolOp(ast.Or(), args)
-    if op in _COMPARE:
-        return ast.Compare(args[0], [_COMPARE[op]()], [args[1]])
-    if op in _BINARY:
-        return ast.BinOp(args[0], _BINARY[op](), args[1])
-    if op is Op.NEG:
-        return ast.UnaryOp(ast.USub(), args[0])
-    if op is Op.ITE:
-        return ast.IfExp(args[0], args[1], args[2])
-    raise AssertionError(f"no code for {op}")
-
-
-_ODOMETER = """
+_ODOMETER = """\
 k = top
 while k >= 0:
     if act[k] and ch[k] < limits[k]:
@@ -385,14 +350,7 @@ while k >= 0:
     ch[k] = 0
     k -= 1
 else:
-    DONE
-start = k
-"""
-
-
-def _odometer(done: ast.stmt) -> list[ast.stmt]:
-    """Advance the choices from input `top` down (see the module docstring); `done` ends
-    the function when every choice has been made. A fixed template, parsed per use."""
-    body = ast.parse(_ODOMETER).body
-    body[1].orelse = [done]
-    return body
+    {done}
+start = k"""
+"""Advance the choices from input `top` down (see the module docstring); `done` ends
+the function when every choice has been made."""
