@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from btverify.ir.expr import Expr, Op, free_vars, substitute
-from btverify.ir.system import TransitionSystem
+from btverify.ir.expr import Expr, Op, substitute_all
+from btverify.ir.system import InputVar, TransitionSystem
 
 
 @dataclass(frozen=True)
@@ -53,44 +53,50 @@ def _constants(system: TransitionSystem, nexts: dict[str, Expr]) -> dict[str, Ex
 
 def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     m = system.manager
+    names = [v.name for v in system.state_vars]
+    inputs = [i.name for i in system.inputs]
     nexts = dict(system.next)
     constraint = system.input_constraint
-    guards = {i.name: i.guard for i in system.inputs}
+    guards = [i.guard for i in system.inputs]
+    targets = list(targets)
     fixed = _constants(system, nexts)
     while fixed:
-        nexts = {k: substitute(e, fixed) for k, e in nexts.items() if k not in fixed}
-        constraint = substitute(constraint, fixed)
-        guards = {k: substitute(g, fixed) for k, g in guards.items()}
-        targets = [substitute(t, fixed) for t in targets]
+        kept = [n for n in names if n in nexts and n not in fixed]
+        new = substitute_all([nexts[n] for n in kept] + [constraint] + guards + targets, fixed)
+        nexts = dict(zip(kept, new))
+        constraint = new[len(kept)]
+        guards = new[len(kept) + 1:len(kept) + 1 + len(guards)]
+        targets = new[len(kept) + 1 + len(guards):]
         fixed = _constants(system, nexts)
-    constants = tuple(sorted(set(system.next) - set(nexts)))
+    constants = tuple(n for n in names if n not in nexts)
     conjuncts = _conjuncts(constraint)
-    conjunct_vars = [{v.value for v in free_vars(c)} for c in conjuncts]
-    inputs = {i.name for i in system.inputs}
-    keep: set[str] = set()
-    work = [v.value for v in free_vars(targets)] if targets else []
-    while work:
-        name = work.pop()
-        if name in keep:
-            continue
-        keep.add(name)
-        if name in nexts:
-            work.extend(v.value for v in free_vars(nexts[name]))
-        elif name in inputs:
-            work.extend(v.value for v in free_vars(guards[name]))
-            for c, names in zip(conjuncts, conjunct_vars):
-                if name in names:
-                    work.extend(names)
-    kept_inputs = tuple(i.__class__(i.name, i.sort, i.label, guards[i.name])
-                        for i in system.inputs if i.name in keep)
-    kept_state = tuple(v for v in system.state_vars if v.name in keep)
-    kept_constraint = m.and_(*(c for c, names in zip(conjuncts, conjunct_vars)
-                               if names & keep))
+    reads = {name: e.support for name, e in nexts.items()}
+    for name, guard in zip(inputs, guards):
+        reads[name] = guard.support
+    input_mask = m.mask(inputs)
+    for c in conjuncts:  # an input's conjuncts matter wherever the input does
+        for var in m.variables_of(c.support & input_mask):
+            reads[var.value] |= c.support
+    keep = 0
+    pending = 0
+    for t in targets:
+        pending |= t.support
+    while pending:
+        keep |= pending
+        found = pending
+        pending = 0
+        for var in m.variables_of(found):
+            pending |= reads.get(var.value, 0)
+        pending &= ~keep
+    kept_names = {var.value for var in m.variables_of(keep)}
+    kept_inputs = tuple(InputVar(i.name, i.sort, i.label, g)
+                        for i, g in zip(system.inputs, guards) if i.name in kept_names)
+    kept_state = tuple(v for v in system.state_vars if v.name in kept_names)
+    kept_constraint = m.and_(*(c for c in conjuncts if c.support & keep))
     sliced = TransitionSystem(m, kept_state, kept_inputs,
-                              {k: e for k, e in system.init.items() if k in keep},
+                              {k: e for k, e in system.init.items() if k in kept_names},
                               {v.name: nexts[v.name] for v in kept_state}, kept_constraint)
     return Slice(sliced,
-                 tuple(v.name for v in system.state_vars
-                       if v.name not in keep and v.name not in constants),
-                 tuple(i.name for i in system.inputs if i.name not in keep),
+                 tuple(n for n in names if n not in kept_names and n in nexts),
+                 tuple(n for n in inputs if n not in kept_names),
                  constants, tuple(targets))

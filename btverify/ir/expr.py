@@ -121,6 +121,8 @@ class Op(enum.Enum):
     NEG = "neg"
     ITE = "ite"
 
+    __hash__ = object.__hash__  # members are singletons; Enum's own hash is Python code
+
 
 class Expr:
     """One interned node. `value` is the constant (bool, int, or enum string) of a CONST,
@@ -551,23 +553,39 @@ def evaluate(expr: Expr, assignment: Mapping[str, object]):
 
 def substitute(expr: Expr, mapping: Mapping[str, Expr]) -> Expr:
     """`expr` with every variable named in `mapping` replaced (simplifying on the way)."""
-    m = expr.manager
+    return substitute_all([expr], mapping)[0]
+
+
+def substitute_all(exprs: list[Expr], mapping: Mapping[str, Expr]) -> list[Expr]:
+    """`substitute` on each of `exprs` (of one manager), sharing the work on their
+    common sub-terms; expressions that read no variable of `mapping` are returned as
+    they are."""
+    if not exprs:
+        return []
+    m = exprs[0].manager
+    touched = m.mask(mapping)
     done: dict[int, Expr] = {}
     rebuild = {
         Op.NOT: m.not_, Op.AND: m.and_, Op.OR: m.or_, Op.EQ: m.eq, Op.LT: m.lt,
         Op.LE: m.le, Op.ADD: m.add, Op.SUB: m.sub, Op.MUL: m.mul, Op.NEG: m.neg,
         Op.ITE: m.ite,
     }
-    for node in postorder([expr]):
-        if node.op is Op.CONST:
-            done[node.uid] = node
-        elif node.op is Op.VAR:
-            done[node.uid] = mapping.get(node.value, node)
-        else:
-            args = [done[a.uid] for a in node.args]
-            same = all(x is y for x, y in zip(args, node.args))
-            done[node.uid] = node if same else rebuild[node.op](*args)
-    return done[expr.uid]
+    for root in exprs:
+        stack = [(root, False)]
+        while stack:
+            node, ready = stack.pop()
+            if node.uid in done:
+                continue
+            if not node.support & touched:
+                done[node.uid] = node
+            elif node.op is Op.VAR:
+                done[node.uid] = mapping[node.value]
+            elif ready:
+                done[node.uid] = rebuild[node.op](*(done[a.uid] for a in node.args))
+            else:
+                stack.append((node, True))
+                stack.extend((a, False) for a in node.args if a.uid not in done)
+    return [done[e.uid] for e in exprs]
 
 
 _INFIX = {Op.AND: " & ", Op.OR: " | ", Op.EQ: " == ", Op.LT: " < ", Op.LE: " <= ",
