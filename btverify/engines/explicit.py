@@ -205,7 +205,8 @@ class _Search:
 
     def fair_lasso(self, product: _Product) -> tuple[list[bytes] | None, int | None]:
         """The reachable product graph (system state bytes + one byte of automaton
-        state), its SCCs, and a lasso through a fair one."""
+        state), its SCCs, and a lasso through a fair one. The successors of a system
+        state are computed once, whatever the automaton states it is paired with."""
         successors, limits = self.compiled.successors, self.compiled.limits
         out_edges, accepting = product.edges, product.accepting
         self.all_labels = (1 << product.sets) - 1
@@ -225,13 +226,19 @@ class _Search:
                 queue.append((s, 0))
         self.sample = states[0] if states else None
         budget = self.budget
+        system_successors: dict[bytes, list[tuple[bytes, int]]] = {}
         while queue:
             s, depth = queue.popleft()
             self.depth = max(self.depth, depth)
             here = ids[s]
             out = edges[here]
             moves = out_edges[s[-1]]
-            for t, bits in successors(s[:-1], limits):
+            system_state = s[:-1]
+            following = system_successors.get(system_state)
+            if following is None:
+                following = successors(system_state, limits)
+                system_successors[system_state] = following
+            for t, bits in following:
                 for guard, dst in moves:
                     if not bits >> guard & 1:
                         continue
