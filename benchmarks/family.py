@@ -69,7 +69,7 @@ on_halted = "world.navigating = false"
 [leaves.Dock]
 kind = "async_action"
 running = [1, "inf"]
-outcomes = ["SUCCESS"]
+outcomes = ["SUCCESS", "FAILURE"]
 on_success = "world.docked = true"
 {sensor_leaves}"""
 
