@@ -7,7 +7,9 @@ when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). No
 models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each.
 
 State: the status of every instance (`status.<uid>`), node memories (`index.<uid>`,
-`count.<uid>`, ...), blackboard entries (`bb.<key>`), world variables (`world.<name>`),
+`count.<uid>`, ...), blackboard entries (`bb.<key>`, with `presence.<key>` when the entry
+can be absent or empty, and `updated.<uid>` flags of the nodes watching it,
+`btverify.compiler.entries`), world variables (`world.<name>`),
 leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
 a latched `error` flag when some tick can raise a run-time error. Inputs: one sample
 per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),

@@ -20,7 +20,7 @@ property asks for them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 from btverify.document import Location, NodeKind

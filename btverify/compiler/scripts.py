@@ -16,7 +16,9 @@ abstraction cannot express (reals, `/`, string concatenation, bitwise operators)
 Blackboard keys: `@key` is the root's `key`; inside a SubTree a key follows the
 instance's remapping (`port="{key}"` links to the parent, `_autoremap` shares keys not
 starting with `_`, a literal remapping is a string constant), else it is local to the
-SubTree. Entry variables are `bb.<key>` (root) and `bb.<scope>.<key>`.
+SubTree. Entry variables are `bb.<key>` (root) and `bb.<scope>.<key>`; whether an entry
+exists and holds a value, and reading one that does not (a run-time error), is
+`btverify.compiler.entries`.
 
 Sensors are read through `read_sensor`, which records the guard under which each sensor
 is read in this tick; the compiler turns that into the sensor input's guard.
@@ -121,10 +123,6 @@ class ScriptCompiler:
         key = pointer_key(key_text) or key_text.strip()
         return self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
                             inst.node.location)
-
-    def entry(self, scope: int, key: str, where: Location | None) -> Expr:
-        """The state variable of a blackboard entry, declared on first use."""
-        return self.entries.variable((scope, key), where)
 
     def read_name(self, scope: int, name: ast.Name, g: Expr, where: Location | None):
         key = name.key

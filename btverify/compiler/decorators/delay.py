@@ -7,7 +7,7 @@ until it completes, then the node is ready to start a new delay. Halt cancels th
 
 from __future__ import annotations
 
-from btverify.compiler.context import TickContext, literal_int
+from btverify.compiler.context import TickContext
 from btverify.compiler.decorators.timer import TimerCompiler
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
