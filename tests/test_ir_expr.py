@@ -1,6 +1,8 @@
 """Hash-consing and simplification of IR expressions."""
 
-from btverify.ir.expr import BOOL, EnumSort, ExprManager, IntSort, evaluate, free_vars
+from btverify.ir.expr import (
+    BOOL, EnumSort, ExprManager, IntSort, evaluate, free_vars, substitute_all,
+)
 
 STATUS = EnumSort("s", ("IDLE", "RUNNING", "SUCCESS"))
 
@@ -40,3 +42,32 @@ def test_intervals_decide_comparisons_and_overflow():
     assert bumped.sort == IntSort(1, 4)
     fits = m.in_range(bumped, IntSort(0, 3))
     assert not fits.is_true and evaluate(fits, {"i": 3}) is False
+
+
+def test_equality_through_a_long_chain_needs_no_recursion():
+    """`eq` pushed through 5000 nested `ite`s (a Sequence's result chain is as long as
+    its children), then checked on every branch of the chain and on its default."""
+    m = ExprManager()
+    x = m.var("x", STATUS)
+    conds = [m.var(f"c{k}", BOOL) for k in range(5000)]
+    chain = m.ite_chain([(c, m.const(STATUS.values_[k % 3], STATUS))
+                         for k, c in enumerate(conds)], x)
+    running = m.eq(chain, m.const("RUNNING", STATUS))
+    assert running.op.value != "eq"
+    for k in (0, 1, 4999):
+        values = {c.value: j == k for j, c in enumerate(conds)}
+        assert evaluate(running, {**values, "x": "IDLE"}) is (STATUS.values_[k % 3] == "RUNNING")
+    nothing = {c.value: False for c in conds}
+    assert evaluate(running, {**nothing, "x": "RUNNING"}) is True
+    assert evaluate(running, {**nothing, "x": "IDLE"}) is False
+
+
+def test_support_masks_give_free_variables_and_substitution():
+    m = ExprManager()
+    a, b, c = m.var("a", BOOL), m.var("b", BOOL), m.var("c", BOOL)
+    e = m.or_(m.and_(a, b), m.not_(c))
+    assert free_vars(e) == {a, b, c}
+    assert e.support & m.mask(["b"]) and not m.and_(a, c).support & m.mask(["b"])
+    shared = m.and_(a, b)
+    first, second, untouched = substitute_all([e, m.ite(c, shared, a), c], {"b": m.TRUE})
+    assert first is m.or_(a, m.not_(c)) and second is a and untouched is c

@@ -177,7 +177,14 @@ class ExprManager:
         return len(self._table)
 
     def _make(self, op: Op, args: tuple[Expr, ...], sort: Sort, value=None) -> Expr:
-        key = (op, args, sort, value, type(value))
+        """The interned node. An operator node's sort follows from its arguments, so
+        it is keyed by them alone; a constant by its value, type and sort."""
+        if op is Op.CONST:
+            key = (op, value, type(value), sort)
+        elif op is Op.VAR:
+            key = (op, value)
+        else:
+            key = (op, args)
         node = self._table.get(key)
         if node is None:
             if op is Op.VAR:
@@ -212,8 +219,15 @@ class ExprManager:
 
     def _own(self, *exprs: Expr) -> None:
         for e in exprs:
-            if not isinstance(e, Expr) or e.manager is not self:
+            if e.__class__ is not Expr or e.manager is not self:
                 raise TypeError(f"not an expression of this manager: {e!r}")
+
+    def _own_bool(self, e: Expr) -> None:
+        """`_own` and `_need_bool` in one (the hot path of the boolean constructors)."""
+        if e.__class__ is not Expr or e.manager is not self:
+            raise TypeError(f"not an expression of this manager: {e!r}")
+        if e.sort.__class__ is not BoolSort:
+            raise TypeError(f"expected a Bool expression, got {e.sort}: {e!r}")
 
     # ---- leaves
     def const(self, value, sort: Sort | None = None) -> Expr:
@@ -247,8 +261,7 @@ class ExprManager:
 
     # ---- boolean
     def not_(self, a: Expr) -> Expr:
-        self._own(a)
-        _need_bool(a)
+        self._own_bool(a)
         if a.op is Op.CONST:
             return self.FALSE if a.value else self.TRUE
         if a.op is Op.NOT:
@@ -262,26 +275,26 @@ class ExprManager:
         return self._junction(Op.OR, args)
 
     def _junction(self, op: Op, args: Iterable[Expr]) -> Expr:
-        unit, zero = (True, False) if op is Op.AND else (False, True)
+        unit, zero = (self.TRUE, self.FALSE) if op is Op.AND else (self.FALSE, self.TRUE)
         flat: dict[int, Expr] = {}
         stack = list(args)
+        const, negation = Op.CONST, Op.NOT
         while stack:
             a = stack.pop()
-            self._own(a)
-            _need_bool(a)
-            if a.op is Op.CONST:
-                if a.value is zero:
-                    return self.const(zero)
+            self._own_bool(a)
+            if a.op is const:
+                if a is zero:
+                    return zero
                 continue
             if a.op is op and len(a.args) <= _FLATTEN_LIMIT:
                 stack.extend(a.args)
                 continue
             flat[a.uid] = a
         for a in flat.values():
-            if a.op is Op.NOT and a.args[0].uid in flat:
-                return self.const(zero)
+            if a.op is negation and a.args[0].uid in flat:
+                return zero
         if not flat:
-            return self.const(unit)
+            return unit
         if len(flat) == 1:
             return next(iter(flat.values()))
         return self._make(op, tuple(flat[k] for k in sorted(flat)), BOOL)
@@ -302,22 +315,47 @@ class ExprManager:
             return self.const(a.value == b.value)
         if a.op is Op.CONST:
             a, b = b, a
-        if isinstance(a.sort, BoolSort):
+        if a.sort.__class__ is IntSort and b.sort.__class__ is IntSort:
+            if a.sort.high < b.sort.low or b.sort.high < a.sort.low:
+                return self.FALSE
+        if b.op is Op.CONST and a.op is Op.ITE and _has_const_branch(a):
+            return self._eq_through_ite(a, b)
+        return self._eq_leaf(a, b)
+
+    def _eq_leaf(self, a: Expr, b: Expr) -> Expr:
+        """`a == b` for `a` not a constant and not an `ite` to push through."""
+        if a.sort.__class__ is BoolSort:
             if b.op is Op.CONST:
                 return a if b.value else self.not_(a)
             if a.op is Op.NOT and b.op is Op.NOT:
                 return self.eq(a.args[0], b.args[0])
-        if isinstance(a.sort, IntSort) and isinstance(b.sort, IntSort):
-            if a.sort.high < b.sort.low or b.sort.high < a.sort.low:
-                return self.FALSE
-        if b.op is Op.CONST and a.op is Op.ITE:
-            then, other = a.args[1], a.args[2]
-            if then.op is Op.CONST or other.op is Op.CONST:
-                return self.ite(a.args[0], self.eq(then, b), self.eq(other, b))
-        if b.op is Op.CONST and isinstance(a.sort, EnumSort) and len(a.sort.values_) == 1:
+        if b.op is Op.CONST and a.sort.__class__ is EnumSort and len(a.sort.values_) == 1:
             return self.TRUE
         first, second = (a, b) if a.uid < b.uid else (b, a)
         return self._make(Op.EQ, (first, second), BOOL)
+
+    def _eq_through_ite(self, a: Expr, b: Expr) -> Expr:
+        """`ite(c, t, e) == b` as `ite(c, t == b, e == b)` for a constant `b`, down a
+        chain of `ite`s with a constant branch, iteratively (chains are as long as a
+        Sequence has children)."""
+        spine = []
+        node = a
+        while node.op is Op.ITE and _has_const_branch(node):
+            spine.append(node)
+            then, other = node.args[1], node.args[2]
+            if then.op is Op.CONST and other.op is Op.CONST:
+                node = None
+                break
+            node = other if then.op is Op.CONST else then
+        result = None if node is None else self.eq(node, b)
+        for cond, then, other in (n.args for n in reversed(spine)):
+            if result is None:
+                result = self.ite(cond, self.eq(then, b), self.eq(other, b))
+            elif then.op is Op.CONST:
+                result = self.ite(cond, self.eq(then, b), result)
+            else:
+                result = self.ite(cond, result, self.eq(other, b))
+        return result
 
     def ne(self, a: Expr, b: Expr) -> Expr:
         return self.not_(self.eq(a, b))
@@ -405,9 +443,9 @@ class ExprManager:
 
     # ---- if-then-else
     def ite(self, c: Expr, t: Expr, e: Expr) -> Expr:
-        self._own(c, t, e)
-        _need_bool(c)
-        sort = _join_sorts(t.sort, e.sort)
+        self._own_bool(c)
+        self._own(t, e)
+        sort = t.sort if t.sort is e.sort else _join_sorts(t.sort, e.sort)
         if c.op is Op.CONST:
             return t if c.value else e
         if t is e:
@@ -418,7 +456,7 @@ class ExprManager:
             return self.ite(c, t.args[1], e)
         if e.op is Op.ITE and e.args[0] is c:
             return self.ite(c, t, e.args[2])
-        if isinstance(sort, BoolSort):
+        if sort.__class__ is BoolSort:
             if t.op is Op.CONST:
                 return self.or_(c, e) if t.value else self.and_(self.not_(c), e)
             if e.op is Op.CONST:
@@ -431,6 +469,10 @@ class ExprManager:
         for cond, value in reversed(list(cases)):
             result = self.ite(cond, value, result)
         return result
+
+
+def _has_const_branch(e: Expr) -> bool:
+    return e.args[1].op is Op.CONST or e.args[2].op is Op.CONST
 
 
 _FLATTEN_LIMIT = 4
