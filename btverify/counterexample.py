@@ -28,6 +28,7 @@ from btverify.ir.system import default_value
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.loader import load as load_tree
 from btverify.spec.load import load as load_spec
+from btverify.userfile import read_bytes
 
 TRACE_FORMAT = "btverify-trace"
 TRACE_VERSION = 1
@@ -131,13 +132,18 @@ class Trace:
 
 
 def read_trace(path: str) -> Trace:
+    raw = read_bytes(path, "trace", hint="traces are written by `btverify check --trace-dir DIR`")
     try:
-        with open(path, encoding="utf-8") as handle:
-            data = json.load(handle)
-    except OSError as error:
-        raise InputError(f"cannot read trace {path}: {error.strerror}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise InputError(f"not a JSON trace file: {error}", Location(path, 1)) from None
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise InputError("not a JSON trace file: it is not valid UTF-8",
+                         Location(path, 1)) from None
+    except json.JSONDecodeError as error:
+        raise InputError(f"not a JSON trace file: {error.msg}",
+                         Location(path, error.lineno, error.colno)) from None
+    except RecursionError:
+        raise InputError("not a btverify trace file: it nests arrays or objects too deeply",
+                         Location(path, 1)) from None
     return Trace.from_json(data, path)
 
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from btverify import __version__
+from btverify.document import Location
 from btverify.errors import InputError
 from btverify.executor import (
     Blackboard, Callback, Clock, ConditionNode, CreationError, EngineError, Executor,
@@ -25,6 +26,7 @@ from btverify.executor.builtin_leaf import BuiltinCondition
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.script.values import EMPTY
+from btverify.userfile import read_bytes
 
 ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
 
@@ -52,13 +54,18 @@ class Scenario:
 
 
 def load_scenario(path: str) -> Scenario:
+    data = read_bytes(path, "scenario")
     try:
-        with open(path, encoding="utf-8") as handle:
-            raw = json.load(handle)
-    except OSError as error:
-        raise InputError(f"cannot read scenario {path}: {error.strerror}") from None
+        raw = json.loads(data.decode("utf-8"))
+    except UnicodeDecodeError as error:
+        line = data[:error.start].count(b"\n") + 1
+        raise InputError("the scenario is not valid UTF-8", Location(path, line)) from None
     except json.JSONDecodeError as error:
-        raise InputError(f"{path}:{error.lineno}:{error.colno}: not JSON: {error.msg}") from None
+        raise InputError(f"not JSON: {error.msg}",
+                         Location(path, error.lineno, error.colno)) from None
+    except RecursionError:
+        raise InputError("the scenario nests arrays or objects too deeply",
+                         Location(path, 1)) from None
     return parse_scenario(raw, path)
 
 

@@ -33,6 +33,7 @@ from lxml import etree
 
 from btverify.document import Location, Note
 from btverify.errors import InputError
+from btverify.userfile import read_bytes
 
 MAX_BYTES = 16 * 1024 * 1024
 """Largest file accepted (the largest real tree we know is 1.6 MB)."""
@@ -69,16 +70,7 @@ class ParsedXml:
 def parse_file(path: str | Path) -> ParsedXml:
     """Read and parse `path`; every problem is an `InputError` naming file:line:col."""
     name = str(path)
-    try:
-        size = Path(path).stat().st_size
-        if size > MAX_BYTES:
-            raise InputError(
-                f"file is {size} bytes, more than the {MAX_BYTES} accepted",
-                Location(name, 1), hint="behaviour trees are far smaller; is this the right file?",
-                rule="xml-too-large")
-        data = Path(path).read_bytes()
-    except OSError as error:
-        raise InputError(f"cannot read file: {error.strerror}", Location(name, 1)) from None
+    data = read_bytes(name, "XML file", MAX_BYTES, oversize_rule="xml-too-large")
     return parse_bytes(data, name)
 
 

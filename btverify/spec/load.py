@@ -29,6 +29,7 @@ from btverify.properties.parser import parse_formula
 from btverify.script.lexer import Dialect
 from btverify.script.parser import parse_expression, parse_script
 from btverify.spec.positions import Path, Positions, locate
+from btverify.userfile import read_bytes
 
 DEFAULT_TICK_PERIOD_MS = 100
 
@@ -47,6 +48,10 @@ OUTCOME_STATUSES = ("SUCCESS", "FAILURE")
 ASSUME_KEYS = ("formula", "description")
 PROPERTY_KEYS = ("formula", "sentence", "nodes", "assumptions")
 SENSOR_CHANGES = ("any", "stable")
+
+MAX_INT_DOMAIN = 1 << 16
+"""Most values an int domain may have: btverify enumerates domains (the explicit engine
+explores at most 256 values per variable), so a wider range is a mistake, not a model."""
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -71,12 +76,8 @@ class _File:
 
 
 def _read(path: str, referenced_at: Location | None) -> _File:
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read()
-    except OSError as error:
-        raise InputError(f"cannot read spec file {path}: {error.strerror}", referenced_at,
-                         hint="check the path (imports are relative to the importing file)")
+    raw = read_bytes(path, "spec file", referenced_at=referenced_at,
+                     hint="check the path (imports are relative to the importing file)")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -84,9 +85,13 @@ def _read(path: str, referenced_at: Location | None) -> _File:
         raise InputError("the spec file is not valid UTF-8", Location(path, line))
     try:
         data = tomllib.loads(text)
+        positions = locate(text, path)
     except tomllib.TOMLDecodeError as error:
         raise _toml_error(path, str(error)) from None
-    return _File(path, data, locate(text, path))
+    except RecursionError:  # both tomllib and the scanner recurse per nesting level
+        raise InputError("the spec nests arrays or inline tables too deeply",
+                         Location(path, 1), hint="a spec needs a few levels at most") from None
+    return _File(path, data, positions)
 
 
 def _toml_error(path: str, message: str) -> InputError:
@@ -117,6 +122,8 @@ def _read_with_imports(path: str) -> list[_File]:
         imports = entry.optional("import")
         if imports is not None:
             for item in imports.items_of(str, "a file name"):
+                if "\0" in item.value:
+                    raise item.error("a file name cannot contain a NUL character")
                 target = os.path.join(os.path.dirname(path), item.value)
                 visit(os.path.normpath(target), item.location, chain + (real,))
         done.add(real)
@@ -278,7 +285,14 @@ def _domain(fields: dict[str, _Entry], owner: _Entry) -> Domain:
         bounds = fields["range"].items_of(int, "integer")
         if len(bounds) != 2 or bounds[0].value > bounds[1].value:
             raise fields["range"].error("`range` must be `[low, high]` with low <= high")
-        return IntDomain(bounds[0].value, bounds[1].value)
+        low, high = bounds[0].value, bounds[1].value
+        if high - low + 1 > MAX_INT_DOMAIN:
+            raise fields["range"].error(
+                f"`range` has {high - low + 1} values, more than the {MAX_INT_DOMAIN} "
+                "a domain may have",
+                hint="a domain is an abstraction: keep only the values that matter "
+                     "(e.g. battery levels 0..3, not percents)")
+        return IntDomain(low, high)
     if "values" not in fields:
         raise owner.error(f"`{owner.dotted}` of type enum needs `values = [...]`",
                           at_key=True)
