@@ -144,8 +144,11 @@ class StrictOracle:
 
     def write(self, instance, port):
         key = f"{instance.uid}.{port}"
-        assert key in self.choices["writes"], f"{instance.path}: no value written to {port}"
-        return self.choices["writes"][key]
+        values = self.choices["write_list"].get(key, [])
+        k = self.used.get(key, 0)
+        self.used[key] = k + 1
+        assert k < len(values), f"{instance.path}: no value written to {port}"
+        return values[k]
 
 
 class Instrumented:
@@ -239,7 +242,13 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
         values = values_of([e.condition for e in sites], where)
         fired = [e for e in runtime_sites if values[e.condition.uid]]
         out_of_range = [e for e in range_sites if values[e.condition.uid]]
-        choices = comp.choices(after, {name: inputs[name] for name in active})
+        chosen = {i.name: inputs[i.name] for i in system.inputs if i.name in active}
+        choices = comp.choices(after, chosen)
+        choices["write_list"] = {}
+        for name, value in chosen.items():
+            if name.startswith("write."):
+                site = name[len("write."):].split("#")[0]
+                choices["write_list"].setdefault(site, []).append(value)
         oracle.next_tick(choices, {name: inputs.get(f"sensor.{name}", defaults[name])
                                    for name in env.sensors})
         if tick > 1:
