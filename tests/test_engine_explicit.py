@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import itertools
+
 from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, Verdict, check
-from btverify.ir.expr import BOOL, ExprManager, IntSort
+from btverify.ir.expr import BOOL, ExprManager, IntSort, evaluate
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 
 
@@ -110,3 +112,56 @@ def test_cone_of_influence_removes_unrelated_variables():
     assert result.verdict is Verdict.VIOLATED
     assert "removed 1 state variables, 1 inputs" in result.sliced
     assert "y" in result.trace[-1].state
+
+
+def test_fairness_expressions_are_justice_constraints():
+    """G F stepped as a fairness expression instead of automaton states: F x == 3 holds
+    under it; F x == 6 (beyond the counter's range) is violated by a lasso whose loop
+    steps at least once (the counter saturates at 5 and keeps stepping)."""
+    m, system, x = counter_system(5)
+    step_now = m.var("stepped", BOOL)
+    nexts = dict(system.next)
+    nexts["stepped"] = m.var("step", BOOL)
+    observed = TransitionSystem(m, system.state_vars + (StateVar("stepped", BOOL),),
+                                system.inputs, {"x": m.const(0), "stepped": m.FALSE},
+                                nexts, m.TRUE)
+
+    def never(value):
+        avoid = m.not_(m.eq(x, m.const(value)))
+        return Automaton(("q",), ("q",), (("q", avoid, "q"),), (frozenset({"q"}),))
+
+    assert check(BuchiQuery(observed, never(3), (step_now,))).verdict is Verdict.HOLDS
+    assert check(BuchiQuery(observed, never(3))).verdict is Verdict.VIOLATED
+    result = check(BuchiQuery(observed, never(6), (step_now,)))
+    assert result.verdict is Verdict.VIOLATED
+    loop = result.trace[result.loop_start:]
+    assert any(s.state["stepped"] for s in loop)
+    _assert_lasso(observed, result)
+
+
+def _assert_lasso(system, result):
+    """Every step of the trace is a transition of `system` (its inputs given), and some
+    input valuation leads from the last state back to the state at the loop start."""
+    def step(state, inputs):
+        values = {**state, **inputs}
+        return {v.name: evaluate(system.next[v.name], values) for v in system.state_vars}
+
+    state = result.trace_init
+    for s in result.trace:
+        assert step(state, s.inputs) == s.state
+        state = s.state
+    back = result.trace[result.loop_start].state
+    choices = [dict(zip([i.name for i in system.inputs], values))
+               for values in itertools.product(*(i.sort.values() for i in system.inputs))]
+    assert any(step(state, inputs) == back for inputs in choices)
+
+
+def test_every_fairness_expression_must_recur():
+    """Two fairness expressions that cannot both hold infinitely often (the counter
+    only grows): no fair run, so even `true` forever is not violated."""
+    m, system, x = counter_system(3)
+    low, high = m.lt(x, m.const(2)), m.eq(x, m.const(3))
+    anything = Automaton(("q",), ("q",), (("q", m.TRUE, "q"),), (frozenset({"q"}),))
+    assert check(BuchiQuery(system, anything, (low,))).verdict is Verdict.VIOLATED
+    assert check(BuchiQuery(system, anything, (high,))).verdict is Verdict.VIOLATED
+    assert check(BuchiQuery(system, anything, (low, high))).verdict is Verdict.HOLDS

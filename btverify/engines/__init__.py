@@ -13,15 +13,19 @@ kinds of query cover every property the property language produces:
     state and the new monitor values; the state before the first tick is not checked.
     The answer is a shortest counterexample (fewest ticks).
 
-`BuchiQuery(system, automaton)`
+`BuchiQuery(system, automaton, fairness)`
     Does the system have an infinite run accepted by `automaton`, a generalized Büchi
-    automaton (`Automaton`) over the system's states? The automaton reads, at position
-    i, the state after tick i+1: it starts in one of `initial` before the first tick and
-    takes an edge `(src, guard, dst)` whose guard holds in the new state at every tick.
-    A run is accepted when it visits some state of every set in `accepting` infinitely
-    often (no sets: every infinite run is accepted). Properties are checked by
-    searching the product of the system with the automaton of the negated property and
-    the fairness assumptions; an accepted run is a violation.
+    automaton (`Automaton`) over the system's states, on which every `fairness`
+    expression holds infinitely often? The automaton reads, at position i, the state
+    after tick i+1: it starts in one of `initial` before the first tick and takes an
+    edge `(src, guard, dst)` whose guard holds in the new state at every tick. A run is
+    accepted when it visits some state of every set in `accepting` infinitely often (no
+    sets: every infinite run is accepted) and each fairness expression (over the
+    system's state variables; NuSMV's JUSTICE) holds at infinitely many positions.
+    Properties are checked by searching the product of the system with the automaton of
+    the negated property; fairness assumptions G F p may be given either as part of the
+    automaton or, much cheaper (the automaton does not have to count them), as `p` in
+    `fairness`. An accepted run is a violation.
 
 `EngineResult`
     `verdict` (HOLDS, VIOLATED, UNKNOWN), `trace` for VIOLATED: one `Step` per tick,
@@ -77,6 +81,7 @@ class Automaton:
 class BuchiQuery:
     system: TransitionSystem
     automaton: Automaton
+    fairness: tuple[Expr, ...] = ()
 
 
 Query = SafetyQuery | BuchiQuery

@@ -5,13 +5,16 @@ Both kinds of query become one transition system with boolean *labels* on its st
 * safety: the system plus the monitor variables (whose next-state functions read the
   system's new state, so the system's next-state functions are substituted in), one
   label `bad`; breadth-first search gives a shortest path to a bad state;
-* Büchi: the synchronous product of the system with the automaton, as a system with one
-  more state variable (the automaton state, starting in a pre-initial state) and one more
-  input (the edge taken, constrained to leave the current automaton state with a guard
-  true in the new system state); one label per accepting set. The reachable graph is
-  stored (state ids, successor lists), its strongly connected components computed
-  (iterative Tarjan), and a component that is non-trivial and meets every accepting set
-  yields a lasso: a shortest path to it, then a cycle through each accepting set.
+* Büchi: the synchronous product of the system with the automaton: the system's labels
+  are the edge guards and the fairness expressions (evaluated on the new system
+  state), a product state is a system state plus one byte of automaton state (starting
+  in a pre-initial state), and its successors pair each system successor with every
+  edge out of the automaton state whose guard label is set. A product state's *marks*
+  are the accepting sets of its automaton state and the fairness expressions true in
+  its system state. The reachable graph is stored (state ids, successor lists), its
+  strongly connected components computed (iterative Tarjan), and a component that is
+  non-trivial and carries every mark yields a lasso: a shortest path to it, then a
+  cycle through each mark.
 
 Before exploring, the cone of influence of the labels is computed (`btverify.ir.coi`)
 and the slice compiled to Python (`btverify.ir.codegen`). Counterexamples are rebuilt
@@ -68,8 +71,8 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     if isinstance(query, SafetyQuery):
         full, labels, hidden = _safety_system(query)
     elif isinstance(query, BuchiQuery):
-        product = _product(query.automaton)
-        full, labels, hidden = query.system, product.guards, set()
+        product = _product(query.automaton, len(query.fairness))
+        full, labels, hidden = query.system, product.guards + list(query.fairness), set()
     else:
         raise TypeError(f"not a query: {query!r}")
     budget = _Budget(limits, progress)
@@ -89,8 +92,8 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
                           bytes_per_state=search.bytes_per_state())
     if path is not None:
         result.verdict = Verdict.VIOLATED
-        result.trace_init, result.trace = _rebuild(full, compiled, path, hidden)
-        result.loop_start = loop_start
+        result.trace_init, result.trace, result.loop_start = \
+            _rebuild(full, compiled, path, hidden, loop_start)
     elif budget.exceeded:
         result.verdict = Verdict.UNKNOWN
         result.reason = (f"{budget.exceeded} after {search.states} states, depth "
@@ -119,18 +122,20 @@ def _safety_system(query: SafetyQuery) -> tuple[TransitionSystem, list[Expr], se
 @dataclass(frozen=True)
 class _Product:
     """The automaton side of a Büchi search: edge guards are labels of the system's
-    new state (`guards`), `edges[q]` lists (guard index, destination) out of state q
-    (state `pre` = before the first tick), `accepting[q]` the bit mask of the accepting
-    sets q belongs to."""
+    new state (`guards`, followed by the `fairness` labels), `edges[q]` lists (guard
+    index, destination) out of state q (state `pre` = before the first tick),
+    `accepting[q]` the bit mask of the accepting sets q belongs to; marks are the
+    `sets` accepting bits followed by the `fairness` bits."""
 
     guards: list[Expr]
     edges: list[list[tuple[int, int]]]
     accepting: list[int]
     pre: int
     sets: int
+    fairness: int
 
 
-def _product(automaton: Automaton) -> _Product:
+def _product(automaton: Automaton, fairness: int) -> _Product:
     index = {q: k for k, q in enumerate(automaton.states)}
     pre = len(automaton.states)
     guards: list[Expr] = []
@@ -151,7 +156,7 @@ def _product(automaton: Automaton) -> _Product:
     sets = max(len(automaton.accepting), 1)
     if not automaton.accepting:
         accepting = [1] * pre + [0]
-    return _Product(guards, edges, accepting, pre, sets)
+    return _Product(guards, edges, accepting, pre, sets, fairness)
 
 
 # --------------------------------------------------------------------------- search
@@ -209,7 +214,8 @@ class _Search:
         state are computed once, whatever the automaton states it is paired with."""
         successors, limits = self.compiled.successors, self.compiled.limits
         out_edges, accepting = product.edges, product.accepting
-        self.all_labels = (1 << product.sets) - 1
+        sets, guard_count = product.sets, len(product.guards)
+        self.all_labels = (1 << (sets + product.fairness)) - 1
         ids: dict[bytes, int] = {}
         states: list[bytes] = []
         labels: list[int] = []
@@ -239,6 +245,7 @@ class _Search:
                 following = successors(system_state, limits)
                 system_successors[system_state] = following
             for t, bits in following:
+                fair = bits >> guard_count << sets
                 for guard, dst in moves:
                     if not bits >> guard & 1:
                         continue
@@ -249,7 +256,7 @@ class _Search:
                         k = len(states)
                         ids[u] = k
                         states.append(u)
-                        labels.append(accepting[dst])
+                        labels.append(accepting[dst] | fair)
                         edges.append([])
                         parent.append(here)
                         queue.append((u, depth + 1))
@@ -370,10 +377,16 @@ def _tarjan(edges: list[list[int]]):
 # --------------------------------------------------------------------------- traces
 
 def _rebuild(full: TransitionSystem, sliced: CompiledSystem, path: list[bytes],
-             hidden: set[str]):
+             hidden: set[str], loop_start: int | None = None):
     """The path of sliced states as a trace of the full system: at each step, a full
     successor agreeing with the next sliced state (inputs outside the slice first held at
-    their first value, then enumerated if that does not fit)."""
+    their first value, then enumerated if that does not fit).
+
+    For a lasso (`loop_start` indexes the trace, see `EngineResult`), the variables
+    outside the slice need not be back at their values when the sliced loop closes: the
+    loop is followed again until a full state recurs at the same place in it, and the
+    trace and its loop start are those of the full lasso. Returns (initial state,
+    steps, loop start)."""
     compiled = compile_system(full, with_inputs=True)
     positions = [k for k, v in enumerate(full.state_vars)
                  if sliced.system.is_state_var(v.name)]
@@ -384,27 +397,41 @@ def _rebuild(full: TransitionSystem, sliced: CompiledSystem, path: list[bytes],
     def project(state: bytes) -> bytes:
         return bytes(state[k] for k in positions)
 
-    start = next((s for s in compiled.initial_states() if project(s) == path[0]), None)
-    if start is None:
-        raise InternalError("counterexample: no initial state of the full system fits")
-    state = start
-    steps = []
-    for wanted in path[1:]:
-        chosen = None
+    def follow(state: bytes, wanted: bytes):
         for limits in (frozen, compiled.limits):
             for t, _bits, codes, active in compiled.successors(state, limits):
                 if project(t) == wanted:
-                    chosen = (t, codes, active)
-                    break
-            if chosen:
+                    return t, codes, active
+        raise InternalError("counterexample: the full system cannot follow the slice")
+
+    start = next((s for s in compiled.initial_states() if project(s) == path[0]), None)
+    if start is None:
+        raise InternalError("counterexample: no initial state of the full system fits")
+    wanted = path[1:]
+    loop = wanted[loop_start:] if loop_start is not None else []
+    seen: dict[tuple[int, bytes], int] = {}
+    state = start
+    taken = []
+    while True:
+        index = len(taken)
+        if loop_start is not None and index >= loop_start:
+            place = (index - loop_start) % len(loop)
+            if (place, state) in seen:  # from here on, the steps from there repeat
+                loop_start = seen[place, state]
                 break
-        if chosen is None:
-            raise InternalError("counterexample: the full system cannot follow the slice")
-        state, codes, active = chosen
+            seen[place, state] = index
+            target = loop[place]
+        elif index < len(wanted):
+            target = wanted[index]
+        else:
+            break
+        state, codes, active = follow(state, target)
+        taken.append((state, codes, active))
+    steps = []
+    for state, codes, active in taken:
         inputs = {k: v for k, v in compiled.decode_inputs(codes, active).items()
                   if k not in hidden}
         values = {k: v for k, v in compiled.decode_state(state).items() if k not in hidden}
         steps.append(Step(inputs, values))
     initial = {k: v for k, v in compiled.decode_state(start).items() if k not in hidden}
-    return initial, steps
-
+    return initial, steps, loop_start
