@@ -40,24 +40,20 @@ def safety_query(comp) -> SafetyQuery:
 
 
 def liveness_query(comp, n: int) -> BuchiQuery:
-    """The negation of F(face_found | docked again) under fairness G F !running(a):
-    an automaton that waits for the robot to leave the dock, then accepts the runs
-    that never reach the goal while every action infinitely often does not run."""
+    """The negation of F(face_found | docked again) under fairness G F !running(a): an
+    automaton that waits for the robot to leave the dock, then accepts the runs that
+    never reach the goal; the fairness assumptions are the query's fairness
+    expressions (one per action, as NuSMV's JUSTICE)."""
     m = comp.manager
     goal = m.or_(comp.world("face_found"), comp.world("docked"))
     names = list(ACTIONS) + [f"goto_{i}" for i in range(1, n + 1)]
-    idle = [m.not_(m.eq(comp.status(inst), m.const("RUNNING", comp.status(inst).sort)))
-            for inst in (comp.resolve_node(x) for x in names)]
-    states = ["docked"] + [f"wait{j}" for j in range(len(idle))]
-    edges = [("docked", comp.world("docked"), "docked"),
-             ("docked", m.not_(comp.world("docked")), "wait0")]
-    avoid = m.not_(goal)
-    for j, not_running in enumerate(idle):
-        here, after = f"wait{j}", f"wait{(j + 1) % len(idle)}"
-        edges.append((here, m.and_(avoid, not_running), after))
-        edges.append((here, m.and_(avoid, m.not_(not_running)), here))
-    return BuchiQuery(comp.system, Automaton(tuple(states), ("docked",), tuple(edges),
-                                             (frozenset({"wait0"}),)))
+    idle = tuple(m.not_(m.eq(comp.status(inst), m.const("RUNNING", comp.status(inst).sort)))
+                 for inst in (comp.resolve_node(x) for x in names))
+    edges = (("docked", comp.world("docked"), "docked"),
+             ("docked", m.not_(comp.world("docked")), "away"),
+             ("away", m.not_(goal), "away"))
+    automaton = Automaton(("docked", "away"), ("docked",), edges, (frozenset({"away"}),))
+    return BuchiQuery(comp.system, automaton, idle)
 
 
 def run_cell(directory: Path, n: int, k: int) -> list[dict]:
