@@ -5,7 +5,8 @@ Two kinds of evidence:
 * the real engine (BehaviorTree.CPP 4.8.2 through `behaviortreepy`) accepts every tree of
   the example (corrected, paper and mutants) and, with stub leaves standing for the ARI
   robot, runs the corrected trees through the scenarios the paper describes;
-* `btverify check` proves every property of their specs (exit 0).
+* `btverify check` proves every property of their specs (exit 0), and finds the
+  paper's versions (trees/paper/) violating the properties the correction repairs.
 
 The binding cannot declare ports for custom leaves, and BT.CPP rejects an attribute that
 is not a declared port, so the engine runs a copy of each file whose custom leaves keep
@@ -22,6 +23,9 @@ import sys
 
 import pytest
 from lxml import etree
+
+from btverify.check import Options, verify
+from btverify.engines import Verdict
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 TREES = ROOT / "trees"
@@ -251,3 +255,19 @@ def btverify(*arguments: str) -> subprocess.CompletedProcess:
 def test_every_property_of_the_corrected_tree_holds(stem):
     result = btverify("check", f"trees/{stem}.xml", "--spec", f"properties/{stem}.toml")
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+# The finding on the paper's version (docs/example-shapes.md): its face branches look
+# once, so a face that appears a tick late is never seen.
+PAPER_VIOLATES = {
+    "idle": ["proceeds_on_face"],
+    "look_for_user": ["stops_for_face", "target_gets_reminder"],
+}
+
+
+@pytest.mark.parametrize("stem", sorted(PAPER_VIOLATES))
+def test_the_paper_trees_violate_what_the_fix_repairs(stem):
+    report = verify(str(TREES / "paper" / f"{stem}.xml"), str(PROPERTIES / f"{stem}.toml"),
+                    Options(properties=tuple(PAPER_VIOLATES[stem])))
+    assert {r.name: r.verdict for r in report.results} == \
+        {name: Verdict.VIOLATED for name in PAPER_VIOLATES[stem]}
