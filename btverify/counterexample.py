@@ -105,30 +105,89 @@ class Trace:
 
     @staticmethod
     def from_json(data: Any, path: str) -> Trace:
-        """Read a trace written by `to_json`; a file that is not one is an InputError."""
+        """Read a trace written by `to_json`; a file that is not one, or one whose fields
+        do not have the types `to_json` writes, is an InputError."""
         where = Location(path, 1)
         if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
             raise InputError("not a btverify trace file", where,
                              hint="traces are written by `btverify check --trace-dir DIR`")
-        if data.get("version") != TRACE_VERSION:
-            raise InputError(f"trace format version {data.get('version')} is not supported "
+        version = data.get("version")
+        if version != TRACE_VERSION or isinstance(version, bool):
+            raise InputError(f"trace format version {json.dumps(version)} is not supported "
                              f"(this btverify reads version {TRACE_VERSION})", where)
-        try:
-            return Trace(
-                property=data["property"], formula=data["formula"], tree=data["tree"],
-                spec=data["spec"], main_tree=data["main_tree"], kind=data["kind"],
-                initial=data["initial"],
-                steps=tuple(TraceStep(s["tick"], s["inputs"], s["state"])
-                            for s in data["steps"]),
-                variables=tuple(Variable(v["name"], v["label"], v["group"])
-                                for v in data["variables"]),
-                nodes=tuple(NodeRef(n["path"], n["id"],
-                                    Location(n["file"], n["line"], n["column"]), n["xml"])
-                            for n in data["nodes"]),
-                loop_start=data["loop_start"], replay=data.get("replay", {}))
-        except (KeyError, TypeError) as error:
-            raise InputError(f"malformed trace file: missing or invalid {error}", where) \
-                from None
+        top = _Field(data, "", where)
+        steps = tuple(TraceStep(step.get("tick", int), step.get("inputs", dict),
+                                step.get("state", dict))
+                      for step in top.items("steps"))
+        if not steps:
+            raise top.error("steps", "lists no tick")
+        loop_start = top.get("loop_start", int, optional=True)
+        if loop_start is not None and not 0 <= loop_start < len(steps):
+            raise top.error("loop_start", f"is {loop_start}, not the index of a step")
+        replay = _Field(top.get("replay", dict, optional=True) or {}, "replay", where)
+        for choice in replay.items("choices", optional=True):
+            choice.get("sensors", dict, optional=True)
+            choice.get("writes", dict, optional=True)
+            outcomes = choice.get("outcomes", dict, optional=True) or {}
+            for uid, answers in outcomes.items():
+                if not uid.isdigit() or not isinstance(answers, list) or not all(
+                        isinstance(answer, str) for answer in answers):
+                    raise choice.error("outcomes", "must map node uids to lists of statuses")
+        havoc = replay.get("havoc", list, optional=True) or []
+        if not all(isinstance(node_id, str) for node_id in havoc):
+            raise replay.error("havoc", "must list node IDs")
+        return Trace(
+            property=top.get("property", str), formula=top.get("formula", str),
+            tree=top.get("tree", str), spec=top.get("spec", str),
+            main_tree=top.get("main_tree", str), kind=top.get("kind", str),
+            initial=top.get("initial", dict), steps=steps,
+            variables=tuple(Variable(v.get("name", str), v.get("label", str),
+                                     v.get("group", str)) for v in top.items("variables")),
+            nodes=tuple(NodeRef(n.get("path", str), n.get("id", str),
+                                Location(n.get("file", str), n.get("line", int),
+                                         n.get("column", int)), n.get("xml", str))
+                        for n in top.items("nodes")),
+            loop_start=loop_start, replay=replay.value)
+
+
+@dataclass(frozen=True)
+class _Field:
+    """A JSON object of a trace file, read with the type each field must have."""
+
+    value: Mapping[str, Any]
+    name: str
+    where: Location
+
+    def error(self, key: str, problem: str) -> InputError:
+        dotted = f"{self.name}.{key}" if self.name else key
+        return InputError(f"malformed trace file: `{dotted}` {problem}", self.where,
+                          hint="traces are written by `btverify check --trace-dir DIR`; "
+                               "write it again rather than editing it")
+
+    def get(self, key: str, kind: type, optional: bool = False) -> Any:
+        if key not in self.value or (optional and self.value[key] is None):
+            if optional:
+                return None
+            raise self.error(key, "is missing")
+        value = self.value[key]
+        if isinstance(value, bool) or not isinstance(value, kind):
+            raise self.error(key, f"must be {_JSON_TYPES[kind]}")
+        return value
+
+    def items(self, key: str, optional: bool = False) -> list[_Field]:
+        """The objects of the array at `key`."""
+        values = self.get(key, list, optional) or []
+        fields = []
+        for index, item in enumerate(values):
+            name = f"{self.name + '.' if self.name else ''}{key}[{index}]"
+            if not isinstance(item, dict):
+                raise InputError(f"malformed trace file: `{name}` must be an object",
+                                 self.where)
+            fields.append(_Field(item, name, self.where))
+        return fields
+
+
+_JSON_TYPES = {str: "a string", int: "an integer", dict: "an object", list: "an array"}
 
 
 def read_trace(path: str) -> Trace:
@@ -144,6 +203,8 @@ def read_trace(path: str) -> Trace:
     except RecursionError:
         raise InputError("not a btverify trace file: it nests arrays or objects too deeply",
                          Location(path, 1)) from None
+    except ValueError as error:  # a number of more digits than Python converts
+        raise InputError(f"not a JSON trace file: {error}", Location(path, 1)) from None
     return Trace.from_json(data, path)
 
 
@@ -352,6 +413,7 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         board.set(key, value)
     leaves = model_leaves(env, world, oracle, tuple(trace.replay.get("havoc", ())))
     executor = Executor(tree, leaves, blackboard=board)
+    _check_nodes(trace, {node.uid for node in executor.nodes})
     for index, step in enumerate(steps):
         if index:
             executor.advance(env.tick_period_ms)
@@ -364,6 +426,18 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         if difference:
             return ReplayOutcome(False, tick, difference)
     return ReplayOutcome(True)
+
+
+def _check_nodes(trace: Trace, uids: set[int]) -> None:
+    """Every node status the trace shows is of a node of the tree."""
+    for step in trace.steps:
+        for name in step.state:
+            head, _, uid = name.partition(".")
+            if head == "status" and not (uid.isdigit() and int(uid) in uids):
+                raise InputError(f"the trace does not match its tree: it shows `{name}`, "
+                                 "and no node of the tree has that uid",
+                                 Location(trace.tree, 1),
+                                 hint="was the tree changed since the trace was written?")
 
 
 def _choices_from_json(view: Mapping[str, Any]) -> dict:

@@ -23,6 +23,7 @@ from btverify.executor import (
     StatusChange, TickRecord, scripted_leaves,
 )
 from btverify.executor.builtin_leaf import BuiltinCondition
+from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.script.values import EMPTY
@@ -66,37 +67,126 @@ def load_scenario(path: str) -> Scenario:
     except RecursionError:
         raise InputError("the scenario nests arrays or objects too deeply",
                          Location(path, 1)) from None
+    except ValueError as error:  # a number of more digits than Python converts
+        raise InputError(f"not JSON: {error}", Location(path, 1)) from None
     return parse_scenario(raw, path)
 
 
+SCENARIO_KEYS = ("purpose", "main_tree", "ticks", "tick_mode", "tick_period_ms",
+                 "sleep_before_ms", "stop_when_done", "halt_at_end", "timing_sensitive",
+                 "blackboard", "blackboard_updates", "leaves")
+TICK_MODES = ("exactly_once", "once")
+MAX_TICKS = 100_000
+"""Most steps a scenario may run: far more than any test needs, few enough to end."""
+
+_FORMAT_HINT = "see the scenario format in tests/conformance/FORMAT.md"
+
+
 def parse_scenario(raw: object, path: str = "<scenario>") -> Scenario:
+    """Check the JSON value of a scenario, field by field; errors name the field."""
+    where = Location(path, 1)
+
+    def fail(message: str) -> InputError:
+        return InputError(message, where, hint=_FORMAT_HINT)
+
+    def field_of(key: str, kinds: tuple[type, ...], description: str, default: object):
+        value = raw.get(key, default)
+        if value is default:
+            return value
+        if isinstance(value, bool) != (bool in kinds) or not isinstance(value, kinds):
+            raise fail(f"`{key}` must be {description}, not {json.dumps(value)[:60]}")
+        return value
+
+    def tick_number(key: str, text: str) -> int:
+        try:
+            step = int(text)
+        except ValueError:
+            raise fail(f"`{key}` is keyed by tick numbers, not {text!r}") from None
+        if not 1 <= step <= MAX_TICKS:
+            raise fail(f"`{key}`: tick {step} is not between 1 and {MAX_TICKS}")
+        return step
+
+    def milliseconds(key: str, value: object) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not 0 <= value < float("inf"):
+            raise fail(f"`{key}` must be a number of milliseconds >= 0, not "
+                       f"{json.dumps(value)[:60]}")
+        return float(value)
+
     if not isinstance(raw, dict):
-        raise InputError(f"{path}: a scenario is a JSON object")
-    mode = raw.get("tick_mode", "exactly_once")
-    if mode not in ("exactly_once", "once"):
-        raise InputError(f"{path}: tick_mode must be \"exactly_once\" or \"once\", not {mode!r}")
-    try:
-        scenario = Scenario(
-            path=path, purpose=str(raw.get("purpose", "")), main_tree=raw.get("main_tree"),
-            ticks=int(raw.get("ticks", 1)), tick_mode=mode,
-            tick_period_ms=float(raw.get("tick_period_ms", 0)),
-            sleep_before_ms={int(k): float(v)
-                             for k, v in (raw.get("sleep_before_ms") or {}).items()},
-            stop_when_done=bool(raw.get("stop_when_done", False)),
-            halt_at_end=bool(raw.get("halt_at_end", False)),
-            blackboard=dict(raw.get("blackboard") or {}),
-            blackboard_updates={int(k): dict(v)
-                                for k, v in (raw.get("blackboard_updates") or {}).items()},
-            leaves=dict(raw.get("leaves") or {}))
-    except (TypeError, ValueError) as error:
-        raise InputError(f"{path}: {error}",
-                         hint="see the scenario format in tests/conformance/FORMAT.md") from None
-    for key, value in list(scenario.blackboard.items()) + [
-            item for update in scenario.blackboard_updates.values() for item in update.items()]:
+        raise fail("a scenario is a JSON object")
+    for key in raw:
+        if key not in SCENARIO_KEYS:
+            raise fail(f"unknown scenario field `{key}`")
+    mode = field_of("tick_mode", (str,), f"one of {', '.join(TICK_MODES)}", "exactly_once")
+    if mode not in TICK_MODES:
+        raise fail(f"`tick_mode` must be one of {', '.join(TICK_MODES)}, not {mode!r}")
+    ticks = field_of("ticks", (int,), "a number of ticks", 1)
+    if not 0 <= ticks <= MAX_TICKS:
+        raise fail(f"`ticks` must be between 0 and {MAX_TICKS}, not {ticks}")
+    sleeps = field_of("sleep_before_ms", (dict,), "an object {tick: milliseconds}", {})
+    board = field_of("blackboard", (dict,), "an object {key: value}", {})
+    updates = field_of("blackboard_updates", (dict,), "an object {tick: {key: value}}", {})
+    for step, update in updates.items():
+        if not isinstance(update, dict):
+            raise fail(f"`blackboard_updates` of tick {step} must be an object {{key: value}}")
+    for key, value in list(board.items()) + [
+            item for update in updates.values() for item in update.items()]:
         if value is not None and not isinstance(value, (bool, int, float, str)):
-            raise InputError(f"{path}: blackboard value of {key!r} must be a number, "
-                             f"a boolean or a string, not {value!r}")
-    return scenario
+            raise fail(f"blackboard value of {key!r} must be a number, a boolean, a string "
+                       f"or null, not {json.dumps(value)[:60]}")
+    leaves = field_of("leaves", (dict,), "an object {node ID: leaf}", {})
+    _check_leaves(leaves, fail)
+    for key in ("stop_when_done", "halt_at_end", "timing_sensitive"):
+        field_of(key, (bool,), "true or false", False)
+    return Scenario(
+        path=path, purpose=field_of("purpose", (str,), "a string", ""),
+        main_tree=field_of("main_tree", (str,), "a BehaviorTree ID", None), ticks=ticks,
+        tick_mode=mode,
+        tick_period_ms=milliseconds("tick_period_ms", raw.get("tick_period_ms", 0)),
+        sleep_before_ms={tick_number("sleep_before_ms", k): milliseconds("sleep_before_ms", v)
+                         for k, v in sleeps.items()},
+        stop_when_done=raw.get("stop_when_done", False),
+        halt_at_end=raw.get("halt_at_end", False), blackboard=board,
+        blackboard_updates={tick_number("blackboard_updates", k): v
+                            for k, v in updates.items()},
+        leaves=leaves)
+
+
+def _check_leaves(leaves: Mapping[str, object], fail) -> None:
+    """The JSON shape of every leaf and instance override, then what the executor's
+    scripted leaves check (`btverify.executor.scripted`), so that a bad leaf is reported
+    when the scenario is read, not when the tree is built."""
+    for node_id, leaf in leaves.items():
+        where = f"leaves.{node_id}"
+        if not isinstance(leaf, dict):
+            raise fail(f"`{where}` must be an object with a `kind`")
+        overrides = leaf.get("instances", {})
+        if not isinstance(overrides, dict) or not all(
+                isinstance(override, dict) for override in overrides.values()):
+            raise fail(f"`{where}.instances` must be an object {{instance: leaf}}")
+        for name, spec in [("", leaf)] + [(f".instances.{k}", v) for k, v in overrides.items()]:
+            for key in CHOICES:
+                if key in spec and key != "returns" and not isinstance(spec[key], list):
+                    raise fail(f"`{where}{name}.{key}` must be an array")
+            episodes = list(spec.get("episodes", ())) + [spec.get("default")]
+            for episode in episodes:
+                if isinstance(episode, dict):
+                    running = episode.get("running", 0)
+                elif isinstance(episode, int):
+                    running = episode
+                else:
+                    continue  # a status name, or no episode: the executor's check says
+                if isinstance(running, bool) or not isinstance(running, int) or running < 0:
+                    raise fail(f"`{where}{name}`: an episode's `running` must be a number "
+                               f"of ticks >= 0, not {json.dumps(running)[:60]}")
+    try:
+        scripted_leaves(leaves)
+        for node_id, leaf in leaves.items():
+            for name in leaf.get("instances", {}):
+                leaf_script(spec_for(leaf, name, name), f"leaves.{node_id}.instances.{name}")
+    except InputError as error:
+        raise fail(error.message) from None
 
 
 def render_value(value: object) -> object:

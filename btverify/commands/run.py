@@ -14,7 +14,7 @@ import argparse
 import json
 import sys
 
-from btverify.scenario import load_scenario, run_scenario
+from btverify.scenario import MAX_TICKS, load_scenario, run_scenario
 
 HELP = "run a tree on the reference executor with a scripted scenario"
 
@@ -23,10 +23,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("tree", metavar="TREE.xml", help="the behaviour tree to run")
     parser.add_argument("--scenario", required=True, metavar="S.json",
                         help="leaves, blackboard and tick schedule (conformance format)")
-    parser.add_argument("--ticks", type=int, metavar="N",
+    parser.add_argument("--ticks", type=_tick_count, metavar="N",
                         help="number of steps (default: the scenario's `ticks`)")
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="json: the conformance trace format; text: a table")
+
+
+def _tick_count(text: str) -> int:
+    value = int(text)
+    if not 0 <= value <= MAX_TICKS:
+        raise argparse.ArgumentTypeError(f"must be between 0 and {MAX_TICKS}")
+    return value
 
 
 def run(args: argparse.Namespace) -> int:
