@@ -139,3 +139,12 @@ def test_a_status_already_enabled_does_not_read_its_later_conditions(tmp_path):
         Outcome("SUCCESS", Source("i1 > 0", HERE))))
     _, states, endings = run(tmp_path, '<Check/>', ticks=1, leaves={"Check": check})
     assert states[0]["error"] is False and endings == {"end"}
+
+
+def test_sequence_with_memory_counts_skipped_children_across_ticks(tmp_path):
+    comp, states, endings = run(tmp_path, """
+    <SequenceWithMemory>
+      <LoopBool queue="" value="{b0}" if_empty="SKIPPED"><AlwaysSuccess/></LoopBool>
+    </SequenceWithMemory>""", ticks=2)
+    assert [returned(comp, s) for s in states] == ["SKIPPED", "SUCCESS"]
+    assert endings == {"end"}

@@ -3,6 +3,10 @@
 Like AsyncSequence (it yields after every synchronous SUCCESS), but a FAILURE resets
 only the children from the failed one onwards and keeps the index, so the next
 activation resumes at the failed child; halting resets the children and keeps the index.
+SKIPPED is counted from the tick the node starts from IDLE, across ticks (BT.CPP's
+`skipped_count_`, reset only when IDLE): the result is SKIPPED only when that count equals
+the number of children, so a node left RUNNING by an all-skipped tick returns SUCCESS
+when its children are all skipped again (saturated at children + 1).
 """
 
 from __future__ import annotations
@@ -19,16 +23,16 @@ class SequenceWithMemoryCompiler(NodeCompiler):
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.int_state(inst, "index", len(inst.children) - 1, "current child")
         if any(may_skip(child) for child in inst.children):
-            c.bool_state(inst, "all_skipped", "all children skipped")
+            c.int_state(inst, "skipped", len(inst.children) + 1, "children skipped")
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
         n = len(inst.children)
         index = f"index.{inst.uid}"
-        skipped = f"all_skipped.{inst.uid}"
+        skipped = f"skipped.{inst.uid}"
         tracks_skips = skipped in c.state_vars
         if tracks_skips:
-            c.set(skipped, m.TRUE, m.and_(g, c.is_(c.status(inst), "IDLE")))
+            c.set(skipped, m.const(0), m.and_(g, c.is_(c.status(inst), "IDLE")))
         c.set_status(inst, c.S("RUNNING"), g)
         start = c.get(index)
         at = m.FALSE
@@ -39,7 +43,9 @@ class SequenceWithMemoryCompiler(NodeCompiler):
             before = c.status(child)
             result = c.tick(child, at)
             if tracks_skips:
-                c.set(skipped, m.and_(c.get(skipped), c.is_(result, "SKIPPED")), at)
+                count = c.get(skipped)
+                more = m.ite(m.lt(count, m.const(n + 1)), m.add(count, m.const(1)), count)
+                c.set(skipped, more, m.and_(at, c.is_(result, "SKIPPED")))
             running = m.and_(at, c.is_(result, "RUNNING"))
             failed = m.and_(at, c.is_(result, "FAILURE"))
             for later in inst.children[i:]:
@@ -53,8 +59,8 @@ class SequenceWithMemoryCompiler(NodeCompiler):
                 new_index.append((yields, m.const(i + 1)))
                 passed = m.and_(passed, m.not_(yields))
             at = m.or_(passed, m.and_(at, c.is_(result, "SKIPPED")))
-        done = m.ite(c.get(skipped), c.S("SKIPPED"), c.S("SUCCESS")) if tracks_skips \
-            else c.S("SUCCESS")
+        done = m.ite(m.eq(c.get(skipped), m.const(n)), c.S("SKIPPED"), c.S("SUCCESS")) \
+            if tracks_skips else c.S("SUCCESS")
         c.set(index, m.ite_chain(new_index, m.const(0)), m.or_(at, *(k for k, _ in new_index)))
         c.reset_children(inst, at)
         return m.ite_chain(outcomes, done)
