@@ -1,15 +1,24 @@
 """Time the explicit engine on the benchmark family (see `family.py`).
 
-    .venv/bin/python benchmarks/run_family.py [--n 1,2,4,...] [--k 0,4,8,12]
+    .venv/bin/python benchmarks/run_family.py [--n 1,2,4,...] [--k 0,4,8,12] [--readme]
 
-For each cell (N, K) and each property it compiles the tree, builds the query, and
-checks it; it prints states, transitions, states/s, bytes per state (the encoding of one
-state), the time to compile and the time to the verdict (compile + check).
+For each cell (N, K) and each property it loads and compiles the tree, builds the
+query, and checks it; it prints a markdown table: verdict, states, transitions, states
+per second of search, bytes per state (the encoding of one state), the seconds to
+compile the tree, and the seconds to the verdict (load + compile + slice + code
+generation + search + counterexample), as wall-clock and as CPU time of this process
+(the machine is shared: CPU time is what contention does not inflate). The last column
+is the cell's wall time over the N=1 cell of the same K and property, when that cell is
+part of the run. `--readme` also writes the table, the command and the machine into the
+"Model checking" section of benchmarks/README.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import platform
+import re
 import sys
 import tempfile
 import time
@@ -60,36 +69,70 @@ def run_cell(directory: Path, n: int, k: int) -> list[dict]:
     tree_path, spec_path = write(directory, n, k)
     rows = []
     for prop in ("safety", "liveness"):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         comp = compile_tree(expand(load(str(tree_path))), load_spec(str(spec_path)))
         query = safety_query(comp) if prop == "safety" else liveness_query(comp, n)
         compiled_at = time.perf_counter()
         result = check(query)
-        total = time.perf_counter() - start
         rows.append(dict(n=n, k=k, prop=prop, verdict=result.verdict.value,
                          states=result.states_explored, transitions=result.transitions,
                          rate=result.states_explored / max(result.seconds, 1e-9),
                          bytes=result.bytes_per_state, compile=compiled_at - start,
-                         total=total))
+                         total=time.perf_counter() - start, cpu=time.process_time() - cpu))
     return rows
+
+
+HEADER = ("| N | K | property | verdict | states | transitions | states/s | bytes/state "
+          "| compile s | verdict s | verdict CPU s | × N=1 |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def row_text(r: dict, base: dict | None) -> str:
+    ratio = f"{r['total'] / base['total']:.1f}" if base else "-"
+    return (f"| {r['n']} | {r['k']} | {r['prop']} | {r['verdict']} | {r['states']} | "
+            f"{r['transitions']} | {r['rate']:.0f} | {r['bytes']:.0f} | {r['compile']:.2f} | "
+            f"{r['total']:.2f} | {r['cpu']:.2f} | {ratio} |")
+
+
+def machine() -> str:
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    return (f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+            f"Python {platform.python_version()}, load average at the end {load}")
+
+
+def write_readme(command: str, table: str) -> None:
+    readme = Path(__file__).resolve().parent / "README.md"
+    text = readme.read_text()
+    begin, end = "<!-- family table -->", "<!-- end family table -->"
+    block = (f"{begin}\n    {command}\n\nMachine: {machine()}.\n\n{table}\n{end}")
+    pattern = re.compile(re.escape(begin) + ".*?" + re.escape(end), re.S)
+    if not pattern.search(text):
+        raise SystemExit(f"{readme}: no {begin} ... {end} block to replace")
+    readme.write_text(pattern.sub(lambda _: block, text))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", default="1,2,4,8,16,32,64,128")
     parser.add_argument("--k", default="0,4,8,12")
+    parser.add_argument("--readme", action="store_true",
+                        help="write the table into benchmarks/README.md")
     args = parser.parse_args()
-    print("| N | K | property | verdict | states | transitions | states/s | bytes/state "
-          "| compile s | verdict s |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    lines = [HEADER]
+    print(HEADER, flush=True)
+    base: dict[tuple[int, str], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
         for k in (int(x) for x in args.k.split(",")):
             for n in (int(x) for x in args.n.split(",")):
                 for r in run_cell(Path(tmp), n, k):
-                    print(f"| {r['n']} | {r['k']} | {r['prop']} | {r['verdict']} | "
-                          f"{r['states']} | {r['transitions']} | {r['rate']:.0f} | "
-                          f"{r['bytes']:.0f} | {r['compile']:.2f} | {r['total']:.2f} |",
-                          flush=True)
+                    if n == 1:
+                        base[k, r["prop"]] = r
+                    lines.append(row_text(r, base.get((k, r["prop"]))))
+                    print(lines[-1], flush=True)
+    if args.readme:
+        command = (".venv/bin/python benchmarks/run_family.py "
+                   f"--n {args.n} --k {args.k} --readme")
+        write_readme(command, "\n".join(lines))
 
 
 if __name__ == "__main__":
