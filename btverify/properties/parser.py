@@ -23,15 +23,25 @@ from btverify.properties import ast
 from btverify.script import ast as script
 from btverify.script.errors import ScriptSyntaxError
 from btverify.script.lexer import Dialect, TokenKind
-from btverify.script.parser import ExpressionParser, Precedence, TokenStream
+from btverify.script.parser import MAX_NESTING, ExpressionParser, Precedence, TokenStream
 
 EXTRA_OPERATORS = ("->", "<->", "[", "]")
 _UNARY_LETTERS = frozenset(ast.UNARY_TEMPORAL)
 _BINARY_LETTERS = frozenset(ast.BINARY_TEMPORAL)
 RESERVED = _UNARY_LETTERS | _BINARY_LETTERS
-MAX_DEPTH = 200
-"""Deepest nesting of formula operators accepted (the parser recurses per level)."""
-MAX_BOUND = 10_000
+MAX_DEPTH = MAX_NESTING
+"""Deepest nesting of formula operators and parentheses accepted, state expressions
+included (the parsers recurse per level, and share this budget)."""
+MAX_BOUND = 60
+"""Largest `n` of `G[<=n]`/`F[<=n]`: each unfolds into 2n+1 levels (see `MAX_HEIGHT`)."""
+MAX_HEIGHT = 128
+"""Deepest a formula may be once its bounded operators are unfolded (`G[<=n]`/`F[<=n]`
+count as the 2n+1 levels of `p && X (p && X ...)`), chains of `&&`/`||` and the
+operators of its state expressions included: the translations walk formulas
+recursively."""
+MAX_UNFOLDED_SIZE = 20_000
+"""Most nodes a formula may have once its bounded operators are unfolded (nested bounds
+multiply: `F[<=9] F[<=9] p` unfolds into 10 x 10 copies of p)."""
 
 
 def parse_formula(text: str, location: Location | None = None) -> ast.Formula:
@@ -44,7 +54,63 @@ def parse_formula(text: str, location: Location | None = None) -> ast.Formula:
     formula = parser.equivalence()
     if not stream.at_end():
         raise stream.error(f"unexpected {stream.peek().describe()} after the formula")
+    _check_translatable(formula, stream)
     return formula
+
+
+def _check_translatable(formula: ast.Formula, stream: TokenStream) -> None:
+    """Refuse a past operator over a future formula, and a formula past `MAX_HEIGHT` or
+    `MAX_UNFOLDED_SIZE` once unfolded, at the innermost operator at fault."""
+    height: dict[int, int] = {}
+    size: dict[int, int] = {}
+    future: dict[int, bool] = {}
+    for node in _postorder(formula):
+        below = ast.children(node)
+        future[id(node)] = ast.is_future_operator(node) or any(
+            future[id(child)] for child in below)
+        if ast.is_past_operator(node) and any(future[id(child)] for child in below):
+            raise ScriptSyntaxError(
+                f"the past operator {node.op} cannot apply to a formula with future "
+                "operators (X, G, F, U, W, R)", stream.text, node.offset, stream.location,
+                hint="past operators (Y, O, H, S) look back from the current tick; "
+                     "put the future operator outside")
+        h = max((height[id(child)] for child in below), default=0) + 1
+        n = sum(size[id(child)] for child in below) + 1
+        if isinstance(node, ast.Atom):
+            h = _expression_height(node.expr)
+        elif isinstance(node, ast.Unary) and node.bound is not None:
+            h += 2 * node.bound
+            n = (node.bound + 1) * n + node.bound
+        height[id(node)], size[id(node)] = h, n
+        if h > MAX_HEIGHT or n > MAX_UNFOLDED_SIZE:
+            what = (f"nests {h} levels deep, more than the {MAX_HEIGHT}" if h > MAX_HEIGHT
+                    else f"has {n} nodes, more than the {MAX_UNFOLDED_SIZE}")
+            raise ScriptSyntaxError(
+                f"this formula {what} btverify translates (G[<=n] and F[<=n] count as "
+                "the 2n+1 levels of the X chain they stand for)", stream.text, node.offset, stream.location,
+                hint="use smaller bounds (G[<=n] and F[<=n] stand for n nested X), or "
+                     "split the formula into several properties")
+
+
+def _postorder(formula: ast.Formula) -> list[ast.Formula]:
+    order, stack = [], [(formula, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            order.append(node)
+        else:
+            stack.append((node, True))
+            stack.extend((child, False) for child in ast.children(node))
+    return order
+
+
+def _expression_height(expr: script.Expr) -> int:
+    deepest, stack = 0, [(expr, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack.extend((child, depth + 1) for child in script.children(node))
+    return deepest
 
 
 class _FormulaParser:
@@ -136,6 +202,7 @@ class _FormulaParser:
             return ast.Const(token.value, token.offset)
         if token.is_operator("("):
             start = stream.position
+            self.expressions.nesting = self.depth  # one budget for both parsers
             try:
                 expr = self.expressions.parse_expression(Precedence.COMPARISON)
             except ScriptSyntaxError:
@@ -148,6 +215,7 @@ class _FormulaParser:
             inner = self.deeper(self.equivalence)
             stream.expect(")")
             return inner
+        self.expressions.nesting = self.depth
         expr = self.expressions.parse_expression(Precedence.COMPARISON)
         return self.lift(expr)
 
