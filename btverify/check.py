@@ -3,11 +3,13 @@
 1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
-3. per property, on its own compilation of the tree (so that its system carries only the
-   observations it reads, and engine variables never meet another query's): translate to a safety or Büchi query (`btverify.properties.translate`),
-   run the engine within the limits, and for a violation build the trace and replay it
-   on the reference executor (`btverify.counterexample.replay`). A counterexample the
-   executor does not reproduce is an `InternalError`, never a reported violation.
+3. per property, on the one compiled system: translate to a safety or Büchi query
+   (`btverify.properties.translate`), run the engine within the limits (the queries of
+   one run share an `engines.Session`, so a slice of the tree compiled and explored for
+   one property is not compiled or explored again for the next), and for a violation
+   build the trace and replay it on the reference executor
+   (`btverify.counterexample.replay`). A counterexample the executor does not reproduce
+   is an `InternalError`, never a reported violation.
 
 Benchmarks call `verify` directly; the command line is `btverify.commands.check`.
 """
@@ -22,8 +24,9 @@ from dataclasses import dataclass
 from btverify import engines
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
-    NodeRef, Trace, build_trace, replay, source_line, write_trace,
+    NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
 )
+from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
 from btverify.loader import load as load_tree
@@ -76,15 +79,14 @@ def verify(tree_path: str, spec_path: str | None = None,
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
              if note.severity == "warning"]
-    for spec in selected:
-        notes += _plan(compilation, env, spec).notes
+    plans = [_plan(compilation, env, spec) for spec in selected]
+    for plan in plans:
+        notes += plan.notes
     if options.trace_dir:
-        os.makedirs(options.trace_dir, exist_ok=True)
-    results = []
-    for spec in selected:
-        own = compile_tree(tree, env)
-        results.append(_check(own, env, _plan(own, env, spec), options, tree_path,
-                              spec_file))
+        _prepare_trace_dir(options.trace_dir, selected)
+    session = engines.Session()
+    results = [_check(compilation, env, plan, options, tree_path, spec_file, session)
+               for plan in plans]
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -92,6 +94,18 @@ def verify(tree_path: str, spec_path: str | None = None,
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         seconds=time.perf_counter() - started)
+
+
+def _prepare_trace_dir(directory: str, selected: list[PropertySpec]) -> None:
+    """Create `directory`, and refuse it before any search when a counterexample could
+    not be written there, or would replace a file that is not a trace."""
+    try:
+        os.makedirs(directory, exist_ok=True)
+    except OSError as error:
+        raise InputError(f"cannot use {directory} as the trace directory: "
+                         f"{error.strerror}", hint="give --trace-dir a directory") from None
+    for spec in selected:
+        check_writable(os.path.join(directory, f"{spec.name}.json"))
 
 
 def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
@@ -103,7 +117,8 @@ def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
             hint = (f"did you mean `{close[0]}`?" if close else
                     "properties: " + ", ".join(env.properties) if env.properties
                     else f"{env.path} declares no property")
-            raise InputError(f"no property named `{name}` in {env.path}", hint=hint)
+            raise InputError(f"no property named `{name}` in {env.path}",
+                             Location(env.path, 1), hint=hint)
     return [env.properties[name] for name in dict.fromkeys(names)]
 
 
@@ -128,11 +143,11 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
 
 
 def _check(compilation, env: Environment, plan: _Plan, options: Options,
-           tree_path: str, spec_file: str) -> PropertyResult:
+           tree_path: str, spec_file: str, session: engines.Session) -> PropertyResult:
     translation = query_for(compilation.system, plan.formula,
                             [f for _, f in plan.assumptions], plan.atoms.__getitem__)
     limits = engines.Limits(options.max_states, options.timeout_s)
-    result = engines.check(translation.query, limits, engine="explicit")
+    result = engines.check(translation.query, limits, engine="explicit", session=session)
     spec = plan.spec
     used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
         else ()

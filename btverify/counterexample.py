@@ -15,6 +15,7 @@ printed only where it changes (`.` where it stays the same), the loop marked.
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -208,10 +209,31 @@ def read_trace(path: str) -> Trace:
     return Trace.from_json(data, path)
 
 
+def is_previous_trace(path: str) -> bool:
+    """Whether the file at `path` is a trace btverify wrote (any version)."""
+    try:
+        data = json.loads(read_bytes(path, "trace"))
+    except (InputError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and data.get("format") == TRACE_FORMAT
+
+
+def check_writable(path: str) -> None:
+    """Refuse `path` as a trace file unless it is absent or a previous trace."""
+    if os.path.lexists(path) and not is_previous_trace(path):
+        raise InputError(f"{path} exists and is not a btverify trace; not overwriting it",
+                         Location(path, 1), hint="choose another --trace-dir, or move this file away")
+
+
 def write_trace(trace: Trace, path: str) -> None:
-    with open(path, "w", encoding="utf-8") as handle:
-        json.dump(trace.to_json(), handle, indent=1)
-        handle.write("\n")
+    """Write `trace` to `path`, replacing only a previous trace."""
+    check_writable(path)
+    try:
+        with open(path, "w", encoding="utf-8") as handle:
+            json.dump(trace.to_json(), handle, indent=1)
+            handle.write("\n")
+    except OSError as error:
+        raise InputError(f"cannot write the trace {path}: {error.strerror}") from None
 
 
 # -- the text timeline ------------------------------------------------------------------
@@ -397,7 +419,7 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         env = load_spec(trace.spec)
         tree = expand(load_tree(trace.tree), trace.main_tree)
     steps = list(trace.steps)
-    choices = [_choices_from_json(c) for c in trace.replay.get("choices", [])]
+    choices = [_choices_from_json(c) for c in trace.replay.get("choices") or []]
     if len(choices) != len(steps):
         raise InputError("the trace has no replay data for every tick",
                          Location(trace.tree, 1), hint="write traces with btverify check")
@@ -411,7 +433,7 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     board = Blackboard()
     for key, value in env.blackboard.items():
         board.set(key, value)
-    leaves = model_leaves(env, world, oracle, tuple(trace.replay.get("havoc", ())))
+    leaves = model_leaves(env, world, oracle, tuple(trace.replay.get("havoc") or ()))
     executor = Executor(tree, leaves, blackboard=board)
     _check_nodes(trace, {node.uid for node in executor.nodes})
     for index, step in enumerate(steps):
@@ -442,10 +464,10 @@ def _check_nodes(trace: Trace, uids: set[int]) -> None:
 
 def _choices_from_json(view: Mapping[str, Any]) -> dict:
     """`Compilation.choices` as it was before JSON turned its uid keys into strings."""
-    return {"sensors": dict(view.get("sensors", {})),
+    return {"sensors": dict(view.get("sensors") or {}),
             "outcomes": {int(uid): list(answers)
-                         for uid, answers in view.get("outcomes", {}).items()},
-            "writes": dict(view.get("writes", {}))}
+                         for uid, answers in (view.get("outcomes") or {}).items()},
+            "writes": dict(view.get("writes") or {})}
 
 
 def _difference(state: Mapping[str, Any], executor, world: Mapping[str, Any]) -> str:

@@ -325,3 +325,54 @@ def test_a_file_over_the_limit_is_refused(tmp_path, capsys):
     path = tmp_path / "s.json"
     path.write_text(json.dumps(SCENARIO) + " " * userfile.MAX_INPUT_BYTES, encoding="utf-8")
     assert "larger than" in refused(capsys, ["run", str(TREE), "--scenario", str(path)], path)
+
+
+# -- where check writes -----------------------------------------------------------------
+
+
+def checking(*extra: str) -> list[str]:
+    return ["check", str(TREE), "--spec", str(SPEC), "--property", "keeps_moving", *extra]
+
+
+def test_output_never_replaces_a_file_of_the_user(tmp_path, capsys):
+    notes = tmp_path / "notes.txt"
+    notes.write_text("my notes\n", encoding="utf-8")
+    refused(capsys, checking("--output", str(notes)), notes)
+    assert notes.read_text(encoding="utf-8") == "my notes\n"
+
+
+def test_output_replaces_a_previous_report(tmp_path, capsys):
+    report = tmp_path / "report.txt"
+    assert main(checking("--output", str(report))) == 1
+    first = report.read_text(encoding="utf-8")
+    assert main(checking("--output", str(report))) == 1
+    assert report.read_text(encoding="utf-8").splitlines()[0] == first.splitlines()[0]
+
+
+@pytest.mark.parametrize("where", ["missing/report.txt", "."])
+def test_output_where_no_file_can_be_written(tmp_path, capsys, where):
+    assert main(checking("--output", str(tmp_path / where))) == EXIT_INPUT_ERROR
+    err = capsys.readouterr().err
+    assert "internal error" not in err and str(tmp_path) in err
+
+
+def test_trace_dir_never_replaces_a_file_of_the_user(tmp_path, capsys):
+    mine = tmp_path / "keeps_moving.json"
+    mine.write_text("my data\n", encoding="utf-8")
+    err = refused(capsys, checking("--trace-dir", str(tmp_path)), mine)
+    assert "not overwriting" in err and mine.read_text(encoding="utf-8") == "my data\n"
+
+
+def test_trace_dir_replaces_a_previous_trace(tmp_path):
+    assert main(checking("--trace-dir", str(tmp_path))) == 1
+    assert main(checking("--trace-dir", str(tmp_path))) == 1
+    assert json.loads((tmp_path / "keeps_moving.json").read_text())["format"] == "btverify-trace"
+
+
+@pytest.mark.parametrize("where", ["a_file", "a_file/sub"])
+def test_trace_dir_that_cannot_be_a_directory(tmp_path, capsys, where):
+    (tmp_path / "a_file").write_text("x", encoding="utf-8")
+    assert main(checking("--trace-dir", str(tmp_path / where))) == EXIT_INPUT_ERROR
+    err = capsys.readouterr().err
+    assert "internal error" not in err and "trace directory" in err
+    assert (tmp_path / "a_file").read_text(encoding="utf-8") == "x"

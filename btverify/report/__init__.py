@@ -10,6 +10,7 @@ from __future__ import annotations
 import json as _json
 import os
 
+from btverify.document import Location
 from btverify.errors import InputError
 from btverify.report import json, text
 from btverify.report.model import PropertyResult, Report
@@ -37,9 +38,14 @@ def write(content: str, path: str) -> None:
     """Write a report to `path`, replacing only a previous btverify report."""
     if os.path.exists(path) and not is_previous_report(path):
         raise InputError(f"{path} exists and is not a btverify report; not overwriting it",
-                         hint="choose another --output file, or remove this one first")
-    with open(path, "w", encoding="utf-8") as handle:
-        handle.write(content)
+                         Location(path, 1), hint="choose another --output file, or remove this one first")
+    try:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(content)
+    except OSError as error:
+        raise InputError(f"cannot write the report to {path}: {error.strerror}",
+                         hint="choose an --output file in an existing, writable "
+                              "directory") from None
 
 
 __all__ = ["RENDERERS", "PropertyResult", "Report", "is_previous_report", "write"]
