@@ -3,13 +3,11 @@
 1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
-3. per property, on the one compiled system: translate to a safety or Büchi query
-   (`btverify.properties.translate`), run the engine within the limits (the queries of
-   one run share an `engines.Session`, so a slice of the tree compiled and explored for
-   one property is not compiled or explored again for the next), and for a violation
-   build the trace and replay it on the reference executor
-   (`btverify.counterexample.replay`). A counterexample the executor does not reproduce
-   is an `InternalError`, never a reported violation.
+3. per property, on its own compilation of the tree (so that its system carries only the
+   observations it reads, and engine variables never meet another query's): translate to a safety or Büchi query (`btverify.properties.translate`),
+   run the engine within the limits, and for a violation build the trace and replay it
+   on the reference executor (`btverify.counterexample.replay`). A counterexample the
+   executor does not reproduce is an `InternalError`, never a reported violation.
 
 Benchmarks call `verify` directly; the command line is `btverify.commands.check`.
 """
@@ -79,14 +77,15 @@ def verify(tree_path: str, spec_path: str | None = None,
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
              if note.severity == "warning"]
-    plans = [_plan(compilation, env, spec) for spec in selected]
-    for plan in plans:
-        notes += plan.notes
+    for spec in selected:
+        notes += _plan(compilation, env, spec).notes
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, selected)
-    session = engines.Session()
-    results = [_check(compilation, env, plan, options, tree_path, spec_file, session)
-               for plan in plans]
+    results = []
+    for spec in selected:
+        own = compile_tree(tree, env)
+        results.append(_check(own, env, _plan(own, env, spec), options, tree_path,
+                              spec_file))
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -143,11 +142,11 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
 
 
 def _check(compilation, env: Environment, plan: _Plan, options: Options,
-           tree_path: str, spec_file: str, session: engines.Session) -> PropertyResult:
+           tree_path: str, spec_file: str) -> PropertyResult:
     translation = query_for(compilation.system, plan.formula,
                             [f for _, f in plan.assumptions], plan.atoms.__getitem__)
     limits = engines.Limits(options.max_states, options.timeout_s)
-    result = engines.check(translation.query, limits, engine="explicit", session=session)
+    result = engines.check(translation.query, limits, engine="explicit")
     spec = plan.spec
     used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
         else ()
