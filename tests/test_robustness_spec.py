@@ -113,6 +113,10 @@ CASES = [
     ("arrays nested 5000 deep", "x = " + "[" * 5000 + "]" * 5000, 1),
     ("tables nested 3000 deep", "x = " + "{a=" * 3000 + "1" + "}" * 3000, 1),
     ("byte order mark", "\ufefftick_period_ms = 100", 1),
+    ("guard 3000 operators deep", LEAF + 'kind = "condition"\noutcomes = { SUCCESS = "'
+     + " && ".join(["true"] * 3000) + '" }', 3),
+    ("effect 3000 operators deep", LEAF + 'kind = "sync_action"\non_success = "x = '
+     + " + ".join(["1"] * 3000) + '"', 3),
 ]
 
 
@@ -225,3 +229,12 @@ def test_the_documented_specs_parse_as_toml():
     """The generator starts from valid files (else it would only test TOML syntax)."""
     for name, text in DOCUMENTED:
         tomllib.loads(text)
+
+
+def test_an_expression_within_the_height_limit_is_compiled(tmp_path, capsys):
+    guard = " && ".join(["sensor.clear"] * 250)
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SPEC.replace('SUCCESS = "sensor.clear"', f'SUCCESS = "{guard}"'),
+                    encoding="utf-8")
+    code = main(check(spec, "--property", "keeps_moving"))
+    assert code == 1, capsys.readouterr().err

@@ -27,6 +27,8 @@ from btverify.spec.model import (
 )
 from btverify.properties.parser import parse_formula
 from btverify.script.lexer import Dialect
+from btverify.script import ast as script_ast
+from btverify.script.errors import ScriptSyntaxError
 from btverify.script.parser import parse_expression, parse_script
 from btverify.spec.positions import Path, Positions, locate
 from btverify.userfile import read_bytes
@@ -49,6 +51,9 @@ ASSUME_KEYS = ("formula", "description")
 PROPERTY_KEYS = ("formula", "sentence", "nodes", "assumptions")
 SENSOR_CHANGES = ("any", "stable")
 
+MAX_EXPRESSION_HEIGHT = 256
+"""Deepest syntax tree of a spec expression or script, operator chains included
+(`a && b && ...` is one level per operator): the compiler walks them recursively."""
 MAX_INT_DOMAIN = 1 << 16
 """Most values an int domain may have: btverify enumerates domains (the explicit engine
 explores at most 256 values per variable), so a wider range is a mistake, not a model."""
@@ -237,11 +242,31 @@ class _Entry:
 
 
 def _expression(text: str, where: Location) -> object:
-    return parse_expression(text, where, Dialect.SPEC)
+    return _within_height(parse_expression(text, where, Dialect.SPEC), text, where)
 
 
 def _script(text: str, where: Location) -> object:
-    return parse_script(text, where, Dialect.SPEC)
+    return _within_height(parse_script(text, where, Dialect.SPEC), text, where)
+
+
+def _within_height(tree: script_ast.Node, text: str, where: Location) -> script_ast.Node:
+    """`tree`, unless it is deeper than `MAX_EXPRESSION_HEIGHT` (an error at the innermost
+    node past the limit)."""
+    height: dict[int, int] = {}
+    stack = [(tree, False)]
+    while stack:
+        node, expanded = stack.pop()
+        below = script_ast.children(node)
+        if not expanded:
+            stack.append((node, True))
+            stack.extend((child, False) for child in below)
+            continue
+        height[id(node)] = 1 + max((height[id(child)] for child in below), default=0)
+        if height[id(node)] > MAX_EXPRESSION_HEIGHT:
+            raise ScriptSyntaxError(
+                f"expression more than {MAX_EXPRESSION_HEIGHT} operators deep", text,
+                node.offset, where, hint="split it, e.g. into several leaf models")
+    return tree
 
 
 def _did_you_mean(word: str, choices: Iterable[str]) -> str:
