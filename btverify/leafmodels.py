@@ -11,7 +11,8 @@ follows the same rules as the compiler (`btverify.compiler.actions.models`):
   continuing is refused after `running.high`); with no outcome enabled it keeps RUNNING;
 * effects: `on_start`, `on_running`, `on_success`/`on_failure` (after the `writes` to
   output ports), `on_halted`; scripts run on the node's blackboard and on `world`, a
-  plain dict (`world.x` in a script), and read sensors from the oracle (`sensor.x`);
+  plain dict (`world.x` in a script), read sensors from the oracle (`sensor.x`) and
+  the node's input ports (`port.x`: a literal string, or the `{key}` entry);
   a script error (reading an entry that does not exist, ...) is a run-time error of the
   tick (`TickError`), as the compiler's error flag says;
 * a node without a model (havoc) writes any value to each of its output ports when it
@@ -32,7 +33,7 @@ from btverify.executor.errors import runtime_error
 from btverify.executor.leaves import (
     ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
 )
-from btverify.executor.node import NodeContext
+from btverify.executor.node import NodeContext, blackboard_key
 from btverify.executor.scripting import BlackboardEnvironment
 from btverify.executor.status import Status
 from btverify.instance import Instance
@@ -57,6 +58,7 @@ class _Environment:
     dict, other names on the node's blackboard scope, as a script node sees them."""
 
     def __init__(self, node, world: dict, oracle: Oracle):
+        self.node = node
         self.board = BlackboardEnvironment(node.blackboard)
         self.world = world
         self.oracle = oracle
@@ -67,7 +69,19 @@ class _Environment:
         if key.startswith("world."):
             name = key[len("world."):]
             return Entry(self.world[name]) if name in self.world else None
+        if key.startswith("port."):
+            return self._port(key[len("port."):])
         return self.board.entry(key, root)
+
+    def _port(self, port: str) -> Entry | None:
+        """`port.x`: the leaf's port `x`, a literal string or its `{key}` entry."""
+        text = self.node.instance.node.port(port)
+        if text is None:
+            raise ScriptRuntimeError(f"the node has no port [{port}]")
+        key = blackboard_key(port, text)
+        if key is None:
+            return Entry(text)
+        return self.board.entry(key.lstrip("@"), key.startswith("@"))
 
     def store(self, key: str, root: bool, entry: Entry) -> None:
         if key.startswith("world."):

@@ -45,7 +45,11 @@ BOOL_KEYS = ("b0",)
 STRING_KEYS = ("s0", "s1")
 REMOVABLE_KEYS = ("u0", "s1")      # UnsetBlackboard targets: never watched
 WATCHED_KEYS = ("i0", "i1", "b0", "s0")
-STRINGS = ("a", "b")
+STRINGS = ("a", "b", "c")
+STORED_STRINGS = STRINGS + ("d",)
+"""Strings the trees compare with are listed in the domains; "d" is only stored (it is
+`<other>`): comparing `<other>` with a listed string is decided, with an unlisted one
+it is an input of the system, which the executor could not replay."""
 DOMAINS = {"i0": IntDomain(0, 9), "i1": IntDomain(0, 9), "u0": IntDomain(0, 9),
            "d0": IntDomain(-3, 3), "b0": BoolDomain(), "s0": EnumDomain(STRINGS),
            "s1": EnumDomain(STRINGS), "mode": EnumDomain(STRINGS)}
@@ -104,7 +108,7 @@ def assignments(draw):
     if kind == "bool":
         return f"b0 {op} {draw(st.sampled_from(['true', 'false']))}"
     key = draw(st.sampled_from(STRING_KEYS))
-    return f"{key} {op} '{draw(st.sampled_from(STRINGS + ('c',)))}'"
+    return f"{key} {op} '{draw(st.sampled_from(STORED_STRINGS))}'"
 
 
 @st.composite
@@ -219,7 +223,7 @@ def _leaf(draw, names: _Names, indent: str) -> str:
     elif kind == "SetBlackboard":
         key = draw(st.sampled_from(STRING_KEYS + INT_KEYS))
         if key in STRING_KEYS:
-            value = draw(st.one_of(st.sampled_from(STRINGS + ("c",)),
+            value = draw(st.one_of(st.sampled_from(STORED_STRINGS),
                                    st.sampled_from(STRING_KEYS).map(lambda k: f"{{{k}}}")))
         else:
             value = "{" + draw(st.sampled_from(INT_KEYS + ("u0",))) + "}"
@@ -269,7 +273,7 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
             pairs.append(("variable", "{" + draw(st.sampled_from(("s0", "s1", "mode"))) + "}"))
             for k in range(cases):
                 if draw(st.integers(0, 5)):
-                    pairs.append((f"case_{k + 1}", draw(st.sampled_from(STRINGS + ("c",)))))
+                    pairs.append((f"case_{k + 1}", draw(st.sampled_from(STRINGS))))
             body = children(cases + 1, cases + 1)
         elif kind in ("IfThenElse", "WhileDoElse"):
             body = children(2, 3)
@@ -308,7 +312,7 @@ def _decorator_ports(draw, kind: str):
             "LoopInt": (st.sampled_from(["1", "2", "7"]), st.sampled_from(INT_KEYS)),
             "LoopBool": (st.sampled_from(["true", "false", "1", "0"]), st.just("b0")),
             "LoopDouble": (st.sampled_from(["-1", "2", "3"]), st.just("d0")),
-            "LoopString": (st.sampled_from(STRINGS + ("c",)), st.sampled_from(STRING_KEYS)),
+            "LoopString": (st.sampled_from(STORED_STRINGS), st.sampled_from(STRING_KEYS)),
         }[kind]
         pairs = [("queue", ";".join(draw(st.lists(items, max_size=3)))),
                  ("value", "{" + draw(key) + "}")]

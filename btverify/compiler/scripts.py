@@ -29,6 +29,7 @@ Pre- and post-condition attributes (`_failureIf` ... `_post`, SEMANTICS.md §5) 
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
@@ -75,6 +76,7 @@ class ScriptCompiler:
         self.subtrees = {inst.uid: inst for inst in tree.nodes if inst.remapping is not None}
         self._parsed: dict[tuple[str, str], object] = {}
         self.previous = None  # sensor name -> Expr of its previous sample, in constraints
+        self.ports_of: Instance | None = None  # the leaf whose `port.x` a model script reads
         removable = {target for inst in tree.nodes if inst.id == "UnsetBlackboard"
                      and (target := self.local_entry(inst, inst.node.port("key") or ""))}
         self.entries = Entries(c, env, entries_created_by_ports(tree.nodes, self.resolve),
@@ -130,7 +132,37 @@ class ScriptCompiler:
             return self.read_sensor(key[len("sensor."):], g, where)
         if key.startswith("world."):
             return self.c.get(self.world(key[len("world."):], where))
+        if key.startswith("port."):
+            return self.read_port(key[len("port."):], g, where)
         target = self.resolve(scope, key, name.root, where)
+        if isinstance(target, Text):
+            return target
+        return self.entries.read(target, g, where)
+
+    @contextmanager
+    def leaf_ports(self, inst: Instance):
+        """Within: `port.x` reads the ports of `inst`."""
+        outer, self.ports_of = self.ports_of, inst
+        try:
+            yield
+        finally:
+            self.ports_of = outer
+
+    def read_port(self, port: str, g: Expr, where: Location | None):
+        """`port.x` in a leaf model's script: the value of input port `x` of the leaf
+        (`ports_of`), a literal string as a `Text`, a `{key}` as that entry of the leaf's
+        scope is read by a script (a run-time error when it holds no value)."""
+        inst = self.ports_of
+        if inst is None:
+            raise InputError(f"port.{port}: only a leaf model's scripts read ports", where)
+        text = inst.node.port(port)
+        if text is None:
+            raise InputError(f"port.{port}: {inst.path} has no port \"{port}\"", where,
+                             hint=f"its ports: {', '.join(p for p, _ in inst.node.ports) or 'none'}")
+        key = port if text.strip() in ("{=}", "=") else pointer_key(text)
+        if key is None:
+            return Text(text)
+        target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"), where)
         if isinstance(target, Text):
             return target
         return self.entries.read(target, g, where)
@@ -177,13 +209,13 @@ class ScriptCompiler:
         self.entries.variable(target, inst.node.location)
         return target
 
-    def matches(self, value, case_text: str) -> Expr:
-        """Switch matching of a port value against `case_i` (equal strings, or equal
-        numbers)."""
+    def matches(self, value, case_text: str, g: Expr, where: Location | None) -> Expr:
+        """Switch matching (under `g`) of a port value against `case_i` (equal strings,
+        or equal numbers)."""
         m = self.c.m
         if isinstance(value, Text):
             return m.const(value.text == case_text)
-        return self.compare("==", value, Text(case_text), None)
+        return self.compare("==", value, Text(case_text), g, where)
 
     # ---- coercion
     def coerce(self, value, sort: Sort, where: Location | None) -> Expr:
@@ -300,7 +332,7 @@ class ScriptCompiler:
                              hint="the verifier handles + - * on bounded integers")
         if isinstance(node, ast.Comparison):
             operands = [self.expr(scope, o, g, text, where) for o in node.operands]
-            return m.and_(*(self.compare(op, a, b, at)
+            return m.and_(*(self.compare(op, a, b, g, at)
                             for op, a, b in zip(node.ops, operands, operands[1:])))
         if isinstance(node, ast.Ternary):
             cond = self.as_bool(self.expr(scope, node.condition, g, text, where), at)
@@ -335,7 +367,10 @@ class ScriptCompiler:
             return a, self.translate_enum(b, a.sort)
         return a, b
 
-    def compare(self, op: str, a, b, where: Location | None) -> Expr:
+    def compare(self, op: str, a, b, g: Expr, where: Location | None) -> Expr:
+        """`a op b` read under `g`. Two strings are equal when their abstract values are
+        equal and listed; where `<other>` meets a string it may stand for (an unlisted
+        constant, or another `<other>`), equality is unknown: an input decides it."""
         m = self.c.m
         if isinstance(a, Text) and isinstance(b, Text):
             return m.const({"==": a.text == b.text, "!=": a.text != b.text}.get(op, False))
@@ -343,14 +378,34 @@ class ScriptCompiler:
             if isinstance(a, Text) or isinstance(b, Text):
                 typed, text = (a, b) if isinstance(b, Text) else (b, a)
                 if isinstance(typed.sort, EnumSort) and text.text not in typed.sort.values_:
-                    return m.const(op == "!=")
+                    same = m.FALSE
+                    if OTHER in typed.sort.values_:
+                        same = self.unknown_equality(typed, f"'{text.text}'", g, where)
+                    return same if op == "==" else m.not_(same)
             a, b = self.unify(a, b, where)
             if isinstance(a.sort, EnumSort) and a.sort != b.sort:
                 b = self.translate_enum(b, a.sort)
             same = m.eq(a, b)
+            if isinstance(a.sort, EnumSort) and OTHER in a.sort.values_:
+                listed = m.not_(m.eq(a, m.const(OTHER, a.sort)))
+                same = m.and_(same, m.or_(listed,
+                                          self.unknown_equality(a, "another <other>", g, where)))
             return same if op == "==" else m.not_(same)
         a, b = self.int_operand(a, where), self.int_operand(b, where)
         return {"<": m.lt, "<=": m.le, ">": m.gt, ">=": m.ge}[op](a, b)
+
+    def unknown_equality(self, value: Expr, what: str, g: Expr, where: Location | None) -> Expr:
+        """Bool: `value` is `<other>` and the string it stands for equals `what`, which
+        the abstraction does not know: an input (`unknown.<n>`) read when `value` is
+        `<other>` under `g`."""
+        m = self.c.m
+        other = m.eq(value, m.const(OTHER, value.sort))
+        if m.and_(g, other).is_false:
+            return m.FALSE
+        line = f" at line {where.line}" if where is not None else ""
+        unknown = self.c.input("unknown", BOOL, f"whether the <other> string equals {what}{line}",
+                               m.and_(g, other), site="unknown")
+        return m.and_(other, unknown)
 
     def assignment(self, scope: int, node: ast.Assign, g: Expr, text: str,
                    where: Location | None, at: Location | None):

@@ -12,6 +12,7 @@ conditions are evaluated only when completing is possible (so only then can read
 them be a run-time error). Effects:
 `on_start` when started, `on_running` at each `onRunning`, `on_success`/`on_failure` on
 completion (after the `writes` to output ports), `on_halted` when halted while RUNNING.
+The model's expressions and scripts read the leaf's own input ports as `port.<name>`.
 
 The choice is one input per tick of the leaf (`choice.<uid>`), read under the leaf's
 tick guard. A havoc leaf is an async action (Action kind) or a condition (Condition kind)
@@ -71,15 +72,17 @@ class ModelLeaf(NodeCompiler):
                 holds = m.TRUE
             else:
                 asks = m.and_(g, m.not_(enabled[outcome.status]))
-                holds = c.scripts.condition(inst.scope, outcome.when.text, asks,
-                                            outcome.when.location)
+                with c.scripts.leaf_ports(inst):
+                    holds = c.scripts.condition(inst.scope, outcome.when.text, asks,
+                                                outcome.when.location)
             enabled[outcome.status] = m.or_(enabled[outcome.status], holds)
         return enabled
 
     def effect(self, c: TickContext, inst: Instance, name: str, g: Expr) -> None:
         script = self.model.effects.get(name)
         if script is not None and not g.is_false:
-            c.scripts.run(inst.scope, script.text, g, script.location)
+            with c.scripts.leaf_ports(inst):
+                c.scripts.run(inst.scope, script.text, g, script.location)
 
     def write_outputs(self, c: TickContext, inst: Instance, g: Expr) -> None:
         if g.is_false:
@@ -94,7 +97,8 @@ class ModelLeaf(NodeCompiler):
                                   f"value {inst.path} writes to {port}", g,
                                   site=f"write.{inst.uid}.{port}")
             else:
-                written = c.scripts.value(inst.scope, value.text, g, value.location)
+                with c.scripts.leaf_ports(inst):
+                    written = c.scripts.value(inst.scope, value.text, g, value.location)
             c.scripts.assign(entry, written, g, inst.node.location)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:

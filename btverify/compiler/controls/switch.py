@@ -35,8 +35,9 @@ class SwitchCompiler(NodeCompiler):
             for k in range(self.cases):
                 case = inst.node.port(f"case_{k + 1}")
                 if case is not None:
-                    matches.append((m.and_(readable, c.scripts.matches(value, case)),
-                                    m.const(k)))
+                    same = c.scripts.matches(value, case, m.and_(g, readable),
+                                             inst.node.location)
+                    matches.append((m.and_(readable, same), m.const(k)))
         selected = m.ite_chain(matches, m.const(self.cases))
         running = f"running_child.{inst.uid}"
         before = c.get(running)

@@ -1,0 +1,137 @@
+"""Strings over the abstract domains: `<other>` stands for every unlisted string, so
+an equality it meets with an unlisted constant (or another `<other>`) is unknown to
+the system, which must allow both answers; leaf models read their own ports
+(`port.<name>`) as the executor's leaves do."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+from btverify.compiler import compile_tree
+from btverify.expand import expand
+from btverify.loader import load
+from btverify.spec.model import EnumDomain, LeafModel, Outcome, Source
+from test_ts_vs_executor import ConcreteSystem, run_case
+from ts_strategies import DOMAINS, HERE, document, environment
+
+CUSTOM = ("Check", "Act", "Job")
+
+
+def with_url_port(xml: str) -> str:
+    """`xml` with `Act` also declaring the input port `url`."""
+    return xml.replace('<Action ID="Act"><output_port name="out"/></Action>',
+                       '<Action ID="Act"><output_port name="out"/>'
+                       '<input_port name="url"/></Action>')
+
+
+def tree_of(tmp_path, main: str, *subtrees: str):
+    path = tmp_path / "tree.xml"
+    path.write_text(with_url_port(document(main, *subtrees)))
+    return expand(load(str(path)))
+
+
+def root_results(tree, env, seeds=range(12)) -> set[str]:
+    """What the root returns in the first tick, over paths drawn with `seeds`."""
+    comp = compile_tree(tree, env)
+    comp.returned(tree.root)
+    concrete = ConcreteSystem(comp.system, comp.context.constraints)
+    return {concrete.step(concrete.initial(), random.Random(seed))[0]
+            [f"obs.returned.{tree.root.uid}"] for seed in seeds}
+
+
+def narrow_strings(env):
+    """`env` with s0 listing only 'a' and 'b'."""
+    domains = dict(env.blackboard_domains, s0=EnumDomain(("a", "b")))
+    return dataclasses.replace(env, blackboard_domains=domains)
+
+
+def test_other_compared_with_an_unlisted_constant_may_be_equal(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <SetBlackboard output_key="s0" value="c"/>
+      <ScriptCondition code="s0 == 'c'"/>
+    </Sequence>""")
+    assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS", "FAILURE"}
+
+
+def test_switch_on_other_may_take_an_unlisted_case(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <SetBlackboard output_key="s0" value="c"/>
+      <Switch2 variable="{s0}" case_1="c" case_2="a">
+        <AlwaysSuccess/><AlwaysFailure/><AlwaysFailure/>
+      </Switch2>
+    </Sequence>""")
+    assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS", "FAILURE"}
+
+
+def test_two_others_may_be_different_strings(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'x'; s1 := 'y'"/>
+      <ScriptCondition code="s0 == s1"/>
+    </Sequence>""")
+    assert root_results(tree, environment({})) == {"SUCCESS", "FAILURE"}
+
+
+def test_a_listed_string_is_compared_exactly(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <SetBlackboard output_key="s0" value="d"/>
+      <ScriptCondition code="s0 == 'a' || s0 == 'b'"/>
+    </Sequence>""")
+    assert root_results(tree, environment({})) == {"FAILURE"}
+
+
+def show_model(effect: str) -> LeafModel:
+    return LeafModel("Act", "sync_action", HERE, outcomes=(Outcome("SUCCESS"),),
+                     effects={"on_success": Source(effect, HERE)})
+
+
+def world_after_one_tick(tree, env) -> set:
+    comp = compile_tree(tree, env)
+    concrete = ConcreteSystem(comp.system, comp.context.constraints)
+    return {concrete.step(concrete.initial(), random.Random(seed))[0]["world.screen"]
+            for seed in range(6)}
+
+
+def screens(env):
+    world = dict(env.world, screen=dataclasses.replace(
+        env.world["w"], name="screen", domain=EnumDomain(("home", "menu")), initial="home"))
+    return dataclasses.replace(env, world=world)
+
+
+def test_a_leaf_model_reads_a_literal_port(tmp_path):
+    tree = tree_of(tmp_path, '<Act url="menu"/>')
+    env = screens(environment({"Act": show_model("world.screen = port.url")}))
+    assert world_after_one_tick(tree, env) == {"menu"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_leaf_model_reads_a_port_through_the_blackboard(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'b'"/>
+      <Act url="{s0}"/>
+      <ScriptCondition code="s0 == 'b'"/>
+    </Sequence>""")
+    model = LeafModel("Act", "sync_action", HERE,
+                      outcomes=(Outcome("SUCCESS", Source("port.url == 'b'", HERE)),
+                                Outcome("FAILURE", Source("port.url != 'b'", HERE))))
+    env = environment({"Act": model})
+    assert root_results(tree, env) == {"SUCCESS"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_port_read_through_a_subtree_follows_the_remapping(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s1 := 'menu'"/>
+      <SubTree ID="Sub0" page="{s1}"/>
+    </Sequence>""", '<Act url="{page}"/>')
+    domains = dict(DOMAINS, s1=EnumDomain(("home", "menu")))
+    env = screens(dataclasses.replace(environment({"Act": show_model("world.screen = port.url")}),
+                                      blackboard_domains=domains))
+    assert world_after_one_tick(tree, env) == {"menu"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
