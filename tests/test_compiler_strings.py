@@ -8,7 +8,10 @@ from __future__ import annotations
 import dataclasses
 import random
 
+import pytest
+
 from btverify.compiler import compile_tree
+from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.spec.model import EnumDomain, LeafModel, Outcome, Source
@@ -135,3 +138,57 @@ def test_a_port_read_through_a_subtree_follows_the_remapping(tmp_path):
                                       blackboard_domains=domains))
     assert world_after_one_tick(tree, env) == {"menu"}
     assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_concatenation_of_known_strings_is_known(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'a'; s1 := 'b'"/>
+      <ScriptCondition code="s0 .. s1 == 'ab' &amp;&amp; s0 .. 'c' != 'ab'"/>
+    </Sequence>""")
+    env = environment({})
+    assert root_results(tree, env) == {"SUCCESS"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_concatenation_with_other_is_not_decided(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'x'"/>
+      <ScriptCondition code="s0 .. 'b' == 'ab'"/>
+    </Sequence>""")
+    assert root_results(tree, environment({})) == {"SUCCESS", "FAILURE"}
+
+
+def test_a_concatenation_is_stored_as_its_domain_value(tmp_path):
+    tree = tree_of(tmp_path, '<Act/>')
+    env = screens(environment({"Act": show_model("world.screen = 'me' .. 'nu'")}))
+    assert world_after_one_tick(tree, env) == {"menu"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_string_built_from_other_may_be_stored_as_any_value(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'x'"/>
+      <Act/>
+    </Sequence>""")
+    env = screens(environment({"Act": show_model("world.screen = s0 .. 'nu'")}))
+    assert world_after_one_tick(tree, env) == {"home", "menu", "<other>"}
+
+
+def test_a_choice_between_two_strings(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s1 := (i0 &gt; 0) ? 'a' : 'b'; s0 := i0 == 0 ? 'x' : 'c'"/>
+      <ScriptCondition code="s1 == 'b' &amp;&amp; s0 != 'c'"/>
+    </Sequence>""")
+    env = environment({})
+    assert root_results(tree, env) == {"SUCCESS"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_a_concatenation_of_a_number_is_an_input_error(tmp_path):
+    tree = tree_of(tmp_path, '<Script code="s0 := i0 .. \'a\'"/>')
+    with pytest.raises(InputError, match="concatenates strings only"):
+        compile_tree(tree, environment({}))

@@ -8,9 +8,11 @@ Abstraction (DESIGN.md): every blackboard entry, world variable and sensor has a
 domain from the spec: Bool, a bounded Int, or an Enum of strings (plus "<other>", standing
 for every other string, when the domain is open). A string literal is typed by what it
 meets: compared with or stored into an enum it is that enum's constant ("<other>" if it
-is not listed), into an int it is parsed. Assigning an integer outside its range is a
+is not listed), into an int it is parsed. Strings built by `..` and by a choice
+between strings are `btverify.compiler.strings.Strings`; where one is unknown (built
+from `<other>`), an equality with it, or the value it stores, is an input. Assigning an integer outside its range is a
 run-time error of the tree (`TickContext.error`) and leaves the entry unchanged. What the
-abstraction cannot express (reals, `/`, string concatenation, bitwise operators) is an
+abstraction cannot express (reals, `/`, `..` of a number, bitwise operators) is an
 `InputError` at the script's location.
 
 Blackboard keys: `@key` is the root's `key`; inside a SubTree a key follows the
@@ -34,6 +36,7 @@ from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
 from btverify.compiler.domains import OTHER, domain_sort, value_of
+from btverify.compiler.strings import Strings, cases_of, choice, concat
 from btverify.compiler.entries import (
     Entries, EntryKey, entries_created_by_ports, pointer_key,
 )
@@ -220,6 +223,8 @@ class ScriptCompiler:
     # ---- coercion
     def coerce(self, value, sort: Sort, where: Location | None) -> Expr:
         m = self.c.m
+        if isinstance(value, Strings):
+            return self.stored_strings(value, sort, where)
         if isinstance(value, Text):
             if isinstance(sort, EnumSort):
                 return m.const(value_of(sort, value.text), sort)
@@ -242,6 +247,24 @@ class ScriptCompiler:
                 return self.translate_enum(value, sort)
             raise InputError(f"a value of {value.sort} cannot be stored in {sort}", where)
         return value
+
+    def stored_strings(self, value: Strings, sort: Sort, where: Location | None) -> Expr:
+        """A built string as a value of the enum `sort`: a known string is its constant,
+        an unknown one any value of `sort` (an input, chosen in that case)."""
+        m = self.c.m
+        if not isinstance(sort, EnumSort):
+            raise InputError(f"a string built by a script cannot be a value of {sort}", where)
+        cases = []
+        for condition, text in value.cases:
+            if text is not None:
+                cases.append((condition, m.const(value_of(sort, text), sort)))
+            else:
+                cases.append((condition, self.c.input(
+                    "unknown", sort, "the string built from <other>", condition,
+                    site="unknown")))
+        if not cases:
+            return m.const(sort.values_[0], sort)
+        return m.ite_chain(cases[:-1], cases[-1][1])
 
     def translate_enum(self, value: Expr, sort: EnumSort) -> Expr:
         """An enum value of one domain as a value of another, string by string."""
@@ -325,6 +348,8 @@ class ScriptCompiler:
                 pair = (self.as_bool(left, at), self.as_bool(right, at))
                 return m.and_(*pair) if node.op == "&&" else m.or_(*pair)
             right = self.expr(scope, node.right, g, text, where)
+            if node.op == "..":
+                return concat(m, self.string_cases(left, at), self.string_cases(right, at))
             if node.op in ("+", "-", "*"):
                 a, b = self.int_operand(left, at), self.int_operand(right, at)
                 return {"+": m.add, "-": m.sub, "*": m.mul}[node.op](a, b)
@@ -338,6 +363,9 @@ class ScriptCompiler:
             cond = self.as_bool(self.expr(scope, node.condition, g, text, where), at)
             then = self.expr(scope, node.then, m.and_(g, cond), text, where)
             other = self.expr(scope, node.otherwise, m.and_(g, m.not_(cond)), text, where)
+            if any(isinstance(v, (Text, Strings)) for v in (then, other)) \
+                    and None not in (cases_of(m, then), cases_of(m, other)):
+                return choice(m, cond, cases_of(m, then), cases_of(m, other))
             then, other = self.unify(then, other, at)
             return m.ite(cond, then, other)
         if isinstance(node, ast.Assign):
@@ -348,6 +376,13 @@ class ScriptCompiler:
                 return self.previous(node.args[0].key[len("sensor."):], at)
             raise InputError("prev() takes one sensor: prev(sensor.x)", at)
         raise InputError("this expression is not supported by the verifier here", at)
+
+    def string_cases(self, value, where: Location | None):
+        cases = cases_of(self.c.m, value)
+        if cases is None:
+            raise InputError("the verifier concatenates strings only", where,
+                             hint="both operands of .. must be strings")
+        return cases
 
     def int_operand(self, value, where: Location | None) -> Expr:
         if isinstance(value, Text) or not isinstance(value.sort, IntSort):
@@ -374,6 +409,13 @@ class ScriptCompiler:
         m = self.c.m
         if isinstance(a, Text) and isinstance(b, Text):
             return m.const({"==": a.text == b.text, "!=": a.text != b.text}.get(op, False))
+        if isinstance(a, Strings) or isinstance(b, Strings):
+            if op not in ("==", "!="):
+                raise InputError(f"the verifier compares built strings with == and != only",
+                                 where)
+            same = self.strings_equal(self.string_cases(a, where),
+                                      self.string_cases(b, where), g, where)
+            return same if op == "==" else m.not_(same)
         if op in ("==", "!="):
             if isinstance(a, Text) or isinstance(b, Text):
                 typed, text = (a, b) if isinstance(b, Text) else (b, a)
@@ -393,6 +435,25 @@ class ScriptCompiler:
             return same if op == "==" else m.not_(same)
         a, b = self.int_operand(a, where), self.int_operand(b, where)
         return {"<": m.lt, "<=": m.le, ">": m.gt, ">=": m.ge}[op](a, b)
+
+    def strings_equal(self, a, b, g: Expr, where: Location | None) -> Expr:
+        """Equality of two string case splits; where a string is unknown, an input."""
+        m = self.c.m
+        line = f" at line {where.line}" if where is not None else ""
+        equal = []
+        for ca, ta in a:
+            for cb, tb in b:
+                both = m.and_(ca, cb)
+                if both.is_false:
+                    continue
+                if ta is not None and tb is not None:
+                    equal.append(m.and_(both, m.const(ta == tb)))
+                else:
+                    unknown = self.c.input("unknown", BOOL, "whether a string built from "
+                                           f"<other> is equal{line}", m.and_(g, both),
+                                           site="unknown")
+                    equal.append(m.and_(both, unknown))
+        return m.or_(*equal)
 
     def unknown_equality(self, value: Expr, what: str, g: Expr, where: Location | None) -> Expr:
         """Bool: `value` is `<other>` and the string it stands for equals `what`, which
