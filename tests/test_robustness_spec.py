@@ -238,3 +238,17 @@ def test_an_expression_within_the_height_limit_is_compiled(tmp_path, capsys):
                     encoding="utf-8")
     code = main(check(spec, "--property", "keeps_moving"))
     assert code == 1, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("pyproject", ["x = " + "[" * 5000 + "]" * 5000, "[tool.btverify]\n="],
+                         ids=["nested 5000 deep", "broken"])
+def test_a_hostile_pyproject_does_not_stop_discovery(tmp_path, capsys, pyproject):
+    """A pyproject.toml that is not usable is not btverify's to judge: discovery goes on
+    to properties/<tree>.toml."""
+    (tmp_path / "pyproject.toml").write_text(pyproject, encoding="utf-8")
+    (tmp_path / "properties").mkdir()
+    (tmp_path / "properties" / "patrol.toml").write_text(SPEC, encoding="utf-8")
+    tree = tmp_path / "patrol.xml"
+    tree.write_text(TREE.read_text(encoding="utf-8"), encoding="utf-8")
+    code = main(["check", str(tree), "--property", "keeps_moving"])
+    assert code == 1, capsys.readouterr().err

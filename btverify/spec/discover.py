@@ -18,6 +18,7 @@ import tomllib
 
 from btverify.errors import InputError
 from btverify.spec.positions import locate
+from btverify.userfile import read_bytes
 
 
 def find_spec(tree_path: str, explicit: str | None = None) -> str:
@@ -65,10 +66,9 @@ def _is_project_root(directory: str) -> bool:
 def _mapped_spec(pyproject: str, tree: str) -> str | None:
     """The spec `pyproject`'s `[tool.btverify] specs` maps `tree` to, if any."""
     try:
-        with open(pyproject, encoding="utf-8") as handle:
-            text = handle.read()
+        text = read_bytes(pyproject, "pyproject.toml").decode("utf-8")
         data = tomllib.loads(text)
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+    except (InputError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError):
         return None  # not ours to judge: only a usable btverify table counts
     table = data.get("tool", {}).get("btverify", {})
     specs = table.get("specs") if isinstance(table, dict) else None
