@@ -3,11 +3,13 @@
 1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
-3. per property, on its own compilation of the tree (so that its system carries only the
-   observations it reads, and engine variables never meet another query's): translate to a safety or Büchi query (`btverify.properties.translate`),
-   run the engine within the limits, and for a violation build the trace and replay it
-   on the reference executor (`btverify.counterexample.replay`). A counterexample the
-   executor does not reproduce is an `InternalError`, never a reported violation.
+3. translate every property to a safety or Büchi query over the one compiled system
+   (`btverify.properties.translate`); the queries share an `engines.Session`, so the
+   slice of the tree they read is compiled and explored once for all of them;
+4. per property, run the engine within the limits, and for a violation build the trace
+   and replay it on the reference executor (`btverify.counterexample.replay`). A
+   counterexample the executor does not reproduce is an `InternalError`, never a
+   reported violation.
 
 Benchmarks call `verify` directly; the command line is `btverify.commands.check`.
 """
@@ -31,7 +33,7 @@ from btverify.loader import load as load_tree
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
 from btverify.properties.parser import parse_formula
-from btverify.properties.translate import query_for
+from btverify.properties.translate import Translation, query_for
 from btverify.report.model import PropertyResult, Report
 from btverify.spec.discover import find_spec
 from btverify.spec.load import load as load_spec
@@ -77,15 +79,18 @@ def verify(tree_path: str, spec_path: str | None = None,
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
              if note.severity == "warning"]
-    for spec in selected:
-        notes += _plan(compilation, env, spec).notes
+    plans = [_plan(compilation, env, spec) for spec in selected]
+    for plan in plans:
+        notes += plan.notes
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, selected)
-    results = []
-    for spec in selected:
-        own = compile_tree(tree, env)
-        results.append(_check(own, env, _plan(own, env, spec), options, tree_path,
-                              spec_file))
+    translations = [query_for(compilation.system, plan.formula,
+                              [f for _, f in plan.assumptions], plan.atoms.__getitem__)
+                    for plan in plans]
+    session = engines.Session([translation.query for translation in translations])
+    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
+                      session)
+               for plan, translation in zip(plans, translations)]
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -141,12 +146,11 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     return _Plan(spec, formula, assumptions, atoms, compiler.nodes, notes)
 
 
-def _check(compilation, env: Environment, plan: _Plan, options: Options,
-           tree_path: str, spec_file: str) -> PropertyResult:
-    translation = query_for(compilation.system, plan.formula,
-                            [f for _, f in plan.assumptions], plan.atoms.__getitem__)
+def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
+           options: Options, tree_path: str, spec_file: str,
+           session: engines.Session) -> PropertyResult:
     limits = engines.Limits(options.max_states, options.timeout_s)
-    result = engines.check(translation.query, limits, engine="explicit")
+    result = engines.check(translation.query, limits, engine="explicit", session=session)
     spec = plan.spec
     used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
         else ()

@@ -5,8 +5,7 @@ whose guards read the state and earlier inputs; next-state functions, labels and
 conjunctive input constraint over everything) and, for every state, the successors of
 `compile_system` must be exactly those obtained by enumerating every input valuation
 with `btverify.ir.expr.evaluate`: inactive inputs at their first value, the constraint
-true, each valuation once. Both the list and the generator (`with_inputs`) forms are
-checked, the latter also for the active inputs it reports.
+true, each valuation once, with the input codes and the active inputs it reports.
 """
 
 from __future__ import annotations
@@ -109,18 +108,17 @@ def _reference(system, labels, values):
 @given(drawn=systems())
 def test_successors_match_enumeration(drawn):
     system, labels = drawn
-    plain = compile_system(system, labels)
-    detailed = compile_system(system, labels, with_inputs=True)
+    compiled = compile_system(system, labels)
     sizes = [range(sort_size(v.sort)) for v in system.state_vars]
     for codes in itertools.product(*sizes):
         state = bytes(codes)
         values = {v.name: decode(v.sort, c) for v, c in zip(system.state_vars, codes)}
         expected = _reference(system, labels, values)
-        assert sorted(plain.successors(state, plain.limits)) == \
-            sorted((t, bits) for t, bits, _ in expected)
-        assert sorted((t, bits, active)
-                      for t, bits, _codes, active in detailed.successors(state, detailed.limits)) \
-            == expected
+        got = compiled.successors(state, compiled.limits)
+        assert sorted((t, bits, tuple(k for k, on in enumerate(active) if on))
+                      for t, bits, _codes, active in got) == expected
+        for t, _bits, codes, active in got:
+            assert all(on or code == 0 for code, on in zip(codes, active))
 
 
 def test_deep_chains_compile_without_recursion():
@@ -137,7 +135,8 @@ def test_deep_chains_compile_without_recursion():
                               m.TRUE)
     compiled = compile_system(system)
     for x0, y0 in itertools.product((False, True), range(4)):
-        got = sorted(compiled.successors(bytes([x0, y0]), compiled.limits))
+        got = sorted((t, bits) for t, bits, _, _ in compiled.successors(bytes([x0, y0]),
+                                                                         compiled.limits))
         expected = sorted((bytes([evaluate(value, {"x": x0, "y": y0, "u": b}), y0]), 0)
                           for b in (False, True))
         assert got == expected

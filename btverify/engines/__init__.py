@@ -13,11 +13,12 @@ kinds of query cover every property the property language produces:
     state and the new monitor values; the state before the first tick is not checked.
     The answer is a shortest counterexample (fewest ticks).
 
-`BuchiQuery(system, automaton, fairness)`
+`BuchiQuery(system, automaton, fairness, monitor, monitor_init, monitor_next)`
     Does the system have an infinite run accepted by `automaton`, a generalized Büchi
     automaton (`Automaton`) over the system's states, on which every `fairness`
-    expression holds infinitely often? The automaton reads, at position i, the state
-    after tick i+1: it starts in one of `initial` before the first tick and takes an
+    expression holds infinitely often? Monitor variables are as in `SafetyQuery`; the
+    guards and the fairness expressions read them as `bad` does. The automaton reads,
+    at position i, the state after tick i+1: it starts in one of `initial` before the first tick and takes an
     edge `(src, guard, dst)` whose guard holds in the new state at every tick. A run is
     accepted when it visits some state of every set in `accepting` infinitely often (no
     sets: every infinite run is accepted) and each fairness expression (over the
@@ -39,13 +40,20 @@ kinds of query cover every property the property language produces:
 `Limits(max_states, timeout_s)` bound a search: reaching one gives UNKNOWN, never HOLDS.
 `progress(states, depth, rate)`, if given, is called about once a second during long
 searches.
+
+`Session()` lets queries over one system share work: an engine keeps in it what it
+derived from the system alone (for the explicit engine: the generated successor function
+of each slice and the successors of the states it explored), so a second property over
+the same slice costs only its own monitors and automaton. A session assumes the systems
+it sees are not changed afterwards (they are frozen dataclasses over interned
+expressions).
 """
 
 from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 from btverify.ir.expr import Expr
 from btverify.ir.system import StateVar, TransitionSystem
@@ -82,6 +90,9 @@ class BuchiQuery:
     system: TransitionSystem
     automaton: Automaton
     fairness: tuple[Expr, ...] = ()
+    monitor: tuple[StateVar, ...] = ()
+    monitor_init: Mapping[str, Expr] = field(default_factory=dict)
+    monitor_next: Mapping[str, Expr] = field(default_factory=dict)
 
 
 Query = SafetyQuery | BuchiQuery
@@ -121,10 +132,21 @@ class EngineResult:
 Progress = Callable[[int, int, float], None]
 
 
+class Session:
+    """Work shared by the queries of one run, by engine (see the module docstring).
+    `queries`, if given, are the queries the session will be asked: an engine may
+    prepare for all of them at once (the explicit engine slices a system by the cone of
+    influence of all the session's queries over it, so that they share one core)."""
+
+    def __init__(self, queries: Sequence[Query] = ()):
+        self.queries = tuple(queries)
+        self.store: dict[str, object] = {}
+
+
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
-          engine: str = "explicit") -> EngineResult:
+          engine: str = "explicit", session: Session | None = None) -> EngineResult:
     """Answer `query` with the named engine (only "explicit" exists so far)."""
     if engine != "explicit":
         raise ValueError(f"unknown engine {engine!r}")
     from btverify.engines import explicit
-    return explicit.check(query, limits, progress)
+    return explicit.check(query, limits, progress, session)

@@ -1,25 +1,30 @@
 """The explicit-state engine: exhaustive exploration of the reachable states.
 
-Both kinds of query become one transition system with boolean *labels* on its states:
+A query is explored as the product of three parts, each a generated Python function
+(`btverify.ir.codegen`):
 
-* safety: the system plus the monitor variables (whose next-state functions read the
-  system's new state, so the system's next-state functions are substituted in), one
-  label `bad`; breadth-first search gives a shortest path to a bad state;
-* Büchi: the synchronous product of the system with the automaton: the system's labels
-  are the edge guards and the fairness expressions (evaluated on the new system
-  state), a product state is a system state plus one byte of automaton state (starting
-  in a pre-initial state), and its successors pair each system successor with every
-  edge out of the automaton state whose guard label is set. A product state's *marks*
-  are the accepting sets of its automaton state and the fairness expressions true in
-  its system state. The reachable graph is stored (state ids, successor lists), its
-  strongly connected components computed (iterative Tarjan), and a component that is
-  non-trivial and carries every mark yields a lasso: a shortest path to it, then a
-  cycle through each mark.
+* the *core*: the cone of influence (`btverify.ir.coi`) of the query's labels and
+  monitor updates in the system. Its successor function is the costly part; it depends
+  on the system and the kept variables only, so a `Session` keeps it, and the distinct
+  successors (with the input codes of one transition to each) of every core state it
+  expanded, for the next query over the same slice;
+* the *observer*: a system without inputs over the core variables (fixed) and the
+  monitor variables, whose one successor of `new core state + monitors before` is
+  `new core state + monitors after`, with the labels evaluated on it: `bad` for safety,
+  the automaton's edge guards then the fairness expressions for Büchi;
+* for Büchi, the automaton: one byte appended to the state, starting in a pre-initial
+  state, paired with every edge out of the automaton state whose guard label is set.
 
-Before exploring, the cone of influence of the labels is computed (`btverify.ir.coi`)
-and the slice compiled to Python (`btverify.ir.codegen`). Counterexamples are rebuilt
-on the full system, so traces show every variable and every input that mattered.
-States are `bytes`, one byte per kept variable. Reaching `Limits` gives UNKNOWN.
+Safety: breadth-first search gives a shortest path to a `bad` state. Büchi: a product
+state's *marks* are the accepting sets of its automaton state and the fairness
+expressions true in its state; the reachable graph is stored (state ids, successor
+lists), its strongly connected components computed (iterative Tarjan), and a component
+that is non-trivial and carries every mark yields a lasso: a shortest path to it, then
+a cycle through each mark.
+
+Counterexamples are rebuilt on the full system (`_rebuild`), so traces show every
+variable and every input that mattered. States are `bytes`, one byte per kept
+variable. Reaching `Limits` gives UNKNOWN.
 """
 
 from __future__ import annotations
@@ -30,15 +35,20 @@ from collections import deque
 from dataclasses import dataclass
 
 from btverify.engines import (
-    Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Step, Verdict,
+    Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Session,
+    Step, Verdict,
 )
 from btverify.errors import InternalError
-from btverify.ir.codegen import CompiledSystem, compile_system
-from btverify.ir.coi import cone_of_influence
-from btverify.ir.expr import Expr, IntSort, substitute
-from btverify.ir.system import InputVar, StateVar, TransitionSystem
+from btverify.ir.codegen import CompiledSystem, compile_system, decode
+from btverify.ir.coi import Slice, cone_of_influence
+from btverify.ir.expr import Expr, Op, evaluate_all
+from btverify.ir.system import StateVar, TransitionSystem, default_value
 
 _PROGRESS_EVERY_S = 1.0
+
+_CACHED_TRANSITIONS = 2_000_000
+"""At most this many core transitions are kept in a session (beyond, successors are
+computed again when needed)."""
 
 
 class _Budget:
@@ -66,34 +76,38 @@ class _Budget:
         return time.perf_counter() - self.start
 
 
-def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None) -> EngineResult:
-    product = None
+def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
+          session: Session | None = None) -> EngineResult:
     if isinstance(query, SafetyQuery):
-        full, labels, hidden = _safety_system(query)
+        product = None
+        labels = [query.bad]
     elif isinstance(query, BuchiQuery):
         product = _product(query.automaton, len(query.fairness))
-        full, labels, hidden = query.system, product.guards + list(query.fairness), set()
+        labels = product.guards + list(query.fairness)
     else:
         raise TypeError(f"not a query: {query!r}")
     budget = _Budget(limits, progress)
-    cut = cone_of_influence(full, labels)
-    compiled = compile_system(cut.system, cut.targets)
-    search = _Search(compiled, budget)
+    session = session or Session()
+    updates = [query.monitor_next[v.name] for v in query.monitor]
+    cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+    core = _core(session, query.system, cut)
+    observer = _observer(cut, core, query.monitor, query.monitor_init, len(labels))
+    search = _Search(core, observer, budget)
     if product is None:
         path = search.reach_bad()
         loop_start = None
+        steps = search.safety_steps(path) if path is not None else None
     else:
         path, loop_start = search.fair_lasso(product)
-        if path is not None:
-            path = [state[:-1] for state in path]
+        steps = search.lasso_steps(path, product) if path is not None else None
     result = EngineResult(Verdict.HOLDS, states_explored=search.states,
                           transitions=search.transitions, max_depth=search.depth,
                           sliced=cut.describe(), engine="explicit",
                           bytes_per_state=search.bytes_per_state())
     if path is not None:
         result.verdict = Verdict.VIOLATED
-        result.trace_init, result.trace, result.loop_start = \
-            _rebuild(full, compiled, path, hidden, loop_start)
+        result.trace_init, result.trace, result.loop_start = _rebuild(
+            query.system, core, path[0][:core.width], steps, loop_start)
     elif budget.exceeded:
         result.verdict = Verdict.UNKNOWN
         result.reason = (f"{budget.exceeded} after {search.states} states, depth "
@@ -102,21 +116,101 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     return result
 
 
-# --------------------------------------------------------------------------- systems
+# --------------------------------------------------------------------------- parts
 
-def _safety_system(query: SafetyQuery) -> tuple[TransitionSystem, list[Expr], set[str]]:
-    system = query.system
-    if not query.monitor:
-        return system, [query.bad], set()
-    new_state = dict(system.next)
-    nexts = dict(system.next)
-    for v in query.monitor:
-        nexts[v.name] = substitute(query.monitor_next[v.name], new_state)
-    init = dict(system.init)
-    init.update(query.monitor_init)
-    combined = TransitionSystem(system.manager, system.state_vars + tuple(query.monitor),
-                                system.inputs, init, nexts, system.input_constraint)
-    return combined, [query.bad], {v.name for v in query.monitor}
+class _Core:
+    """The generated successor function of a slice, and the distinct successors of the
+    states expanded so far.
+
+    The slice's state variables are split into *drivers*, read by some next-state
+    function, guard or constraint of the slice, and *outputs*, read only by the
+    queries' labels and monitors (observations of the tick: a sensor sample, a node
+    started). A core state holds the drivers only: two states that differ in outputs
+    alone have the same successors. `successors(state)` lists (next drivers and
+    outputs, input codes, active inputs) of one transition to each distinct successor;
+    `system` orders the drivers first."""
+
+    def __init__(self, cut: TransitionSystem):
+        read = cut.input_constraint.support
+        for e in cut.next.values():
+            read |= e.support
+        for i in cut.inputs:
+            read |= i.guard.support
+        drivers = tuple(v for v in cut.state_vars if cut.var(v.name).support & read)
+        outputs = tuple(v for v in cut.state_vars if v not in drivers)
+        self.system = TransitionSystem(cut.manager, drivers + outputs, cut.inputs, cut.init,
+                                       cut.next, cut.input_constraint)
+        self.drivers = TransitionSystem(
+            cut.manager, drivers, cut.inputs, {k: e for k, e in cut.init.items()
+                                               if self.system.declaration(k) in drivers},
+            {v.name: cut.var(v.name) for v in drivers}, cut.manager.TRUE)
+        self.width = len(drivers)
+        self.compiled = compile_system(self.system)
+        self._pad = bytes(len(outputs))
+        self.known: dict[bytes, list[tuple[bytes, tuple, tuple]]] = {}
+        self.cached = 0
+
+    def successors(self, state: bytes) -> list[tuple[bytes, tuple, tuple]]:
+        known = self.known.get(state)
+        if known is not None:
+            return known
+        distinct: dict[bytes, tuple[bytes, tuple, tuple]] = {}
+        compiled = self.compiled
+        for t, _bits, codes, active in compiled.successors(state + self._pad, compiled.limits):
+            if t not in distinct:
+                distinct[t] = (t, codes, active)
+        known = list(distinct.values())
+        if self.cached < _CACHED_TRANSITIONS:
+            self.known[state] = known
+            self.cached += len(known)
+        return known
+
+    def decode(self, state: bytes) -> dict:
+        """The drivers of a core state, by name."""
+        return {v.name: decode(v.sort, c)
+                for v, c in zip(self.drivers.state_vars, state)}
+
+
+def _targets(query: Query) -> list[Expr]:
+    """What a query reads of its system's state: its labels and monitor updates."""
+    if isinstance(query, SafetyQuery):
+        labels = [query.bad]
+    else:
+        labels = [guard for _, guard, _ in query.automaton.edges] + list(query.fairness)
+    return labels + list(query.monitor_next.values())
+
+
+def _shared(session: Session, query: Query) -> list[Expr]:
+    """The targets of the session's queries over the system of `query`."""
+    return [t for other in session.queries if other.system is query.system
+            for t in _targets(other)]
+
+
+def _core(session: Session, system: TransitionSystem, cut: Slice) -> _Core:
+    """The session's core of `cut` (a slice of `system`), made on first use."""
+    cores = session.store.setdefault("explicit cores", {})
+    key = (id(system), tuple(v.name for v in cut.system.state_vars),
+           tuple(i.name for i in cut.system.inputs))
+    entry = cores.get(key)
+    if entry is None or entry[0] is not system:
+        entry = cores[key] = (system, _Core(cut.system))
+    return entry[1]
+
+
+def _observer(cut: Slice, core: _Core, monitor: tuple[StateVar, ...], monitor_init,
+              labels: int) -> CompiledSystem:
+    """The observer of a query (see the module docstring): `cut.targets` holds its
+    `labels` label expressions, then the monitor updates, over the slice's variables
+    after the tick and the monitors before it. Its states are the core's drivers and
+    outputs, then the monitors."""
+    core = core.system
+    m = core.manager
+    nexts = {v.name: m.var(v.name, v.sort) for v in core.state_vars}
+    for v, update in zip(monitor, cut.targets[labels:]):
+        nexts[v.name] = update
+    system = TransitionSystem(m, core.state_vars + tuple(monitor), (),
+                              {**core.init, **monitor_init}, nexts, m.TRUE)
+    return compile_system(system, cut.targets[:labels])
 
 
 @dataclass(frozen=True)
@@ -162,8 +256,14 @@ def _product(automaton: Automaton, fairness: int) -> _Product:
 # --------------------------------------------------------------------------- search
 
 class _Search:
-    def __init__(self, compiled: CompiledSystem, budget: _Budget):
-        self.compiled = compiled
+    """One query's exploration: product states are core state + monitors (+ automaton
+    state), successors the core's, each passed through the observer."""
+
+    def __init__(self, core: _Core, observer: CompiledSystem, budget: _Budget):
+        self.core = core
+        self.observer = observer
+        self.width = core.width
+        self.outputs = len(core.system.state_vars)
         self.budget = budget
         self.all_labels = 1
         self.states = 0
@@ -174,12 +274,62 @@ class _Search:
     def bytes_per_state(self) -> float:
         return float(sys.getsizeof(self.sample)) if self.sample is not None else 0.0
 
+    def _observed(self, state: bytes) -> list[tuple[bytes, int]]:
+        """The successors of a state (core drivers + monitors): each core successor's
+        drivers with the monitors updated, and its label bits."""
+        width, outputs, observe = self.width, self.outputs, self.observer.successors
+        monitors = state[width:]
+        out = []
+        for t, _codes, _active in self.core.successors(state[:width]):
+            u, bits, _, _ = observe(t + monitors, ())[0]
+            out.append((u[:width] + u[outputs:], bits))
+        return out
+
+    def _moves(self, here: bytes, there: bytes):
+        """The core transitions (next drivers and outputs, codes, active) from observed
+        state `here` to observed state `there`, each with its label bits."""
+        width, outputs, observe = self.width, self.outputs, self.observer.successors
+        monitors = here[width:]
+        for move in self.core.successors(here[:width]):
+            u, bits, _, _ = observe(move[0] + monitors, ())[0]
+            if u[:width] + u[outputs:] == there:
+                yield move, bits
+
+    def safety_steps(self, path: list[bytes]) -> list[tuple]:
+        """A core transition for each step of a path found by `reach_bad`, the last
+        one labelled."""
+        last = len(path) - 2
+        return [next(move for move, bits in self._moves(here, there) if bits or k < last)
+                for k, (here, there) in enumerate(zip(path, path[1:]))]
+
+    def lasso_steps(self, path: list[bytes], product: _Product) -> list[tuple]:
+        """A core transition for each step of a lasso found by `fair_lasso`: to the
+        next product state's observed state and fairness bits, along an automaton edge
+        whose guard it sets."""
+        guard_count = len(product.guards)
+        fair_width = (product.fairness + 7) // 8
+        steps = []
+        for here, there in zip(path, path[1:]):
+            guards = [g for g, dst in product.edges[here[-1]] if dst == there[-1]]
+            fair = there[len(there) - 1 - fair_width:-1]
+            steps.append(next(
+                move for move, bits in self._moves(here[:-1 - fair_width],
+                                                   there[:-1 - fair_width])
+                if (bits >> guard_count).to_bytes(fair_width, "little") == fair
+                and any(bits >> g & 1 for g in guards)))
+        return steps
+
+    def _initial(self) -> list[bytes]:
+        outputs = self.outputs
+        return list(dict.fromkeys(s[:self.width] + s[outputs:]
+                                  for s in self.observer.initial_states()))
+
     def reach_bad(self) -> list[bytes] | None:
-        """Breadth-first: a shortest path (initial state first) to a labelled state."""
-        successors, limits = self.compiled.successors, self.compiled.limits
+        """Breadth-first: a shortest path (initial state first) whose last transition
+        is labelled."""
         parent: dict[bytes, bytes | None] = {}
         frontier = []
-        for s in self.compiled.initial_states():
+        for s in self._initial():
             parent[s] = None
             frontier.append(s)
         self.sample = frontier[0] if frontier else None
@@ -188,18 +338,15 @@ class _Search:
             self.depth += 1
             following = []
             for s in frontier:
-                for t, bad in successors(s, limits):
+                for t, bad in self._observed(s):
                     self.transitions += 1
-                    if t in parent:
-                        if bad and parent[t] is None:  # an initial state, now a position
-                            self.states = len(parent)
-                            return _path(parent, s) + [t]
-                        continue
-                    parent[t] = s
-                    if bad:
+                    if bad:  # of the transition: t forgets the outputs `bad` may read
+                        parent.setdefault(t, s)
                         self.states = len(parent)
-                        return _path(parent, t)
-                    following.append(t)
+                        return _path(parent, s) + [t]
+                    if t not in parent:
+                        parent[t] = s
+                        following.append(t)
                 if not budget.check(len(parent), self.depth):
                     self.states = len(parent)
                     return None
@@ -209,20 +356,22 @@ class _Search:
         return None
 
     def fair_lasso(self, product: _Product) -> tuple[list[bytes] | None, int | None]:
-        """The reachable product graph (system state bytes + one byte of automaton
-        state), its SCCs, and a lasso through a fair one. The successors of a system
-        state are computed once, whatever the automaton states it is paired with."""
-        successors, limits = self.compiled.successors, self.compiled.limits
+        """The reachable product graph, its SCCs, and a lasso through a fair one. A
+        product state is an observed state, the fairness expressions true in it (the
+        core state forgets the outputs they may read) and one byte of automaton state.
+        The successors of an observed state are computed once, whatever it is paired
+        with."""
         out_edges, accepting = product.edges, product.accepting
         sets, guard_count = product.sets, len(product.guards)
         self.all_labels = (1 << (sets + product.fairness)) - 1
+        fair_width = (product.fairness + 7) // 8
         ids: dict[bytes, int] = {}
         states: list[bytes] = []
         labels: list[int] = []
         edges: list[list[int]] = []
         parent: list[int] = []
         queue = deque()
-        for s in (s + bytes([product.pre]) for s in self.compiled.initial_states()):
+        for s in (s + bytes(fair_width) + bytes([product.pre]) for s in self._initial()):
             if s not in ids:
                 ids[s] = len(states)
                 states.append(s)
@@ -232,20 +381,21 @@ class _Search:
                 queue.append((s, 0))
         self.sample = states[0] if states else None
         budget = self.budget
-        system_successors: dict[bytes, list[tuple[bytes, int]]] = {}
+        observed: dict[bytes, list[tuple[bytes, int]]] = {}
         while queue:
             s, depth = queue.popleft()
             self.depth = max(self.depth, depth)
             here = ids[s]
             out = edges[here]
             moves = out_edges[s[-1]]
-            system_state = s[:-1]
-            following = system_successors.get(system_state)
+            system_state = s[:-1 - fair_width]
+            following = observed.get(system_state)
             if following is None:
-                following = successors(system_state, limits)
-                system_successors[system_state] = following
+                following = observed[system_state] = self._observed(system_state)
             for t, bits in following:
-                fair = bits >> guard_count << sets
+                fair = bits >> guard_count
+                t += fair.to_bytes(fair_width, "little")
+                fair <<= sets
                 for guard, dst in moves:
                     if not bits >> guard & 1:
                         continue
@@ -376,62 +526,97 @@ def _tarjan(edges: list[list[int]]):
 
 # --------------------------------------------------------------------------- traces
 
-def _rebuild(full: TransitionSystem, sliced: CompiledSystem, path: list[bytes],
-             hidden: set[str], loop_start: int | None = None):
-    """The path of sliced states as a trace of the full system: at each step, a full
-    successor agreeing with the next sliced state (inputs outside the slice first held at
-    their first value, then enumerated if that does not fit).
+def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tuple],
+             loop_start: int | None):
+    """A run of the core (its `initial` drivers, then the core transitions `moves`) as
+    a trace of the full system.
 
-    For a lasso (`loop_start` indexes the trace, see `EngineResult`), the variables
-    outside the slice need not be back at their values when the sliced loop closes: the
-    loop is followed again until a full state recurs at the same place in it, and the
-    trace and its loop start are those of the full lasso. Returns (initial state,
-    steps, loop start)."""
-    compiled = compile_system(full, with_inputs=True)
-    positions = [k for k, v in enumerate(full.state_vars)
-                 if sliced.system.is_state_var(v.name)]
-    kept_inputs = {i.name for i in sliced.system.inputs}
-    frozen = [limit if i.name in kept_inputs else 0
-              for i, limit in zip(full.inputs, compiled.limits)]
+    Each step takes the input codes of its core transition, holds the inputs outside
+    the slice at their first value and evaluates the other variables (outside the
+    slice, or outputs), the guards of those inputs and the constraint conjuncts the
+    slice dropped on the full system; when a dropped conjunct fails, the step is found
+    by enumerating the full system's successors instead (`_FullSteps`).
 
-    def project(state: bytes) -> bytes:
-        return bytes(state[k] for k in positions)
+    For a lasso (`loop_start` indexes the trace, see `EngineResult`: the moves from
+    `loop_start` on repeat), the variables outside the slice need not be back at their
+    values when the core loop closes: the loop is followed again until a full state
+    recurs at the same place in it, and the trace and its loop start are those of the
+    full lasso. Returns (initial state, steps, loop start)."""
+    kept, compiled, width = core.drivers, core.compiled, core.width
+    outside = [v for v in full.state_vars if not kept.is_state_var(v.name)]
+    kept_inputs = {i.name for i in kept.inputs}
+    dropped = [i for i in full.inputs if i.name not in kept_inputs]
+    inside = full.manager.mask([v.name for v in kept.state_vars] + list(kept_inputs))
+    conjuncts = full.input_constraint.args if full.input_constraint.op is Op.AND \
+        else (full.input_constraint,)
+    checks = [c for c in conjuncts if c.support & ~inside]
+    exprs = [full.next[v.name] for v in outside] + [i.guard for i in dropped] + checks
+    held = {i.name: default_value(i.sort) for i in dropped}
+    enumeration = _FullSteps(full, kept)
 
-    def follow(state: bytes, wanted: bytes):
-        for limits in (frozen, compiled.limits):
-            for t, _bits, codes, active in compiled.successors(state, limits):
-                if project(t) == wanted:
-                    return t, codes, active
-        raise InternalError("counterexample: the full system cannot follow the slice")
+    def follow(values: dict, move: tuple) -> tuple[dict, dict]:
+        t, codes, active = move
+        chosen = {i.name: decode(i.sort, c) for i, c in zip(kept.inputs, codes)}
+        results = evaluate_all(exprs, {**values, **chosen, **held})
+        after = core.decode(t[:width])
+        if not all(results[len(outside) + len(dropped):]):
+            return enumeration.follow(values, after)
+        after.update((v.name, r) for v, r in zip(outside, results))
+        inputs = compiled.decode_inputs(codes, active)
+        inputs.update((i.name, held[i.name]) for i, on in
+                      zip(dropped, results[len(outside):]) if on)
+        return after, inputs
 
-    start = next((s for s in compiled.initial_states() if project(s) == path[0]), None)
-    if start is None:
-        raise InternalError("counterexample: no initial state of the full system fits")
-    wanted = path[1:]
-    loop = wanted[loop_start:] if loop_start is not None else []
-    seen: dict[tuple[int, bytes], int] = {}
-    state = start
-    taken = []
+    start = core.decode(initial)
+    for v in outside:
+        init = full.init.get(v.name)
+        start[v.name] = init.value if init is not None else v.sort.values()[0]
+    order = [v.name for v in full.state_vars]
+    period = len(moves) - loop_start if loop_start is not None else 0
+    seen: dict[tuple, int] = {}
+    values = start
+    steps = []
     while True:
-        index = len(taken)
+        index = len(steps)
         if loop_start is not None and index >= loop_start:
-            place = (index - loop_start) % len(loop)
-            if (place, state) in seen:  # from here on, the steps from there repeat
-                loop_start = seen[place, state]
+            place = (index - loop_start) % period
+            key = (place, tuple(values[n] for n in order))
+            if key in seen:  # from here on, the steps from there repeat
+                loop_start = seen[key]
                 break
-            seen[place, state] = index
-            target = loop[place]
-        elif index < len(wanted):
-            target = wanted[index]
+            seen[key] = index
+            move = moves[loop_start + place]
+        elif index < len(moves):
+            move = moves[index]
         else:
             break
-        state, codes, active = follow(state, target)
-        taken.append((state, codes, active))
-    steps = []
-    for state, codes, active in taken:
-        inputs = {k: v for k, v in compiled.decode_inputs(codes, active).items()
-                  if k not in hidden}
-        values = {k: v for k, v in compiled.decode_state(state).items() if k not in hidden}
+        values, inputs = follow(values, move)
         steps.append(Step(inputs, values))
-    initial = {k: v for k, v in compiled.decode_state(start).items() if k not in hidden}
-    return initial, steps, loop_start
+    return start, steps, loop_start
+
+
+class _FullSteps:
+    """Steps of the full system found by enumeration (its successor function is
+    generated on first use): a successor agreeing with the wanted values of the slice's
+    variables, the inputs outside the slice first held at their first value, then
+    enumerated if that does not fit."""
+
+    def __init__(self, full: TransitionSystem, kept: TransitionSystem):
+        self.full = full
+        self.kept = kept
+        self.compiled: CompiledSystem | None = None
+
+    def follow(self, values: dict, wanted: dict) -> tuple[dict, dict]:
+        if self.compiled is None:
+            self.compiled = compile_system(self.full)
+        compiled = self.compiled
+        kept_inputs = {i.name for i in self.kept.inputs}
+        frozen = [limit if i.name in kept_inputs else 0
+                  for i, limit in zip(self.full.inputs, compiled.limits)]
+        state = compiled.encode_state(values)
+        for limits in (frozen, compiled.limits):
+            for t, _bits, codes, active in compiled.successors(state, limits):
+                after = compiled.decode_state(t)
+                if all(after[name] == value for name, value in wanted.items()):
+                    return after, compiled.decode_inputs(codes, active)
+        raise InternalError("counterexample: the full system cannot follow the slice")

@@ -3,12 +3,16 @@
 The explicit engine spends its time computing successors, so each transition system is
 turned into one generated function instead of being interpreted node by node:
 
-    successors(state: bytes, limits: list[int]) -> list[tuple[bytes, int]]
+    successors(state: bytes, limits: list[int])
+        -> list[tuple[bytes, int, tuple[int, ...], tuple[bool, ...]]]
 
 A state is a `bytes` object, one byte per state variable: a Bool is 0/1, an Int its
 value minus its lower bound, an Enum the index of its value (every sort must have at
 most 256 values). The function returns each successor with a bit mask of `labels`
-(boolean expressions over the state variables, evaluated on the successor).
+(boolean expressions over the state variables, evaluated on the successor), the code of
+every input in the transition, and for every input whether it was active (its guard
+held; an inactive input is at code 0, its first value). A successor reached by several
+input valuations is returned once per valuation.
 
 Levels. Every node of the expressions has a *level*: -1 when it reads only the current
 state, else the index of the last input it reads. The generated code is one segment per
@@ -42,10 +46,9 @@ K), `iK` (input K) and `eN` (expression node N).
 `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
 freezes input k at its first value (used when rebuilding traces on a full system).
 
-`with_inputs=True` makes the function a generator (so that a caller looking for one
-particular successor can stop early) and adds to each result the tuple of input codes
-and the tuple of the indices of the inputs that were active (the others were fixed, not
-chosen).
+A system without inputs gives a function of exactly one successor per state: the
+explicit engine uses such systems as *observers* (monitor updates and labels over a
+state and the monitors).
 """
 
 from __future__ import annotations
@@ -115,14 +118,13 @@ class CompiledSystem:
     def decode_state(self, state: bytes) -> dict:
         return {v.name: decode(v.sort, c) for v, c in zip(self.system.state_vars, state)}
 
-    def decode_inputs(self, codes: Sequence[int], active: Sequence[int]) -> dict:
+    def decode_inputs(self, codes: Sequence[int], active: Sequence[bool]) -> dict:
         """The active inputs of one transition, by name."""
-        inputs = self.system.inputs
-        return {inputs[k].name: decode(inputs[k].sort, codes[k]) for k in sorted(active)}
+        return {i.name: decode(i.sort, code)
+                for i, code, on in zip(self.system.inputs, codes, active) if on}
 
 
-def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
-                   with_inputs: bool = False) -> CompiledSystem:
+def compile_system(system: TransitionSystem, labels: Sequence[Expr] = ()) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
     for v in list(system.state_vars) + list(system.inputs):
         if sort_size(v.sort) > 256:
@@ -130,7 +132,7 @@ def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                              "by the explicit engine")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
-    source = _Generator(system, label_exprs, with_inputs).source()
+    source = _Generator(system, label_exprs).source()
     namespace: dict = {}
     exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
@@ -147,10 +149,9 @@ class _Generator:
     """One system's generated function. Analysis (levels, which nodes become locals)
     happens in the constructor, emission in `source`."""
 
-    def __init__(self, system: TransitionSystem, labels: list[Expr], with_inputs: bool):
+    def __init__(self, system: TransitionSystem, labels: list[Expr]):
         self.system = system
         self.labels = labels
-        self.with_inputs = with_inputs
         self.nexts = [system.next[v.name] for v in system.state_vars]
         self.constraint = _conjuncts(system.input_constraint)
         self.guards = [i.guard for i in system.inputs]
@@ -249,7 +250,7 @@ class _Generator:
         checks: dict[int, list[Expr]] = {}
         for c in self.constraint:
             checks.setdefault(self.level[c.uid], []).append(c)
-        done = "return" if self.with_inputs else "return out"
+        done = "return out"
 
         lines = ["def successors(state, limits):"]
         lines += self.unpack()
@@ -278,12 +279,16 @@ class _Generator:
         return "\n".join(lines) + "\n"
 
     def unpack(self) -> list[str]:
-        """`s0, s1, ... = state`, then bools as bools and ints with their offset."""
+        """`s0, s1, ... = state`, then the bools read as bools and the ints read with
+        their offset."""
         variables = self.system.state_vars
         if not variables:
             return []
         out = ["    " + "".join(f"s{k}, " for k in range(len(variables))) + "= state"]
+        read = {node.value for node in self.order if node.op is Op.VAR}
         for k, v in enumerate(variables):
+            if v.name not in read:
+                continue
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
                 out.append(f"    s{k} = s{k} + {v.sort.low}")
             elif isinstance(v.sort, BoolSort):
@@ -310,8 +315,8 @@ class _Generator:
         return [f"{pad}act[{k}] = {g}", f"{pad}i{k} = ({value}) if {g} else {default}"]
 
     def emit(self) -> str:
-        """Append (or yield) the successor: its bytes, its label bits, and with inputs
-        the choice codes and the active input indices."""
+        """Append the successor: its bytes, its label bits, the input codes and which
+        inputs were active."""
         packed = []
         for v, nxt in zip(self.system.state_vars, self.nexts):
             value = self.ref(nxt)
@@ -320,10 +325,7 @@ class _Generator:
             packed.append(value + ", ")
         bits = " | ".join(f"({1 << j} if {self.ref(label)} else 0)"
                           for j, label in enumerate(self.labels)) or "0"
-        item = f"bytes(({''.join(packed)})), {bits}"
-        if self.with_inputs:
-            return f"yield {item}, tuple(ch), tuple(k for k, a in enumerate(act) if a)"
-        return f"out.append(({item}))"
+        return f"out.append((bytes(({''.join(packed)})), {bits}, tuple(ch), tuple(act)))"
 
 
 _OPERATIONS = {

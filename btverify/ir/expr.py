@@ -579,8 +579,13 @@ def evaluate(expr: Expr, assignment: Mapping[str, object]):
     """The value of `expr` when each variable has the value `assignment[name]` (bool,
     int or enum string). A slow reference evaluator for tests and trace decoding; the
     explicit engine compiles expressions instead (`btverify.ir.codegen`)."""
+    return evaluate_all([expr], assignment)[0]
+
+
+def evaluate_all(exprs: list[Expr], assignment: Mapping[str, object]) -> list:
+    """`evaluate` on each of `exprs`, each shared sub-term computed once."""
     values: dict[int, object] = {}
-    for node in postorder([expr]):
+    for node in postorder(exprs):
         if node.op is Op.CONST:
             values[node.uid] = node.value
         elif node.op is Op.VAR:
@@ -590,7 +595,7 @@ def evaluate(expr: Expr, assignment: Mapping[str, object]):
                 raise KeyError(f"no value for variable {node.value}") from None
         else:
             values[node.uid] = _PY_OPS[node.op](*(values[a.uid] for a in node.args))
-    return values[expr.uid]
+    return [values[e.uid] for e in exprs]
 
 
 def substitute(expr: Expr, mapping: Mapping[str, Expr]) -> Expr:

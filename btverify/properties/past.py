@@ -29,8 +29,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
-from btverify.ir.expr import BOOL, Expr, ExprManager, substitute
-from btverify.ir.system import StateVar, TransitionSystem
+from btverify.ir.expr import BOOL, Expr, ExprManager
+from btverify.ir.system import StateVar
 from btverify.properties import ast
 
 
@@ -148,22 +148,3 @@ def _postorder(formula: ast.Formula) -> list[ast.Formula]:
             stack.append((node, True))
             stack.extend((child, False) for child in reversed(ast.children(node)))
     return order
-
-
-def with_monitors(system: TransitionSystem, monitors: Monitors) -> TransitionSystem:
-    """`system` extended with monitor variables as ordinary state variables.
-
-    A monitor's update reads the state after the tick; in a transition system a
-    next-state expression reads the state before it, so the system's own next-state
-    expressions are substituted for its variables.
-    """
-    if not monitors.variables:
-        return system
-    after = {v.name: system.next[v.name] for v in system.state_vars}
-    nexts = dict(system.next)
-    for var in monitors.variables:
-        nexts[var.name] = substitute(monitors.next[var.name], after)
-    return TransitionSystem(
-        manager=system.manager, state_vars=system.state_vars + monitors.variables,
-        inputs=system.inputs, init={**system.init, **monitors.init}, next=nexts,
-        input_constraint=system.input_constraint)

@@ -8,8 +8,8 @@
   it is reachable (a spec whose assumptions rule out some finite prefixes is outside what
   `assume` is for);
 * any other property becomes a `BuchiQuery`: the generalized Büchi automaton of
-  `assumptions && !property`, with the monitors of its past subformulas added to the
-  system as state variables. An accepted run is a fair run that violates the property.
+  `assumptions && !property`, with the monitors of its past subformulas. An accepted
+  run is a fair run that violates the property.
 
 `atom(a)` is the IR expression of an atom (`btverify.properties.atoms` builds it from a
 compiled tree); the translation itself knows nothing about trees.
@@ -25,7 +25,7 @@ from btverify.ir.expr import Expr
 from btverify.ir.system import TransitionSystem
 from btverify.properties import ast
 from btverify.properties.buchi import automaton
-from btverify.properties.past import PastEncoder, with_monitors
+from btverify.properties.past import PastEncoder
 from btverify.properties.safety import bad_formula
 
 SAFETY = "safety"
@@ -59,5 +59,6 @@ def query_for(system: TransitionSystem, formula: ast.Formula,
         searched = ast.Binary(ast.AND, assumption, searched)
     aut = automaton(searched, system.manager, encoder.now)
     monitors = encoder.monitors()
-    query = BuchiQuery(with_monitors(system, monitors), aut)
+    query = BuchiQuery(system, aut, monitor=monitors.variables,
+                       monitor_init=monitors.init, monitor_next=monitors.next)
     return Translation(LIVENESS, query, searched, tuple(v.name for v in monitors.variables))
