@@ -14,6 +14,7 @@ import argparse
 import importlib
 import os
 import sys
+import threading
 import traceback
 
 from btverify import __version__
@@ -23,6 +24,13 @@ SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show")
 
 EXIT_INPUT_ERROR = 2
 EXIT_INTERNAL_ERROR = 4
+
+RECURSION_LIMIT = 50_000
+STACK_BYTES = 512 * 1024 * 1024
+"""The loader accepts trees nested up to `xmlsafe.MAX_DEPTH` (1000) levels; ticking one
+(executor) and compiling one (symbolic tick) recurse along the tree, a few frames per
+level, like BehaviorTree.CPP itself. A command therefore runs in a thread with a stack
+large enough for that depth, rather than each stage carrying its own explicit stack."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -44,6 +52,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    outcome: list[int] = []
+    previous_limit = sys.getrecursionlimit()
+    previous_stack = threading.stack_size(STACK_BYTES)
+    try:
+        sys.setrecursionlimit(max(previous_limit, RECURSION_LIMIT))
+        worker = threading.Thread(target=lambda: outcome.append(_run(args)),
+                                  name="btverify", daemon=True)
+        worker.start()
+        worker.join()
+    except KeyboardInterrupt:  # delivered to the main thread; the daemon worker dies with us
+        print("btverify: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        threading.stack_size(previous_stack)
+        sys.setrecursionlimit(previous_limit)
+    return outcome[0] if outcome else EXIT_INTERNAL_ERROR
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the chosen subcommand, mapping failures to exit codes."""
     try:
         return args.handler(args)
     except InputError as error:
@@ -54,9 +82,6 @@ def main(argv: list[str] | None = None) -> int:
         print("  this is a btverify bug; please report it with the files involved",
               file=sys.stderr)
         return EXIT_INTERNAL_ERROR
-    except KeyboardInterrupt:
-        print("btverify: interrupted", file=sys.stderr)
-        return 130
     except Exception as error:  # a bug of ours: say so, briefly, unless asked for detail
         print(f"btverify: internal error: {type(error).__name__}: {error}", file=sys.stderr)
         if os.environ.get("BTVERIFY_DEBUG"):
