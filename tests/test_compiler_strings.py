@@ -12,10 +12,12 @@ import pytest
 
 from btverify.compiler import compile_tree
 from btverify.errors import InputError
+from btverify.executor import Blackboard, Executor
 from btverify.expand import expand
+from btverify.leafmodels import initial_world, model_leaves
 from btverify.loader import load
 from btverify.spec.model import EnumDomain, LeafModel, Outcome, Source
-from test_ts_vs_executor import ConcreteSystem, run_case
+from test_ts_vs_executor import ConcreteSystem, run_case, values_of
 from ts_strategies import DOMAINS, HERE, document, environment
 
 CUSTOM = ("Check", "Act", "Job")
@@ -192,3 +194,128 @@ def test_a_concatenation_of_a_number_is_an_input_error(tmp_path):
     tree = tree_of(tmp_path, '<Script code="s0 := i0 .. \'a\'"/>')
     with pytest.raises(InputError, match="concatenates strings only"):
         compile_tree(tree, environment({}))
+
+
+# ---- values of one string domain in another
+
+def with_domains(env, **domains):
+    """`env` with these blackboard domains replaced."""
+    return dataclasses.replace(env, blackboard_domains=dict(env.blackboard_domains, **domains))
+
+
+def executor_root_result(tree, env) -> str:
+    """What the executor's root returns in the first tick (no custom leaves)."""
+    board = Blackboard()
+    for key, value in env.blackboard.items():
+        board.set(key, value)
+    world = initial_world(env)
+    executor = Executor(tree, model_leaves(env, world, None, ()), blackboard=board)
+    record = executor.tick()
+    assert record.error is None, record.error
+    return record.root.name
+
+
+def range_errors(tree, env) -> list[str]:
+    return [site.message for site in compile_tree(tree, env).error_sites
+            if site.kind == "range"]
+
+
+COPY_B = """
+    <Sequence>
+      <SetBlackboard output_key="s0" value="b"/>
+      <SetBlackboard output_key="s1" value="{s0}"/>
+      <ScriptCondition code="s1 == 'b'"/>
+    </Sequence>"""
+
+
+def test_other_of_a_narrower_domain_may_be_a_string_the_wider_one_lists(tmp_path):
+    """s0 lists only 'a': its <other> may be 'b', which s1 lists."""
+    tree = tree_of(tmp_path, COPY_B)
+    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
+    assert executor_root_result(tree, env) == "SUCCESS"
+    assert root_results(tree, env) == {"SUCCESS", "FAILURE"}
+
+
+def test_other_of_a_narrower_domain_is_never_a_string_it_lists(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <SetBlackboard output_key="s0" value="b"/>
+      <SetBlackboard output_key="s1" value="{s0}"/>
+      <ScriptCondition code="s1 != 'a'"/>
+    </Sequence>""")
+    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
+    assert executor_root_result(tree, env) == "SUCCESS"
+    assert root_results(tree, env) == {"SUCCESS"}
+
+
+def test_comparing_entries_of_two_domains_is_exact_where_both_list_the_string(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'a'; s1 := 'b'"/>
+      <ScriptCondition code="s0 != s1"/>
+    </Sequence>""")
+    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
+    assert executor_root_result(tree, env) == "SUCCESS"
+    assert root_results(tree, env) == {"SUCCESS"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_other_compared_with_a_string_the_other_domain_lists_is_not_decided(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'b'; s1 := 'b'"/>
+      <ScriptCondition code="s0 == s1"/>
+    </Sequence>""")
+    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
+    assert executor_root_result(tree, env) == "SUCCESS"
+    assert root_results(tree, env) == {"SUCCESS", "FAILURE"}
+
+
+def test_a_listed_string_missing_from_a_closed_domain_leaves_it(tmp_path):
+    """s0 lists 'b', the closed s1 does not: the copy is reported, s1 stays unchanged."""
+    tree = tree_of(tmp_path, COPY_B)
+    env = with_domains(environment({}), s0=EnumDomain(("a", "b")),
+                       s1=EnumDomain(("a",), open=False))
+    assert any("closed domain" in message for message in range_errors(tree, env))
+    assert run_case(tree, env, [0], CUSTOM) == "range"
+
+
+def test_other_into_a_closed_domain_may_leave_it(tmp_path):
+    tree = tree_of(tmp_path, COPY_B)
+    env = with_domains(environment({}), s0=EnumDomain(("a",)),
+                       s1=EnumDomain(("a", "b"), open=False))
+    assert range_errors(tree, env)
+    comp = compile_tree(tree, env)
+    comp.returned(tree.root)
+    concrete = ConcreteSystem(comp.system, comp.context.constraints)
+    site = next(e for e in comp.error_sites if e.kind == "range")
+    outcomes = set()
+    for seed in range(16):
+        state, inputs, _ = concrete.step(concrete.initial(), random.Random(seed))
+        left = values_of([site.condition], {**concrete.initial(), **inputs})[site.condition.uid]
+        outcomes.add("range" if left else state[f"obs.returned.{tree.root.uid}"])
+    assert outcomes == {"range", "SUCCESS"}
+
+
+# ---- closed string domains
+
+def test_a_closed_domain_compiles_and_holds_its_listed_strings(tmp_path):
+    tree = tree_of(tmp_path, """
+    <Sequence>
+      <Script code="s0 := 'b'"/>
+      <SetBlackboard output_key="s1" value="{s0}"/>
+      <ScriptCondition code="s1 == 'b'"/>
+    </Sequence>""")
+    closed = EnumDomain(("a", "b", "c"), open=False)
+    env = with_domains(environment({}), s0=closed, s1=closed)
+    assert range_errors(tree, env) == []
+    assert root_results(tree, env) == {"SUCCESS"}
+    assert run_case(tree, env, [0, 1], CUSTOM) == "end"
+
+
+def test_storing_an_unlisted_string_in_a_closed_domain_is_a_range_error(tmp_path):
+    tree = tree_of(tmp_path, '<Script code="s1 := \'zzz\'"/>')
+    env = with_domains(environment({}), s1=EnumDomain(("a", "b"), open=False))
+    assert range_errors(tree, env) == \
+        ["bb.s1 would hold a string its closed domain does not list (a, b)"]
+    assert run_case(tree, env, [0], CUSTOM) == "range"

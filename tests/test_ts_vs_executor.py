@@ -10,10 +10,11 @@ through `btverify.leafmodels`, answering strictly: a choice the executor's leaf 
 not allow is a disagreement. After every tick both must show the same status of every
 node, the same events (ticked, started, halted while RUNNING, what it returned), the
 same blackboard (every entry the system tracks: absent, empty, or its value) and the
-same world. A tick in which the system's error flag rises must be one in which the
-executor raises, and the other way round; the comparison ends there. An integer leaving
-the range the spec gives it is a limit of the abstraction, not of BT.CPP: the
-comparison ends there too.
+same world. A value leaving the domain the spec gives it (an integer out of range, a
+string a closed domain does not list) is a limit of the abstraction, not of BT.CPP: the
+comparison ends in that tick, before anything else of it is compared. Otherwise a tick
+in which the system's error flag rises must be one in which the executor raises, and
+the other way round; the comparison ends there.
 """
 
 from __future__ import annotations
@@ -254,14 +255,14 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
         if tick > 1:
             executor.advance(env.tick_period_ms)
         record = executor.tick()
+        if out_of_range:
+            return "range"
         if record.error is not None or fired:
             assert record.error is not None, \
                 f"tick {tick}: the system says {fired[0].message}, the executor ran on"
             assert fired, f"tick {tick}: the executor raised {record.error.message}, " \
                           "the system has no error"
             return "error"
-        if out_of_range:
-            return "range"
         compare(tick, comp, tree, after, executor, record_of, world)
         record_of.clear()
     return "end"

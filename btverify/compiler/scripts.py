@@ -9,11 +9,14 @@ domain from the spec: Bool, a bounded Int, or an Enum of strings (plus "<other>"
 for every other string, when the domain is open). A string literal is typed by what it
 meets: compared with or stored into an enum it is that enum's constant ("<other>" if it
 is not listed), into an int it is parsed. Strings built by `..` and by a choice
-between strings are `btverify.compiler.strings.Strings`; where one is unknown (built
-from `<other>`), an equality with it, or the value it stores, is an input. Assigning an integer outside its range is a
-run-time error of the tree (`TickContext.error`) and leaves the entry unchanged. What the
-abstraction cannot express (reals, `/`, `..` of a number, bitwise operators) is an
-`InputError` at the script's location.
+between strings are `btverify.compiler.strings.Strings`. Values of two string domains
+meet string by string (`btverify.compiler.strings`): `<other>` of one domain is known
+not to be a string that domain lists, and nothing more; where that does not decide an
+equality, or which value of the destination a stored string is, an input decides it.
+Storing an integer outside its range, or a string a closed domain does not list, is
+reported (`TickContext.error`, kind "range": a limit of the abstraction, not an error
+of BT.CPP) and leaves the entry unchanged. What the abstraction cannot express (reals,
+`/`, `..` of a number, bitwise operators) is an `InputError` at the script's location.
 
 Blackboard keys: `@key` is the root's `key`; inside a SubTree a key follows the
 instance's remapping (`port="{key}"` links to the parent, `_autoremap` shares keys not
@@ -36,7 +39,9 @@ from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
 from btverify.compiler.domains import OTHER, domain_sort, value_of
-from btverify.compiler.strings import Strings, cases_of, choice, concat
+from btverify.compiler.strings import (
+    OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
+)
 from btverify.compiler.entries import (
     Entries, EntryKey, entries_created_by_ports, pointer_key,
 )
@@ -222,11 +227,13 @@ class ScriptCompiler:
 
     # ---- coercion
     def coerce(self, value, sort: Sort, where: Location | None) -> Expr:
+        """`value` as a value of `sort` where no string leaves a domain: a literal the
+        enum `sort` can hold, a number or truth value converted (a string domain into
+        another is `stored`)."""
         m = self.c.m
-        if isinstance(value, Strings):
-            return self.stored_strings(value, sort, where)
         if isinstance(value, Text):
-            if isinstance(sort, EnumSort):
+            if isinstance(sort, EnumSort) and (value.text in listed(sort)
+                                               or OTHER in sort.values_):
                 return m.const(value_of(sort, value.text), sort)
             if isinstance(sort, BoolSort):
                 text = value.text.strip().lower()
@@ -242,53 +249,81 @@ class ScriptCompiler:
             return m.not_(m.eq(value, m.const(0)))
         if isinstance(sort, IntSort) and isinstance(value.sort, BoolSort):
             return m.ite(value, m.const(1), m.const(0))
-        if isinstance(sort, EnumSort) and value.sort != sort:
-            if isinstance(value.sort, EnumSort):
-                return self.translate_enum(value, sort)
-            raise InputError(f"a value of {value.sort} cannot be stored in {sort}", where)
+        if isinstance(value, Strings) or (isinstance(sort, EnumSort) and value.sort != sort):
+            shown = "a string built by a script" if isinstance(value, Strings) \
+                else f"a value of {value.sort}"
+            raise InputError(f"{shown} cannot be a value of {sort} here", where)
         return value
 
-    def stored_strings(self, value: Strings, sort: Sort, where: Location | None) -> Expr:
-        """A built string as a value of the enum `sort`: a known string is its constant,
-        an unknown one any value of `sort` (an input, chosen in that case)."""
+    def stored(self, value, sort: Sort, g: Expr, where: Location | None) -> tuple[Expr, Expr]:
+        """`value` as a value of `sort` when stored under `g`, and the condition under
+        which it fits the domain: an integer in range, a string the domain holds (an
+        open domain holds every string, a closed one those it lists)."""
         m = self.c.m
-        if not isinstance(sort, EnumSort):
-            raise InputError(f"a string built by a script cannot be a value of {sort}", where)
-        cases = []
-        for condition, text in value.cases:
-            if text is not None:
-                cases.append((condition, m.const(value_of(sort, text), sort)))
-            else:
-                cases.append((condition, self.c.input(
-                    "unknown", sort, "the string built from <other>", condition,
-                    site="unknown")))
-        if not cases:
-            return m.const(sort.values_[0], sort)
-        return m.ite_chain(cases[:-1], cases[-1][1])
+        if isinstance(sort, EnumSort):
+            if isinstance(value, Expr) and value.sort == sort:
+                return value, m.TRUE
+            cases = cases_of(m, value)
+            if cases is None:
+                raise InputError(f"a value of {value.sort} cannot be stored in {sort}", where)
+            return self.stored_strings(cases, sort, g)
+        stored = self.coerce(value, sort, where)
+        return stored, m.in_range(stored, sort) if isinstance(sort, IntSort) else m.TRUE
 
-    def translate_enum(self, value: Expr, sort: EnumSort) -> Expr:
-        """An enum value of one domain as a value of another, string by string."""
+    def stored_strings(self, cases, sort: EnumSort, g: Expr) -> tuple[Expr, Expr]:
+        """String cases stored under `g` into the enum `sort`: each string as the value
+        of `sort` it is, where the abstraction lost it (`<other>` of another domain, a
+        string built from one) any value it may be (an input read in that case), and
+        the condition under which it fits `sort`."""
         m = self.c.m
-        cases = [(m.eq(value, m.const(v, value.sort)), m.const(value_of(sort, v), sort))
-                 for v in value.sort.values_[:-1]]
-        last = value.sort.values_[-1]
-        return m.ite_chain(cases, m.const(value_of(sort, last), sort))
+        values, fits = [], []
+        for condition, text in cases:
+            candidates = stored_candidates(text, sort)
+            held = [v for v in candidates if v != OUTSIDE]
+            guard = m.and_(g, condition)
+            if len(candidates) == 1 or guard.is_false:
+                value = m.const(held[0] if held else sort.values_[0], sort)
+                fit = m.const(bool(held)) if len(candidates) == 1 else m.TRUE
+            else:
+                choice_sort = sort if tuple(candidates) == sort.values_ else \
+                    EnumSort(f"{sort.name} (a string stored from <other>)", candidates)
+                var = self.c.input("unknown", choice_sort, "which string the <other> "
+                                   f"stored into {sort.name} is", guard, site="unknown")
+                if choice_sort == sort:
+                    value, fit = var, m.TRUE
+                else:
+                    value = m.ite_chain([(m.eq(var, m.const(v, choice_sort)), m.const(v, sort))
+                                         for v in held[:-1]],
+                                        m.const(held[-1] if held else sort.values_[0], sort))
+                    fit = m.not_(m.eq(var, m.const(OUTSIDE, choice_sort))) \
+                        if OUTSIDE in candidates else m.TRUE
+            values.append((condition, value))
+            fits.append((condition, fit))
+        if not values:
+            return m.const(sort.values_[0], sort), m.TRUE
+        return (m.ite_chain(values[:-1], values[-1][1]), m.ite_chain(fits[:-1], fits[-1][1]))
+
+    def leaves_domain(self, name: str, sort: Sort) -> str:
+        """The message of a value `name` (an integer or a string) cannot hold."""
+        if isinstance(sort, IntSort):
+            return f"{name} leaves its range {sort.low}..{sort.high}"
+        return (f"{name} would hold a string its closed domain does not list "
+                f"({', '.join(listed(sort))})")
 
     def as_bool(self, value, where: Location | None) -> Expr:
         return self.coerce(value, BOOL, where)
 
     def assign(self, entry: EntryKey, value, g: Expr, where: Location | None) -> Expr:
-        """Store `value` into `entry` under `g`. An integer outside the entry's range is
-        reported (an error of the abstraction, not of BT.CPP) and leaves it unchanged."""
+        """Store `value` into `entry` under `g`. A value outside the entry's domain (an
+        integer out of range, a string a closed domain does not list) is reported (an
+        error of the abstraction, not of BT.CPP) and leaves it unchanged."""
         m = self.c.m
         var = self.entries.variable(entry, where)
-        stored = self.coerce(value, var.sort, where)
-        if isinstance(var.sort, IntSort):
-            fits = m.in_range(stored, var.sort)
-            self.c.error(f"{var.value} leaves its range {var.sort.low}..{var.sort.high}",
-                         m.and_(g, m.not_(fits)), where, kind="range")
-            g = m.and_(g, fits)
-        self.entries.write(entry, stored, g)
+        stored, fits = self.stored(value, var.sort, g, where)
+        if not fits.is_true:
+            self.c.error(self.leaves_domain(var.value, var.sort), m.and_(g, m.not_(fits)),
+                         where, kind="range")
+        self.entries.write(entry, stored, m.and_(g, fits))
         return stored
 
     # ---- expressions
@@ -363,9 +398,11 @@ class ScriptCompiler:
             cond = self.as_bool(self.expr(scope, node.condition, g, text, where), at)
             then = self.expr(scope, node.then, m.and_(g, cond), text, where)
             other = self.expr(scope, node.otherwise, m.and_(g, m.not_(cond)), text, where)
-            if any(isinstance(v, (Text, Strings)) for v in (then, other)) \
-                    and None not in (cases_of(m, then), cases_of(m, other)):
-                return choice(m, cond, cases_of(m, then), cases_of(m, other))
+            strings = (cases_of(m, then), cases_of(m, other))
+            one_sort = all(isinstance(v, Expr) for v in (then, other)) \
+                and then.sort == other.sort
+            if None not in strings and not one_sort:
+                return choice(m, cond, *strings)
             then, other = self.unify(then, other, at)
             return m.ite(cond, then, other)
         if isinstance(node, ast.Assign):
@@ -398,8 +435,6 @@ class ScriptCompiler:
             return a, self.coerce(b, a.sort, where)
         if isinstance(a.sort, IntSort) or isinstance(b.sort, IntSort):
             return self.int_operand(a, where), self.int_operand(b, where)
-        if a.sort != b.sort and isinstance(a.sort, EnumSort) and isinstance(b.sort, EnumSort):
-            return a, self.translate_enum(b, a.sort)
         return a, b
 
     def compare(self, op: str, a, b, g: Expr, where: Location | None) -> Expr:
@@ -409,7 +444,9 @@ class ScriptCompiler:
         m = self.c.m
         if isinstance(a, Text) and isinstance(b, Text):
             return m.const({"==": a.text == b.text, "!=": a.text != b.text}.get(op, False))
-        if isinstance(a, Strings) or isinstance(b, Strings):
+        two_domains = all(isinstance(v, Expr) and isinstance(v.sort, EnumSort)
+                          for v in (a, b)) and a.sort != b.sort
+        if isinstance(a, Strings) or isinstance(b, Strings) or two_domains:
             if op not in ("==", "!="):
                 raise InputError(f"the verifier compares built strings with == and != only",
                                  where)
@@ -425,8 +462,6 @@ class ScriptCompiler:
                         same = self.unknown_equality(typed, f"'{text.text}'", g, where)
                     return same if op == "==" else m.not_(same)
             a, b = self.unify(a, b, where)
-            if isinstance(a.sort, EnumSort) and a.sort != b.sort:
-                b = self.translate_enum(b, a.sort)
             same = m.eq(a, b)
             if isinstance(a.sort, EnumSort) and OTHER in a.sort.values_:
                 listed = m.not_(m.eq(a, m.const(OTHER, a.sort)))
@@ -437,7 +472,8 @@ class ScriptCompiler:
         return {"<": m.lt, "<=": m.le, ">": m.gt, ">=": m.ge}[op](a, b)
 
     def strings_equal(self, a, b, g: Expr, where: Location | None) -> Expr:
-        """Equality of two string case splits; where a string is unknown, an input."""
+        """Equality of two string case splits; where the abstraction cannot tell
+        (`equal_texts`), an input."""
         m = self.c.m
         line = f" at line {where.line}" if where is not None else ""
         equal = []
@@ -446,11 +482,12 @@ class ScriptCompiler:
                 both = m.and_(ca, cb)
                 if both.is_false:
                     continue
-                if ta is not None and tb is not None:
-                    equal.append(m.and_(both, m.const(ta == tb)))
+                known = equal_texts(ta, tb)
+                if known is not None:
+                    equal.append(m.and_(both, m.const(known)))
                 else:
-                    unknown = self.c.input("unknown", BOOL, "whether a string built from "
-                                           f"<other> is equal{line}", m.and_(g, both),
+                    unknown = self.c.input("unknown", BOOL, "whether a string the "
+                                           f"abstraction lost is equal{line}", m.and_(g, both),
                                            site="unknown")
                     equal.append(m.and_(both, unknown))
         return m.or_(*equal)
@@ -503,13 +540,11 @@ class ScriptCompiler:
         """A leaf effect on a world variable (out of range: reported, left unchanged)."""
         m = self.c.m
         sort = self.c.state_vars[name].sort
-        stored = self.coerce(value, sort, where)
-        if isinstance(sort, IntSort):
-            fits = m.in_range(stored, sort)
-            self.c.error(f"{name} leaves its range {sort.low}..{sort.high}",
-                         m.and_(g, m.not_(fits)), where, kind="range")
-            g = m.and_(g, fits)
-        self.c.set(name, stored, g)
+        stored, fits = self.stored(value, sort, g, where)
+        if not fits.is_true:
+            self.c.error(self.leaves_domain(name, sort), m.and_(g, m.not_(fits)), where,
+                         kind="range")
+        self.c.set(name, stored, m.and_(g, fits))
         return stored
 
     def expr_arith(self, op: str, a, b, where: Location | None) -> Expr:
