@@ -15,6 +15,9 @@ a latched `error` flag when some tick can raise a run-time error. Inputs: one sa
 per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),
 havoc values written to output ports (`write.<uid>.<port>`).
 
+The string domains of entries that the spec's properties compare with each other are
+first widened to share their listed strings (`btverify.compiler.compared`).
+
 `Compilation` is what consumers use: the system (`system`, rebuilt as observation
 variables are added), the atoms of the property language as expressions over state
 variables, and decoding of engine states and inputs into readable views.
@@ -32,6 +35,7 @@ from btverify.compiler.actions.set_blackboard import SET_BLACKBOARD
 from btverify.compiler.actions.sleep import SleepLeaf
 from btverify.compiler.actions.unset_blackboard import UNSET_BLACKBOARD
 from btverify.compiler.actions.was_entry_updated import WAS_ENTRY_UPDATED
+from btverify.compiler.compared import with_compared_domains
 from btverify.compiler.context import RETURNED, STATUS, NodeCompiler, TickContext
 from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
 from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
@@ -96,7 +100,7 @@ class Compilation:
 
     def __init__(self, tree: InstanceTree, env: Environment):
         self.tree = tree
-        self.env = env
+        self.env = env = with_compared_domains(env)
         self.manager = ExprManager()
         self.havoc_nodes: list[Instance] = []
         self._models: dict[int, NodeCompiler] = {}

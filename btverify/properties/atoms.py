@@ -11,6 +11,15 @@ A bare name or string compared with a status or an enum is a constant of that so
 (`status(n) == FAILURE`, `username == 'alice'`); a string the domain does not list is an
 error rather than a silent "some other string". Every error is an `InputError` at the
 file:line:col of the offending name in the spec.
+
+Two string values of different domains (`username == name`) are equal iff they are the
+same string, decided string by string (`btverify.compiler.strings.equal_texts`). An
+atom's truth must never be a free choice, so where the abstraction cannot decide (the
+`<other>` of one domain against a string the other lists, or against another
+`<other>`) the comparison is refused with a hint to fix the spec. The compiler makes the
+first case impossible for blackboard entries the spec's formulas compare: their open
+domains list each other's strings (`btverify.compiler.compared`); the second remains
+where both domains are open, and closing one of them (`open = false`) decides it.
 """
 
 from __future__ import annotations
@@ -18,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from btverify.compiler.context import RETURNED, STATUS
+from btverify.compiler.strings import cases_of, equal_texts, is_open, listed
 from btverify.errors import InputError
 from btverify.ir.expr import BoolSort, EnumSort, Expr, IntSort
 from btverify.properties import ast
@@ -190,6 +200,15 @@ class AtomCompiler:
 
     def unify(self, a, b, node: script.Expr) -> tuple[Expr, Expr]:
         """Two operands of one comparison (or `?` branches) as expressions of one sort."""
+        a, b = self.resolve(a, b, node)
+        if not _comparable(a, b):
+            raise self.error(node, f"cannot compare {a.sort} with {b.sort}")
+        return a, b
+
+    def resolve(self, a, b, node: script.Expr) -> tuple[Expr, Expr]:
+        """Two operands of one comparison (or `?` branches) as expressions: a bare name
+        or string meeting an enum is its constant where the enum lists it, else a bare
+        name is a blackboard entry."""
         if isinstance(a, _Symbol) and isinstance(b, _Symbol):
             if isinstance(a.node, script.Name):
                 a = self.blackboard(a)
@@ -198,7 +217,7 @@ class AtomCompiler:
             else:
                 raise self.error(node, "cannot compare two string constants")
         if isinstance(a, _Symbol):
-            b_expr, a_expr = self.unify(b, a, node)
+            b_expr, a_expr = self.resolve(b, a, node)
             return a_expr, b_expr
         if isinstance(b, _Symbol):
             if isinstance(a.sort, EnumSort):
@@ -216,19 +235,65 @@ class AtomCompiler:
                                              f"take ({shown}) nor a blackboard entry of "
                                              "the tree") from None
             b = self.blackboard(b)
-        if not _comparable(a, b):
-            raise self.error(node, f"cannot compare {a.sort} with {b.sort}")
         return a, b
 
-    def compare(self, op: str, left: script.Expr, right: script.Expr) -> Expr:
-        a, b = self.unify(self.value(left), self.value(right), left)
+    def strings_equal(self, a: Expr, b: Expr, node: script.Expr) -> Expr:
+        """Bool: two strings of different domains are the same string; an InputError
+        where the abstraction cannot decide it for some pair of their values."""
         m = self.m
+        equal = []
+        for ca, ta in cases_of(m, a):
+            for cb, tb in cases_of(m, b):
+                same = equal_texts(ta, tb)
+                if same is None:
+                    raise self._undecided(a, b, node)
+                if same:
+                    equal.append(m.and_(ca, cb))
+        return m.or_(*equal)
+
+    def _undecided(self, a: Expr, b: Expr, node: script.Expr) -> InputError:
+        names = [_display(v) for v in (a, b)]
+        union = list(listed(a.sort)) + [v for v in listed(b.sort) if v not in listed(a.sort)]
+        values = "values = [" + ", ".join(f'"{v}"' for v in union) + "]"
+        if is_open(a.sort) and is_open(b.sort):
+            why = (f"both can hold a string their domains do not list (<other>), and "
+                   "the verifier cannot tell whether two such strings are equal")
+            hint = (f"close one of the domains in the spec, listing every string it "
+                    f"can hold: [blackboard.{names[0]}] type = \"enum\", {values}, "
+                    "open = false")
+        else:
+            opened = names[0] if is_open(a.sort) else names[1]
+            why = (f"{opened} can hold a string its domain does not list (<other>), "
+                   "which may be one the other domain lists")
+            hint = f"list the same strings in both domains: {values}"
+        return self.error(node, f"cannot compare {names[0]} with {names[1]} exactly: "
+                                f"{why}", hint=hint)
+
+    def compare(self, op: str, left: script.Expr, right: script.Expr) -> Expr:
+        a, b = self.resolve(self.value(left), self.value(right), left)
+        m = self.m
+        if op in ("==", "!=") and _two_string_domains(a, b):
+            equal = self.strings_equal(a, b, left)
+            return equal if op == "==" else m.not_(equal)
+        if not _comparable(a, b):
+            raise self.error(left, f"cannot compare {a.sort} with {b.sort}")
         if op in ("==", "!="):
             equal = m.eq(a, b)
             return equal if op == "==" else m.not_(equal)
         if not _both(a, b, IntSort):
             raise self.error(left, f"`{op}` compares numbers, not {a.sort} and {b.sort}")
         return {"<": m.lt, "<=": m.le, ">": m.gt, ">=": m.ge}[op](a, b)
+
+
+def _two_string_domains(a: Expr, b: Expr) -> bool:
+    return a.sort != b.sort and all(isinstance(v.sort, EnumSort)
+                                    and v.sort not in (STATUS, RETURNED) for v in (a, b))
+
+
+def _display(value: Expr) -> str:
+    """The spec's name of a string variable (`bb.username` -> `username`)."""
+    name = value.sort.name
+    return name[len("bb."):] if name.startswith("bb.") else name
 
 
 def _both(a: Expr, b: Expr, kind: type) -> bool:
