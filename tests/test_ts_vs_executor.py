@@ -15,6 +15,11 @@ string a closed domain does not list) is a limit of the abstraction, not of BT.C
 comparison ends in that tick, before anything else of it is compared. Otherwise a tick
 in which the system's error flag rises must be one in which the executor raises, and
 the other way round; the comparison ends there.
+
+`KNOWN_GAPS` lists the disagreements the compiler does not model yet, each by the
+executor's message: a tick in which the executor raises one of them and the system has
+no error ends the comparison as that gap (a hypothesis `event`, shown in the
+statistics), never as an agreement.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ import random
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
 from btverify.compiler.domains import OTHER, domain_sort
@@ -35,10 +40,18 @@ from btverify.leafmodels import initial_world, model_leaves
 from btverify.loader import load
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
-from ts_strategies import Case, cases
+from ts_strategies import Case, cases, document, environment
 
 DATA = Path(__file__).parent / "data" / "engine"
 TICKS = 10
+
+KNOWN_GAPS = {
+    "entry value type": "once declared, the type of a port shall not change",
+}
+"""Gap -> the executor's message. "entry value type": the C++ type of an entry's value
+(an int from outside, a long written by a script) is not modelled, so copying a value
+through SubTree remapping into an entry of another type raises in BT.CPP, not in the
+system (`test_copying_a_long_into_an_int_entry_is_a_type_error`)."""
 
 _OPS = {
     Op.NOT: lambda a: not a, Op.AND: lambda *a: all(a), Op.OR: lambda *a: any(a),
@@ -212,7 +225,7 @@ def executor_entry(executor: Executor, name: str):
 
 def run_case(tree, env, picks, custom_ids=()) -> str:
     """Walk the system along `picks` and replay on the executor, comparing every tick.
-    Returns how the comparison ended ("end", "error", "range")."""
+    Returns how the comparison ended ("end", "error", "range", "known gap: <name>")."""
     comp = compile_tree(tree, env)
     for inst in tree.nodes:
         for kind in ("ticked", "started", "halted"):
@@ -257,6 +270,11 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
         record = executor.tick()
         if out_of_range:
             return "range"
+        if record.error is not None and not fired:
+            gap = next((name for name, message in KNOWN_GAPS.items()
+                        if message in record.error.message), None)
+            if gap is not None:
+                return f"known gap: {gap}"
         if record.error is not None or fired:
             assert record.error is not None, \
                 f"tick {tick}: the system says {fired[0].message}, the executor ran on"
@@ -305,7 +323,21 @@ def build(case: Case, tmp_path: Path):
 @given(case=cases(), picks=st.lists(st.integers(0, 10_000), min_size=1, max_size=TICKS))
 def test_random_trees_agree(case, picks, tmp_path):
     tree = build(case, tmp_path)
-    run_case(tree, case.env, picks, case.custom_ids)
+    event(run_case(tree, case.env, picks, case.custom_ids))
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: entry value type (KNOWN_GAPS)")
+def test_copying_a_long_into_an_int_entry_is_a_type_error(tmp_path):
+    """i0 holds an int from outside; the script writes u0 as a long; SetBlackboard copies
+    it through the SubTree's remapping into i0: BT.CPP raises, the system must too."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document(
+        '<Sequence _onFailure="u0 := 0"><SubTree ID="Sub0" i0="{i0}" i1="{u0}"/></Sequence>',
+        '<SetBlackboard output_key="i0" value="{i1}"/>'))
+    tree = expand(load(str(path)))
+    env = environment({})
+    assert env.blackboard["i0"] == 0
+    assert run_case(tree, env, [0, 1]) == "error"
 
 
 def _fixed_cases():
