@@ -41,7 +41,7 @@ from btverify.engines import (
 from btverify.errors import InternalError
 from btverify.ir.codegen import CompiledSystem, compile_system, decode
 from btverify.ir.coi import Slice, cone_of_influence
-from btverify.ir.expr import Expr, Op, evaluate_all
+from btverify.ir.expr import BOOL, Expr, Op
 from btverify.ir.system import StateVar, TransitionSystem, default_value
 
 _PROGRESS_EVERY_S = 1.0
@@ -532,9 +532,9 @@ def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tu
     a trace of the full system.
 
     Each step takes the input codes of its core transition, holds the inputs outside
-    the slice at their first value and evaluates the other variables (outside the
-    slice, or outputs), the guards of those inputs and the constraint conjuncts the
-    slice dropped on the full system; when a dropped conjunct fails, the step is found
+    the slice at their first value and evaluates the variables outside the slice, the
+    guards of those inputs and the constraint conjuncts the slice dropped on the full
+    system; when a dropped conjunct fails, the step is found
     by enumerating the full system's successors instead (`_FullSteps`).
 
     For a lasso (`loop_start` indexes the trace, see `EngineResult`: the moves from
@@ -542,7 +542,7 @@ def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tu
     values when the core loop closes: the loop is followed again until a full state
     recurs at the same place in it, and the trace and its loop start are those of the
     full lasso. Returns (initial state, steps, loop start)."""
-    kept, compiled, width = core.drivers, core.compiled, core.width
+    kept, compiled = core.system, core.compiled
     outside = [v for v in full.state_vars if not kept.is_state_var(v.name)]
     kept_inputs = {i.name for i in kept.inputs}
     dropped = [i for i in full.inputs if i.name not in kept_inputs]
@@ -550,25 +550,28 @@ def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tu
     conjuncts = full.input_constraint.args if full.input_constraint.op is Op.AND \
         else (full.input_constraint,)
     checks = [c for c in conjuncts if c.support & ~inside]
-    exprs = [full.next[v.name] for v in outside] + [i.guard for i in dropped] + checks
+    exprs = [i.guard for i in dropped] + checks
+    completion = _completion(full, outside, exprs)
     held = {i.name: default_value(i.sort) for i in dropped}
+    held.update((f"{_CHECK} {k}", False) for k in range(len(exprs)))
     enumeration = _FullSteps(full, kept)
 
     def follow(values: dict, move: tuple) -> tuple[dict, dict]:
         t, codes, active = move
         chosen = {i.name: decode(i.sort, c) for i, c in zip(kept.inputs, codes)}
-        results = evaluate_all(exprs, {**values, **chosen, **held})
-        after = core.decode(t[:width])
-        if not all(results[len(outside) + len(dropped):]):
+        results = completion.decode_state(completion.successors(
+            completion.encode_state({**values, **chosen, **held}), ())[0][0])
+        after = compiled.decode_state(t)
+        if not all(results[f"{_CHECK} {k}"] for k in range(len(dropped), len(exprs))):
             return enumeration.follow(values, after)
-        after.update((v.name, r) for v, r in zip(outside, results))
+        after.update((v.name, results[v.name]) for v in outside)
         inputs = compiled.decode_inputs(codes, active)
-        inputs.update((i.name, held[i.name]) for i, on in
-                      zip(dropped, results[len(outside):]) if on)
+        inputs.update((i.name, held[i.name]) for k, i in enumerate(dropped)
+                      if results[f"{_CHECK} {k}"])
         return after, inputs
 
     start = core.decode(initial)
-    for v in outside:
+    for v in (v for v in full.state_vars if v.name not in start):
         init = full.init.get(v.name)
         start[v.name] = init.value if init is not None else v.sort.values()[0]
     order = [v.name for v in full.state_vars]
@@ -593,6 +596,24 @@ def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tu
         values, inputs = follow(values, move)
         steps.append(Step(inputs, values))
     return start, steps, loop_start
+
+
+_CHECK = "rebuild check"
+"""The name prefix of the completion's check variables (no system variable has a space)."""
+
+
+def _completion(full: TransitionSystem, outside: list[StateVar], checks: list[Expr]
+                ) -> CompiledSystem:
+    """A generated function from a full state and the inputs of a tick (all as state
+    variables) to the values of the variables `outside` after the tick and of the
+    boolean `checks` (`rebuild check k`) over the state and inputs before it."""
+    m = full.manager
+    reads = full.state_vars + tuple(StateVar(i.name, i.sort) for i in full.inputs)
+    flags = tuple(StateVar(f"{_CHECK} {k}", BOOL) for k in range(len(checks)))
+    nexts = {v.name: m.var(v.name, v.sort) for v in reads}
+    nexts.update((v.name, full.next[v.name]) for v in outside)
+    nexts.update((v.name, c) for v, c in zip(flags, checks))
+    return compile_system(TransitionSystem(m, reads + flags, (), {}, nexts, m.TRUE))
 
 
 class _FullSteps:
