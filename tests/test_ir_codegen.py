@@ -5,7 +5,8 @@ whose guards read the state and earlier inputs; next-state functions, labels and
 conjunctive input constraint over everything) and, for every state, the successors of
 `compile_system` must be exactly those obtained by enumerating every input valuation
 with `btverify.ir.expr.evaluate`: inactive inputs at their first value, the constraint
-true, each valuation once, with the input codes and the active inputs it reports.
+true, each valuation once, with the input codes and the active inputs it reports; the
+generator form (`lazy`) yields the same items.
 """
 
 from __future__ import annotations
@@ -109,6 +110,7 @@ def _reference(system, labels, values):
 def test_successors_match_enumeration(drawn):
     system, labels = drawn
     compiled = compile_system(system, labels)
+    lazy = compile_system(system, labels, lazy=True)
     sizes = [range(sort_size(v.sort)) for v in system.state_vars]
     for codes in itertools.product(*sizes):
         state = bytes(codes)
@@ -119,6 +121,7 @@ def test_successors_match_enumeration(drawn):
                       for t, bits, _codes, active in got) == expected
         for t, _bits, codes, active in got:
             assert all(on or code == 0 for code, on in zip(codes, active))
+        assert list(lazy.successors(state, lazy.limits)) == got
 
 
 def test_deep_chains_compile_without_recursion():

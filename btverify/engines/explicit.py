@@ -629,7 +629,7 @@ class _FullSteps:
 
     def follow(self, values: dict, wanted: dict) -> tuple[dict, dict]:
         if self.compiled is None:
-            self.compiled = compile_system(self.full)
+            self.compiled = compile_system(self.full, lazy=True)
         compiled = self.compiled
         kept_inputs = {i.name for i in self.kept.inputs}
         frozen = [limit if i.name in kept_inputs else 0

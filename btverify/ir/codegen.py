@@ -46,6 +46,10 @@ K), `iK` (input K) and `eN` (expression node N).
 `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
 freezes input k at its first value (used when rebuilding traces on a full system).
 
+`lazy=True` makes the function a generator of the same items, so that a caller looking
+for one particular successor can stop early (the explicit engine's fallback when
+rebuilding a trace on a full system).
+
 A system without inputs gives a function of exactly one successor per state: the
 explicit engine uses such systems as *observers* (monitor updates and labels over a
 state and the monitors).
@@ -124,7 +128,8 @@ class CompiledSystem:
                 for i, code, on in zip(self.system.inputs, codes, active) if on}
 
 
-def compile_system(system: TransitionSystem, labels: Sequence[Expr] = ()) -> CompiledSystem:
+def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
+                   lazy: bool = False) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
     for v in list(system.state_vars) + list(system.inputs):
         if sort_size(v.sort) > 256:
@@ -132,7 +137,7 @@ def compile_system(system: TransitionSystem, labels: Sequence[Expr] = ()) -> Com
                              "by the explicit engine")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
-    source = _Generator(system, label_exprs).source()
+    source = _Generator(system, label_exprs, lazy).source()
     namespace: dict = {}
     exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
@@ -149,9 +154,10 @@ class _Generator:
     """One system's generated function. Analysis (levels, which nodes become locals)
     happens in the constructor, emission in `source`."""
 
-    def __init__(self, system: TransitionSystem, labels: list[Expr]):
+    def __init__(self, system: TransitionSystem, labels: list[Expr], lazy: bool):
         self.system = system
         self.labels = labels
+        self.lazy = lazy
         self.nexts = [system.next[v.name] for v in system.state_vars]
         self.constraint = _conjuncts(system.input_constraint)
         self.guards = [i.guard for i in system.inputs]
@@ -250,7 +256,7 @@ class _Generator:
         checks: dict[int, list[Expr]] = {}
         for c in self.constraint:
             checks.setdefault(self.level[c.uid], []).append(c)
-        done = "return out"
+        done = "return" if self.lazy else "return out"
 
         lines = ["def successors(state, limits):"]
         lines += self.unpack()
@@ -315,8 +321,8 @@ class _Generator:
         return [f"{pad}act[{k}] = {g}", f"{pad}i{k} = ({value}) if {g} else {default}"]
 
     def emit(self) -> str:
-        """Append the successor: its bytes, its label bits, the input codes and which
-        inputs were active."""
+        """Append (or yield) the successor: its bytes, its label bits, the input codes
+        and which inputs were active."""
         packed = []
         for v, nxt in zip(self.system.state_vars, self.nexts):
             value = self.ref(nxt)
@@ -325,7 +331,8 @@ class _Generator:
             packed.append(value + ", ")
         bits = " | ".join(f"({1 << j} if {self.ref(label)} else 0)"
                           for j, label in enumerate(self.labels)) or "0"
-        return f"out.append((bytes(({''.join(packed)})), {bits}, tuple(ch), tuple(act)))"
+        item = f"bytes(({''.join(packed)})), {bits}, tuple(ch), tuple(act)"
+        return f"yield {item}" if self.lazy else f"out.append(({item}))"
 
 
 _OPERATIONS = {
