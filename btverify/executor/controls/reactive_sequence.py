@@ -6,6 +6,9 @@ go back to IDLE, a later RUNNING one gets onHalted) and return RUNNING. FAILURE:
 resetChildren, FAILURE. After the last child: resetChildren; SKIPPED if all were
 skipped, else SUCCESS. Several RUNNING children are allowed (BT.CPP's exception for
 that is off by default).
+
+ReactiveFallback (`reactive_fallback.py`) is this node with SUCCESS and FAILURE swapped:
+`stops_on` ends the activation, `moves_on` goes on to the next child.
 """
 
 from __future__ import annotations
@@ -15,6 +18,9 @@ from btverify.executor.status import Status
 
 
 class ReactiveSequence(ControlNode):
+    stops_on = Status.FAILURE
+    moves_on = Status.SUCCESS
+
     def tick(self) -> Status:
         all_skipped = True
         self.set_status(Status.RUNNING)
@@ -26,12 +32,12 @@ class ReactiveSequence(ControlNode):
                     if other != index:
                         self.halt_child(other)
                 return Status.RUNNING
-            if result is Status.FAILURE:
+            if result is self.stops_on:
                 self.reset_children()
-                return Status.FAILURE
+                return self.stops_on
             if result is Status.SKIPPED:
                 self.halt_child(index)
-            elif result is not Status.SUCCESS:
+            elif result is not self.moves_on:
                 raise self.child_returned_idle()
         self.reset_children()
-        return Status.SKIPPED if all_skipped else Status.SUCCESS
+        return Status.SKIPPED if all_skipped else self.moves_on

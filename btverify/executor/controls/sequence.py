@@ -6,6 +6,10 @@ FAILURE. SUCCESS or SKIPPED: next child. After the last: resetChildren, index 0;
 if every child was skipped in this activation, else SUCCESS. AsyncSequence also yields:
 after a child that completed SUCCESS synchronously (it was IDLE) with children left, it
 emits the wake-up signal and returns RUNNING. Halt: index 0, resetChildren.
+
+Fallback (`fallback.py`) is this node with the roles of SUCCESS and FAILURE swapped:
+`stops_on` is the child result that ends the activation early, `moves_on` the one that
+goes on to the next child (and the result after the last child).
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ from btverify.executor.status import Status
 
 class Sequence(ControlNode):
     asynchronous = False
+    stops_on = Status.FAILURE
+    moves_on = Status.SUCCESS
 
     def __init__(self, instance, context):
         super().__init__(instance, context)
@@ -33,11 +39,11 @@ class Sequence(ControlNode):
             result = child.execute_tick()
             if result is Status.RUNNING:
                 return Status.RUNNING
-            if result is Status.FAILURE:
+            if result is self.stops_on:
                 self.reset_children()
                 self.current = 0
-                return Status.FAILURE
-            if result is Status.SUCCESS:
+                return self.stops_on
+            if result is self.moves_on:
                 self.current += 1
                 if (self.asynchronous and previous is Status.IDLE
                         and self.current < count):
@@ -53,7 +59,7 @@ class Sequence(ControlNode):
             self.reset_children()
             self.current = 0
             self.skipped = 0
-        return Status.SKIPPED if all_skipped else Status.SUCCESS
+        return Status.SKIPPED if all_skipped else self.moves_on
 
     def halt(self) -> None:
         self.current = 0
