@@ -148,3 +148,36 @@ def test_sequence_with_memory_counts_skipped_children_across_ticks(tmp_path):
     </SequenceWithMemory>""", ticks=2)
     assert [returned(comp, s) for s in states] == ["SKIPPED", "SUCCESS"]
     assert endings == {"end"}
+
+
+def choice_inputs(comp) -> list[str]:
+    return [i.name for i in comp.system.inputs if i.name.startswith("choice.")]
+
+
+def test_condition_decided_by_a_sensor_has_no_choice_input(tmp_path):
+    check = LeafModel("Check", "condition", HERE, outcomes=(
+        Outcome("SUCCESS", Source("sensor.n < 1", HERE)),
+        Outcome("FAILURE", Source("sensor.n >= 1", HERE))))
+    comp, states, endings = run(tmp_path, '<Check name="check"/>', ticks=3,
+                                leaves={"Check": check})
+    assert choice_inputs(comp) == []
+    assert {returned(comp, s, "check") for s in states} <= {"SUCCESS", "FAILURE"}
+    assert endings == {"end"}
+
+
+def test_condition_whose_outcomes_overlap_keeps_its_choice(tmp_path):
+    check = LeafModel("Check", "condition", HERE, outcomes=(
+        Outcome("SUCCESS", Source("sensor.n < 2", HERE)),
+        Outcome("FAILURE", Source("sensor.n >= 1", HERE))))
+    comp, _, endings = run(tmp_path, '<Check/>', ticks=3, leaves={"Check": check})
+    assert len(choice_inputs(comp)) == 1
+    assert endings == {"end"}
+
+
+def test_async_action_keeps_its_choice_even_when_its_outcomes_are_exclusive(tmp_path):
+    job = LeafModel("Job", "async_action", HERE, running=Duration(0, None), outcomes=(
+        Outcome("SUCCESS", Source("sensor.f", HERE)),
+        Outcome("FAILURE", Source("!sensor.f", HERE))))
+    comp, _, endings = run(tmp_path, '<Job/>', ticks=3, leaves={"Job": job})
+    assert len(choice_inputs(comp)) == 1
+    assert endings == {"end"}

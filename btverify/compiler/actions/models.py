@@ -15,14 +15,21 @@ completion (after the `writes` to output ports), `on_halted` when halted while R
 The model's expressions and scripts read the leaf's own input ports as `port.<name>`.
 
 The choice is one input per tick of the leaf (`choice.<uid>`), read under the leaf's
-tick guard. A havoc leaf is an async action (Action kind) or a condition (Condition kind)
-with every outcome possible at any time and arbitrary values on its output ports.
+tick guard. Where the `when` conditions never enable SUCCESS and FAILURE together
+(`btverify.compiler.exclusive`: e.g. `sensor.x` and `!sensor.x`), the outcome is a
+function of what they read, not a choice: a condition or sync action returns SUCCESS
+exactly when SUCCESS is enabled. The two forms allow the same outcomes in every state;
+the function form has one input and one constraint fewer. Async actions keep their
+three-way choice, since `Compilation.choices` reads an outcome off its choice input.
+A havoc leaf is an async action (Action kind) or a condition (Condition kind) with every
+outcome possible at any time and arbitrary values on its output ports.
 `btverify.leafmodels` executes the same rules on the reference executor.
 """
 
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.exclusive import never_both
 from btverify.instance import Instance
 from btverify.ir.expr import EnumSort, Expr
 from btverify.spec.model import Duration, LeafModel, Outcome
@@ -120,14 +127,25 @@ class ModelLeaf(NodeCompiler):
             for v in sort.values_))))
         return choice
 
+    def determined(self, c: TickContext, enabled: dict[str, Expr]) -> Expr | None:
+        """The completion status as a function of what the `when` conditions read
+        (SUCCESS where SUCCESS is enabled, else FAILURE), when SUCCESS and FAILURE are
+        never enabled together; None when they may be (then a choice decides)."""
+        if not never_both(enabled["SUCCESS"], enabled["FAILURE"]):
+            return None
+        return c.m.ite(enabled["SUCCESS"], c.S("SUCCESS"), c.S("FAILURE"))
+
     def tick_sync(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
         enabled = self.enabled(c, inst, g)
-        none = m.not_(m.or_(*enabled.values()))
-        allowed = {"SUCCESS": enabled["SUCCESS"], "FAILURE": m.or_(enabled["FAILURE"], none)}
-        choice = self.choose(c, inst, SYNC_CHOICE, g, allowed)
-        result = m.ite(m.eq(choice, m.const("SUCCESS", SYNC_CHOICE)),
-                       c.S("SUCCESS"), c.S("FAILURE"))
+        result = self.determined(c, enabled)
+        if result is None:
+            none = m.not_(m.or_(*enabled.values()))
+            allowed = {"SUCCESS": enabled["SUCCESS"],
+                       "FAILURE": m.or_(enabled["FAILURE"], none)}
+            choice = self.choose(c, inst, SYNC_CHOICE, g, allowed)
+            result = m.ite(m.eq(choice, m.const("SUCCESS", SYNC_CHOICE)),
+                           c.S("SUCCESS"), c.S("FAILURE"))
         self.complete(c, inst, g, result)
         return result
 
