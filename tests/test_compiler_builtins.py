@@ -150,6 +150,20 @@ def test_sequence_with_memory_counts_skipped_children_across_ticks(tmp_path):
     assert endings == {"end"}
 
 
+def test_sequence_counts_a_child_skipped_after_running_as_skipped(tmp_path):
+    # BT.CPP's skipped_count_: a child that was RUNNING and then returns SKIPPED is
+    # counted, so a Sequence whose only child does that returns SKIPPED (and, as the
+    # root, stays RUNNING), not SUCCESS.
+    comp, states, endings = run(tmp_path, """
+    <Sequence name="seq">
+      <LoopString queue="a" value="{s0}" if_empty="SKIPPED"><AlwaysSuccess/></LoopString>
+    </Sequence>""", ticks=2)
+    assert [returned(comp, s) for s in states] == ["RUNNING", "SKIPPED"]
+    root = comp.tree.root.uid
+    assert states[1][f"status.{root}"] == "RUNNING"
+    assert endings == {"end"}
+
+
 def choice_inputs(comp) -> list[str]:
     return [i.name for i in comp.system.inputs if i.name.startswith("choice.")]
 

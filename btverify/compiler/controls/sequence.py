@@ -46,8 +46,10 @@ class SequenceCompiler(NodeCompiler):
             at = m.or_(m.and_(g, m.eq(start, m.const(i))), at)
             before = c.status(child)
             result = c.tick(child, at)
-            if tracks_skips:
-                c.set(skipped, m.and_(c.get(skipped), c.is_(result, "SKIPPED")), at)
+            if tracks_skips:  # BT.CPP's skipped_count_ counts children passed by SKIPPED:
+                # a RUNNING child is not passed yet, so it leaves the count alone
+                c.set(skipped, m.and_(c.get(skipped), c.is_(result, "SKIPPED")),
+                      m.and_(at, m.not_(c.is_(result, "RUNNING"))))
             running = m.and_(at, c.is_(result, "RUNNING"))
             stop = m.and_(at, c.is_(result, self.stopping))
             outcomes += [(running, c.S("RUNNING")), (stop, c.S(self.stopping))]
