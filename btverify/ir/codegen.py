@@ -63,6 +63,7 @@ from typing import Callable, Sequence
 from btverify.ir.expr import (
     BoolSort, EnumSort, Expr, IntSort, Op, Sort, postorder, sort_size, substitute,
 )
+from btverify.errors import InputError
 from btverify.ir.system import TransitionSystem
 
 _MAX_INLINE_HEIGHT = 40
@@ -133,8 +134,11 @@ def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
     """Generate the successor function of `system` (see the module docstring)."""
     for v in list(system.state_vars) + list(system.inputs):
         if sort_size(v.sort) > 256:
-            raise ValueError(f"{v.name}: sorts of more than 256 values are not supported "
-                             "by the explicit engine")
+            raise InputError(
+                f"{v.label or v.name} takes {sort_size(v.sort)} values; the explicit engine "
+                "encodes every variable in one byte (at most 256 values)",
+                getattr(v, "location", None),
+                hint="narrow its range or domain in the spec to what the properties need")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
     source = _Generator(system, label_exprs, lazy).source()
