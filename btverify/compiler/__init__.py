@@ -296,9 +296,25 @@ class Compilation:
             raise InputError(f"\"{key}\" is a literal in scope {scope}", location)
         var = f"bb.{target[1]}" if target[0] == 0 else f"bb.{target[0]}.{target[1]}"
         if var not in self.context.state_vars:
+            unused = self._unused_entry(target, key)
+            if unused is not None:
+                return unused
             raise InputError(f"no node of the tree uses the blackboard entry \"{key}\"",
-                             location, hint="properties can only read entries the tree uses")
+                             location, hint="properties can only read entries the tree uses "
+                                            "or that the spec's [blackboard] gives a value")
         return self.manager.var(var, self.context.state_vars[var].sort)
+
+    def _unused_entry(self, target: tuple, key: str) -> Expr | None:
+        """A root entry the spec sets before the first tick and no node of the tree
+        touches keeps that value forever: the property reads it as a constant."""
+        scope, name = target
+        if scope != 0 or name not in self.env.blackboard:
+            return None
+        domain = self.env.blackboard_domains.get(name)
+        if domain is None:
+            return None
+        sort = domain_sort(f"bb.{name}", domain)
+        return self.manager.const(value_of(sort, self.env.blackboard[name]), sort)
 
     def world(self, name: str, location: Location | None = None) -> Expr:
         var = self.scripts.world(name, location)
