@@ -9,7 +9,6 @@ tick must agree. Random token sequences must be accepted or rejected by both par
 from __future__ import annotations
 
 import math
-import re
 from xml.sax.saxutils import quoteattr
 
 import pytest
@@ -25,6 +24,8 @@ from script_strategies import expressions, programs
 
 bt = pytest.importorskip("behaviortreepy", reason="behaviortreepy (BT.CPP 4.8.2) is the oracle")
 
+from btcpp_oracle import read_entry  # noqa: E402  (needs the binding)
+
 INITIAL = {"a": ("int", 3), "f": ("double", 1.5), "s": ("std::string", "42"),
            "b": ("bool", True)}
 """The blackboard both engines start from: key -> (C++ type, value)."""
@@ -32,24 +33,6 @@ INITIAL = {"a": ("int", 3), "f": ("double", 1.5), "s": ("std::string", "42"),
 _SETTERS = {"int": "set_int", "double": "set_double", "std::string": "set_string",
             "bool": "set_bool"}
 
-
-def _read(blackboard, key):
-    """An entry's value as far as the binding shows it (string, int, double or None)."""
-    try:
-        text = blackboard.get_string(key)
-    except Exception:
-        return None
-    try:
-        blackboard.get_bool(key)
-    except Exception as error:
-        if "std::string" in str(error) or "SimpleString" in str(error):
-            return text
-    if re.fullmatch(r"-?[0-9]+", text):
-        return int(text)
-    try:
-        return blackboard.get_double(key)
-    except Exception:
-        return text
 
 
 def run_engine(code: str, condition: str):
@@ -65,7 +48,7 @@ def run_engine(code: str, condition: str):
         outcome = bt.to_string(tree.tick_exactly_once())
     except Exception as error:
         outcome = str(error)
-    return outcome, {key: _read(blackboard, key) for key in blackboard.get_keys()}
+    return outcome, {key: read_entry(blackboard, key) for key in blackboard.get_keys()}
 
 
 def _shown(value):
@@ -181,7 +164,7 @@ def test_outside_writes_agree(first, second):
         theirs_ok = True
     except Exception:
         theirs_ok = False
-    theirs = _read(blackboard, "k")
+    theirs = read_entry(blackboard, "k")
 
     entry = write_from_outside("k", None, first, _CPP_TYPE[type(first)])
     try:
