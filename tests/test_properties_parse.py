@@ -55,6 +55,19 @@ def test_boolean_structure_inside_parentheses_is_lifted():
                                       ast.Unary(ast.NOT, ast.Atom(script.Name("b"))))
 
 
+@pytest.mark.parametrize("letter", sorted(ast.UNARY_TEMPORAL))
+def test_a_unary_operator_before_parentheses_inside_a_group_is_an_operator(letter):
+    assert parse_formula(f"({letter} (p))") == parse_formula(f"{letter} p")
+    assert parse_formula(f"G (({letter} (p)) -> q)") == parse_formula(f"G (({letter} p) -> q)")
+    assert parse_formula(f"(q && {letter} (p))") == parse_formula(f"q && {letter} p")
+
+
+def test_an_operator_letter_used_as_a_function_in_a_comparison_is_refused():
+    with pytest.raises(InputError, match="`Y` is a temporal operator") as raised:
+        parse_formula("(x > Y (p))")
+    assert raised.value.location.column == 6
+
+
 def test_equal_formulas_are_equal_wherever_written():
     assert parse_formula("G (p -> F q)") == parse_formula("G(p->F  q)")
     assert hash(parse_formula("a U b")) == hash(parse_formula("(a) U (b)"))

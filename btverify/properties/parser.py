@@ -208,7 +208,7 @@ class _FormulaParser:
             except ScriptSyntaxError:
                 stream.position = start
             else:
-                if _ends_atom(stream.peek()):
+                if _ends_atom(stream.peek()) and _operator_in(expr) is None:
                     return self.lift(expr)
                 stream.position = start
             stream.next()
@@ -228,12 +228,13 @@ class _FormulaParser:
             return ast.Unary(ast.NOT, self.lift(expr.operand), None, expr.offset)
         if isinstance(expr, script.Literal) and isinstance(expr.value, bool):
             return ast.Const(expr.value, expr.offset)
-        for node in _script_nodes(expr):
-            if isinstance(node, script.Name) and not node.root and node.key in RESERVED:
-                raise ScriptSyntaxError(f"`{node.key}` is a temporal operator, which a "
-                                        "state expression cannot contain", self.stream.text,
-                                        node.offset, self.stream.location,
-                                        hint="move the operator outside the comparison")
+        operator = _operator_in(expr)
+        if operator is not None:
+            letter, offset = operator
+            raise ScriptSyntaxError(f"`{letter}` is a temporal operator, which a state "
+                                    "expression cannot contain", self.stream.text, offset,
+                                    self.stream.location,
+                                    hint="move the operator outside the comparison")
         return ast.Atom(expr, expr.offset)
 
 
@@ -250,6 +251,17 @@ def _ends_atom(token) -> bool:
     if token.kind is TokenKind.NAME:
         return token.text in _BINARY_LETTERS
     return token.is_operator("&&", "||", "->", "<->", ")")
+
+
+def _operator_in(expr: script.Expr) -> tuple[str, int] | None:
+    """The first operator letter `expr` uses as a name or as a function (`Y (p)` reads
+    as a call to the expression parser), with its offset; None when there is none."""
+    for node in _script_nodes(expr):
+        if isinstance(node, script.Name) and not node.root and node.key in RESERVED:
+            return node.key, node.offset
+        if isinstance(node, script.Call) and node.name in RESERVED:
+            return node.name, node.offset
+    return None
 
 
 def _script_nodes(expr: script.Expr):
