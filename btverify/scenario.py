@@ -16,13 +16,15 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from btverify import __version__
-from btverify.document import Location
+from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.executor import (
     Blackboard, Callback, Clock, ConditionNode, CreationError, EngineError, Executor,
     StatusChange, TickRecord, scripted_leaves,
 )
+from btverify.executor.build import TreeBuilder
 from btverify.executor.builtin_leaf import BuiltinCondition
+from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
@@ -289,6 +291,22 @@ class TraceRenderer:
         return {self.keys[uid]: status.value for uid, status in sorted(record.statuses.items())}
 
 
+def build(document: Document, scenario: Scenario, root_blackboard: Blackboard) -> Executor:
+    """The executor of `document` with the scenario's leaves, or the `CreationError`
+    BT.CPP's `createTree` throws: a SubTree or main tree that the document does not define
+    (and the other refusals of `expand`), a port on a scenario leaf (registered, as the
+    binding registers them, with no ports), and what the executor's builder refuses."""
+    try:
+        tree = expand(document, scenario.main_tree)
+    except InputError as error:
+        raise CreationError(error.message, location=error.location) from None
+    for instance in tree.root.walk():
+        if instance.id in scenario.leaves and instance.id not in BUILTIN_NODES \
+                and instance.kind is not NodeKind.SUBTREE:
+            TreeBuilder.check_ports(instance, {})
+    return Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
+
+
 def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -> dict:
     """Run `scenario` on the tree in `tree_path`; the trace (FORMAT.md) as a dict."""
     trace: dict = {"engine": ENGINE, "tree_file": os.path.basename(tree_path),
@@ -302,11 +320,13 @@ def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -
         trace["blackboard_errors"] = errors
     document = load(tree_path, force_version=4)
     try:
-        tree = expand(document, scenario.main_tree)
-        executor = Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
+        executor = build(document, scenario, root_blackboard)
     except CreationError as error:
         trace["error"] = {"stage": "create", "type": error.type, "message": error.message}
+        if error.location is not None:
+            trace["error"]["location"] = str(error.location)
         return trace
+    tree = executor.tree
     trace["main_tree"] = tree.main_tree
     renderer = TraceRenderer(executor)
     trace["nodes"] = renderer.nodes()

@@ -52,7 +52,7 @@ def test_there_are_cases():
 def test_creation(case):
     golden, ours = case
     if "nodes" not in golden:
-        assert ours.get("error") == golden["error"]
+        assert pick(ours.get("error", {}), tuple(golden["error"])) == golden["error"]
         assert "ticks" not in ours
     else:
         assert "error" not in ours

@@ -52,7 +52,9 @@ def text_table(trace: dict) -> str:
     lines = [f"{trace['tree_file']} with {trace['scenario_file']} "
              f"({trace['tick_mode']} ticks)"]
     if "error" in trace:
-        lines.append(f"the tree could not be built: {trace['error']['message']}")
+        error = trace["error"]
+        where = f" (at {error['location']})" if "location" in error else ""
+        lines.append(f"the tree could not be built: {error['message']}{where}")
         return "\n".join(lines) + "\n"
     previous_status = {node["key"]: "IDLE" for node in trace["nodes"]}
     previous_board = dict(trace["initial_blackboard"])
