@@ -15,6 +15,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from btverify.script import ast
 from btverify.script import (
     EMPTY, Entry, MappingEnvironment, ScriptRuntimeError, ScriptSyntaxError,
     evaluate, evaluate_condition, parse_script, unparse, write_from_outside,
@@ -174,3 +175,16 @@ def test_outside_writes_agree(first, second):
         ours_ok = False
     ours = int(entry.value) if isinstance(entry.value, bool) else entry.value
     assert (ours_ok, type(ours), ours) == (theirs_ok, type(theirs), theirs)
+
+
+_SPECIAL_DOUBLES = {"nan": "(0 / 0)", "inf": "(1 / 0)", "-inf": "(-1 / 0)", "zero": "0",
+                    "one": "1.0", "minus_zero": "(-0.0)"}
+
+
+@pytest.mark.parametrize("op", ast.COMPARISON_OPERATORS)
+@pytest.mark.parametrize("left", sorted(_SPECIAL_DOUBLES))
+@pytest.mark.parametrize("right", sorted(_SPECIAL_DOUBLES))
+def test_comparisons_of_nan_and_infinities_agree(op, left, right):
+    """BT.CPP's `a < b` is `!(a >= b)`: every ordering with a NaN holds; `inf == inf`
+    fails (IsSame subtracts)."""
+    check("n := 0", f"{_SPECIAL_DOUBLES[left]} {op} {_SPECIAL_DOUBLES[right]}")

@@ -14,6 +14,7 @@ from __future__ import annotations
 from typing import Mapping
 
 from btverify import catalogue
+from btverify.convert import checked_at_creation
 from btverify.document import Document, NodeKind
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import CreationError, EngineError
@@ -21,7 +22,9 @@ from btverify.executor.leaves import LeafFactory
 from btverify.executor.node import NodeContext, PortInfo, TreeNode, blackboard_key
 from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.runtime import Runtime
-from btverify.executor.types import STRING_TYPE, is_strongly_typed
+from btverify.executor.types import (
+    STRING_TYPE, ConversionError, from_string, is_strongly_typed,
+)
 from btverify.instance import Instance, InstanceTree
 
 ENGINE_VERSION = 4
@@ -39,6 +42,11 @@ def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo
         return {port.name: PortInfo(port.direction, port.type, port.default)
                 for port in model.ports}
     return None
+
+
+def is_literal(raw: str) -> bool:
+    """Not a blackboard pointer as `createNodeFromXML` tells them (`{...}`, 3+ chars)."""
+    return not (len(raw) >= 3 and raw[0] == "{" and raw[-1] == "}")
 
 
 class TreeBuilder:
@@ -116,13 +124,25 @@ class TreeBuilder:
 
     @staticmethod
     def check_ports(instance: Instance, manifest: Mapping[str, PortInfo]) -> None:
-        for name, _ in instance.node.ports:
-            if name not in manifest:
+        """Every XML port is in the manifest, and a literal of a strongly typed port
+        converts to its type (`convertFromString`, as `createNodeFromXML` tries it)."""
+        for name, raw in instance.node.ports:
+            info = manifest.get(name)
+            if info is None:
                 raise CreationError(
                     f"a port with name [{name}] is found in the XML (<{instance.node.tag}>, "
                     f"line {instance.node.location.line}) but not in the providedPorts() "
                     "of its registered node type.",
                     path=instance.path, location=instance.node.location)
+            if not (is_literal(raw) and checked_at_creation(info.type)):
+                continue
+            try:
+                from_string(raw, info.type)
+            except ConversionError:
+                raise CreationError(
+                    f"The port with name \"{name}\" and value \"{raw}\" can not be "
+                    f"converted to {info.type}", kind="BT::LogicError",
+                    path=instance.path, location=instance.node.location) from None
 
     @staticmethod
     def declare_entries(ports: Mapping[str, str], manifest: Mapping[str, PortInfo],

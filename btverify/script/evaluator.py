@@ -8,7 +8,8 @@ and the behaviour of BT.CPP 4.8.2 as observed through behaviortreepy where that 
 * `&&` and `||` evaluate both sides (no short-circuit); an integer operand must be 0
   or 1 (`2 && 1` is an error), a double is true when non-zero;
 * `a < b < c` is `a < b and b < c`, stopping at the first false comparison; doubles are
-  equal within `FLT_EPSILON`; a string compared with a number is read as a number;
+  equal within `FLT_EPSILON`; `a < b` is `!(a >= b)` (and so on), so any ordering with
+  a NaN holds; a string compared with a number is read as a number;
 * `..` joins strings, and a string with a number (doubles as `%f`); two numbers give
   the empty value; `+` also joins two strings;
 * the condition of `?:` is cast to a double (a string is parsed: `'a' ? 1 : 2` fails);
@@ -109,11 +110,14 @@ def _same(left, right) -> bool:
 _COMPARE = {
     "==": _same,
     "!=": lambda left, right: not _same(left, right),
-    "<": lambda left, right: left < right,
-    ">": lambda left, right: left > right,
-    "<=": lambda left, right: left <= right,
-    ">=": lambda left, right: left >= right,
+    "<": lambda left, right: not left >= right,
+    ">": lambda left, right: not left <= right,
+    "<=": lambda left, right: not left > right,
+    ">=": lambda left, right: not left < right,
 }
+"""`ExprComparison`'s `SwitchImpl`: each ordering is the negation of its opposite, so a
+NaN operand makes `<`, `>`, `<=` and `>=` all hold; `==` is `IsSame` (within
+FLT_EPSILON for doubles, hence `inf == inf` is false)."""
 
 _ARITHMETIC = {
     "+": lambda left, right: left + right,

@@ -19,9 +19,11 @@ C++ code (or a scenario) is stored, which follows the entry's *declared* type in
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
+
+from btverify.convert import INTEGER_TYPES as CONVERTED_INTEGER_TYPES
+from btverify.convert import REAL_TYPES, STRING_TYPE, ConversionError, from_string
 
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.values import (
@@ -29,14 +31,8 @@ from btverify.script.values import (
     to_double, to_int64,
 )
 
-INTEGER_TYPES = frozenset({
-    "bool", "char", "signed char", "unsigned char", "short", "unsigned short", "int",
-    "unsigned int", "long", "unsigned long", "long long", "unsigned long long",
-})
+INTEGER_TYPES = CONVERTED_INTEGER_TYPES | {"bool"}
 """C++ types BT.CPP stores as an integer (`int64_t` / `uint64_t`)."""
-
-REAL_TYPES = frozenset({"double", "float"})
-STRING_TYPE = "std::string"
 
 EnumLookup = Callable[[str], "int | None"]
 
@@ -86,36 +82,18 @@ def string_to_number(text: str, enum_value: EnumLookup | None = None) -> float:
     return string_to_double(text)
 
 
-_INTEGER_PREFIX = re.compile(r"-?[0-9]+")
-_INT32_TYPES = frozenset({"int", "unsigned int", "short", "unsigned short", "char",
-                          "signed char", "unsigned char"})
-
-
 def convert_from_string(declared: str, text: str) -> Value | None:
-    """A declared type's `convertFromString` (BT.CPP `basic_types.cpp`), or None when
-    BT.CPP has none for it. Integers are read as `std::from_chars` does (an optional
-    `-` and the leading digits: `'5.5'` gives 5); booleans accept `0 1 true false`
-    (also `True TRUE False FALSE`)."""
-    if declared == STRING_TYPE:
-        return text
-    if declared == "bool":
-        if text in ("1", "true", "True", "TRUE"):
-            return 1
-        if text in ("0", "false", "False", "FALSE"):
-            return 0
-        raise ScriptRuntimeError("convertFromString(): invalid bool conversion")
-    if declared in INTEGER_TYPES:
-        match = _INTEGER_PREFIX.match(text)
-        bits = 31 if declared in _INT32_TYPES else 63
-        if not match or not -(2**bits) <= int(match.group(0)) < 2**bits:
-            raise ScriptRuntimeError(f"Can't convert string [{text}] to integer")
-        return int(match.group(0))
-    if declared in REAL_TYPES:
-        try:
-            return string_to_double(text)
-        except ScriptRuntimeError:
-            raise ScriptRuntimeError("stod", in_script=False) from None
-    return None
+    """A declared type's `convertFromString` (`btverify.convert.from_string`), or None
+    when BT.CPP has none for it; a bool is the integer 0 or 1. A failed conversion is
+    the engine's error: in the script for integers and booleans, bare for `stod`."""
+    if not (declared == STRING_TYPE or declared == "bool" or declared in INTEGER_TYPES
+            or declared in REAL_TYPES):
+        return None
+    try:
+        value = from_string(text, declared)
+    except ConversionError as error:
+        raise ScriptRuntimeError(str(error), in_script=declared not in REAL_TYPES) from None
+    return int(value) if isinstance(value, bool) else value
 
 
 def copy_into(entry: Entry, value: Value, value_type: str | None = None) -> Entry:

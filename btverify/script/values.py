@@ -13,9 +13,9 @@ that BT.CPP 4.8.2's `std::runtime_error` carries (observed through behaviortreep
 from __future__ import annotations
 
 import math
-import re
 from typing import Union
 
+from btverify.convert import stod, stol
 from btverify.script.errors import ScriptRuntimeError
 
 INT64_MIN = -(2**63)
@@ -139,40 +139,17 @@ def to_string(value: MaybeValue) -> str:
     return "%f" % value
 
 
-_C_SPACE = " \t\n\v\f\r"
-_DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_HEXADECIMAL = re.compile(r"[+-]?0[xX](?:[0-9a-fA-F]+\.?[0-9a-fA-F]*|\.[0-9a-fA-F]+)"
-                          r"(?:[pP][+-]?\d+)?")
-_SPECIAL = re.compile(r"[+-]?(?:inf(?:inity)?|nan(?:\([0-9A-Za-z_]*\))?)", re.IGNORECASE)
-_INTEGER = re.compile(r"[+-]?\d+")
-
-
 def string_to_double(text: str) -> float:
-    """`std::stod`: leading space skipped, the longest numeric prefix read, else an error."""
-    body = text.lstrip(_C_SPACE)
-    for pattern in (_HEXADECIMAL, _SPECIAL, _DECIMAL):
-        match = pattern.match(body)
-        if match:
-            break
-    else:
+    """`Any::stringToNumber<double>` in this build: `std::stod` (`btverify.convert`)."""
+    number = stod(text)
+    if number is None:
         raise _fail("Any failed string to number conversion")
-    number = match.group(0)
-    if pattern is _HEXADECIMAL:
-        sign = -1.0 if number.startswith("-") else 1.0
-        digits = number.lstrip("+-")
-        result = sign * float.fromhex(digits if "p" in digits.lower() else digits + "p0")
-    elif pattern is _SPECIAL:
-        result = float(number.split("(")[0])
-    else:
-        result = float(number)
-        if math.isinf(result):
-            raise _fail("Any failed string to number conversion")
-    return result
+    return number
 
 
 def string_to_int64(text: str) -> int:
-    """`std::stol`-like reading of an integer prefix, checked against the int64 range."""
-    match = _INTEGER.match(text.lstrip(_C_SPACE))
-    if not match or not INT64_MIN <= int(match.group(0)) <= INT64_MAX:
+    """`Any::stringToNumber<int64_t>` in this build: `std::stol`."""
+    number = stol(text)
+    if number is None:
         raise _fail("Any failed string to number conversion")
-    return int(match.group(0))
+    return number

@@ -5,31 +5,16 @@ Each tick: read `variable`; the first `case_i` that matches selects child i-1, e
 default child (also when `variable` cannot be read). A different child that was RUNNING
 is halted first; then the selected child is ticked: RUNNING is remembered, SKIPPED is
 returned (nothing remembered), a completed result resets all children. The node does
-not set itself RUNNING before ticking the child. Matching (`CheckStringEquality`): equal
-strings; else both read as integers (leading blanks allowed, trailing text ignored);
-else both as reals, equal within FLT_EPSILON. Halt forgets the running child.
+not set itself RUNNING before ticking the child. Matching is `btverify.convert.cases_match`
+(`CheckStringEquality`). Halt forgets the running child.
 """
 
 from __future__ import annotations
 
+from btverify.convert import cases_match
 from btverify.executor.errors import logic_error
 from btverify.executor.node import ControlNode, PortError
 from btverify.executor.status import Status
-from btverify.executor.types import parse_integer, parse_real
-
-FLT_EPSILON = 1.1920928955078125e-07
-
-
-def cases_match(variable: str, case: str) -> bool:
-    """BT.CPP `details::CheckStringEquality` as this build behaves (SEMANTICS §3.10)."""
-    if variable == case:
-        return True
-    left, right = parse_integer(variable), parse_integer(case)
-    if left is not None and right is not None and left == right:
-        return True
-    left_real, right_real = parse_real(variable), parse_real(case)
-    return (left_real is not None and right_real is not None
-            and abs(left_real - right_real) <= FLT_EPSILON)
 
 
 class Switch(ControlNode):

@@ -14,6 +14,7 @@ from __future__ import annotations
 from btverify.executor.errors import runtime_error
 from btverify.executor.node import DecoratorNode, PortError, blackboard_key
 from btverify.executor.status import Status
+from btverify.convert import split_string
 from btverify.executor.types import ConversionError, from_string
 
 
@@ -29,7 +30,7 @@ class Loop(DecoratorNode):
         if blackboard_key("queue", raw) is None:
             try:
                 self.static_queue = [from_string(item, self.item_type)
-                                     for item in raw.split(";") if item != ""]
+                                     for item in split_string(raw)]
             except ConversionError as error:
                 raise runtime_error(str(error)) from None
         self.current: list = []
