@@ -141,12 +141,14 @@ def test_a_status_already_enabled_does_not_read_its_later_conditions(tmp_path):
     assert states[0]["error"] is False and endings == {"end"}
 
 
-def test_sequence_with_memory_counts_skipped_children_across_ticks(tmp_path):
+def test_sequence_with_memory_skipped_again_after_an_all_skipped_pass(tmp_path):
+    """BT.CPP resets `skipped_count_` when a pass reaches the end: re-ticked while
+    RUNNING, an all-skipped SequenceWithMemory returns SKIPPED again (engine: 3 x SKIPPED)."""
     comp, states, endings = run(tmp_path, """
     <SequenceWithMemory>
       <LoopBool queue="" value="{b0}" if_empty="SKIPPED"><AlwaysSuccess/></LoopBool>
-    </SequenceWithMemory>""", ticks=2)
-    assert [returned(comp, s) for s in states] == ["SKIPPED", "SUCCESS"]
+    </SequenceWithMemory>""", ticks=3)
+    assert [returned(comp, s) for s in states] == ["SKIPPED", "SKIPPED", "SKIPPED"]
     assert endings == {"end"}
 
 

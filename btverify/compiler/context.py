@@ -23,6 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from btverify import catalogue
+from btverify.convert import ConversionError, integer_from_string
 from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance
@@ -238,16 +240,24 @@ class TickContext:
 
 
 def literal_int(inst: Instance, port: str, default: int | None) -> int:
-    """An integer port that must be a literal for verification (`num_cycles="3"`)."""
+    """An integer port that must be a literal for verification (`num_cycles="3"`), read
+    as BT.CPP's `convertFromString` of the port's type (`btverify.convert`); a literal
+    it refuses is the engine's creation error."""
     text = inst.node.port(port)
     if text is None:
         if default is None:
             raise InputError(f"{inst.id} needs the port {port}", inst.node.location)
         return default
+    spec = catalogue.builtin(inst.id, 4)
+    cpp_type = next((p.type for p in spec.ports if p.name == port), "int") if spec else "int"
     try:
-        return int(text.strip())
-    except ValueError:
-        raise InputError(f"{inst.id}: port {port}=\"{text}\" must be an integer literal "
-                         "for verification", inst.node.location,
-                         hint="blackboard references in this port are not supported "
-                              "by the compiler") from None
+        return integer_from_string(text, cpp_type)
+    except ConversionError:
+        if text.strip().startswith("{"):
+            raise InputError(f"{inst.id}: port {port}=\"{text}\" must be an integer literal "
+                             "for verification", inst.node.location,
+                             hint="blackboard references in this port are not supported "
+                                  "by the compiler") from None
+        raise InputError(f"The port with name \"{port}\" and value \"{text}\" can not be "
+                         f"converted to {cpp_type}", inst.node.location,
+                         hint="BehaviorTree.CPP refuses to create this tree") from None

@@ -34,10 +34,12 @@ Pre- and post-condition attributes (`_failureIf` ... `_post`, SEMANTICS.md §5) 
 
 from __future__ import annotations
 
+import math
 from contextlib import contextmanager
 from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
+from btverify.convert import cases_match, stod, stoi
 from btverify.compiler.domains import OTHER, domain_sort, value_of
 from btverify.compiler.strings import (
     OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
@@ -62,6 +64,23 @@ class Text:
     """A string literal whose sort is not known yet."""
 
     text: str
+
+
+def integer_spellings(case_text: str) -> set[int]:
+    """The integers whose decimal text may match `case_text` in a Switch: its `stoi`
+    value and the integers next to its `stod` value."""
+    found = set()
+    if stoi(case_text) is not None:
+        found.add(stoi(case_text))
+    real = stod(case_text)
+    if real is not None and math.isfinite(real):
+        found.update({math.floor(real), math.ceil(real)})
+    return found
+
+
+def numeric_text(text: str) -> bool:
+    """Whether a Switch reads `text` as a number (then other strings may match it)."""
+    return stoi(text) is not None or stod(text) is not None
 
 
 def _location(base: Location | None, text: str, offset: int) -> Location | None:
@@ -218,12 +237,27 @@ class ScriptCompiler:
         return target
 
     def matches(self, value, case_text: str, g: Expr, where: Location | None) -> Expr:
-        """Switch matching (under `g`) of a port value against `case_i` (equal strings,
-        or equal numbers)."""
+        """Switch matching (under `g`) of a port value against `case_i`: BT.CPP's
+        `CheckStringEquality` (`btverify.convert.cases_match`) of the value as the
+        string port reads it. `<other>` of an open domain stands for strings that may
+        match the case (one equal to it if it is not listed, and every spelling of its
+        number): an input decides."""
         m = self.c.m
         if isinstance(value, Text):
-            return m.const(value.text == case_text)
-        return self.compare("==", value, Text(case_text), g, where)
+            return m.const(cases_match(value.text, case_text))
+        if isinstance(value.sort, BoolSort):
+            return m.ite(value, m.const(cases_match("1", case_text)),
+                         m.const(cases_match("0", case_text)))
+        if isinstance(value.sort, IntSort):
+            hits = [v for v in integer_spellings(case_text)
+                    if value.sort.low <= v <= value.sort.high and cases_match(str(v), case_text)]
+            return m.or_(*(m.eq(value, m.const(v)) for v in hits))
+        sort = value.sort
+        hits = [m.eq(value, m.const(v, sort)) for v in listed(sort) if cases_match(v, case_text)]
+        if OTHER in sort.values_ and (numeric_text(case_text) or case_text not in listed(sort)):
+            hits.append(self.unknown_equality(value, f"a string matching case '{case_text}'",
+                                              g, where))
+        return m.or_(*hits)
 
     # ---- coercion
     def coerce(self, value, sort: Sort, where: Location | None) -> Expr:

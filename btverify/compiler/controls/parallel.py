@@ -5,19 +5,16 @@ checks: enough successes (with a negative `success_count`, successes plus childr
 skipped in this tick) -> SUCCESS; too few possible successes or `failure_count`
 failures -> FAILURE. Deciding clears the memory and resets every child; later children
 are not ticked in that tick. Otherwise SKIPPED if every child was skipped in this tick,
-else RUNNING. A negative threshold t means `children + t + 1`; fewer children than a
-threshold is a run-time error.
+else RUNNING. A negative threshold t means `children + t + 1`, at least 0 (`btverify.counts`);
+fewer children than a threshold is a run-time error.
 """
 
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext, literal_int
+from btverify.counts import parallel_threshold as threshold
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
-
-
-def threshold(value: int, children: int) -> int:
-    return children + value + 1 if value < 0 else value
 
 
 class ParallelCompiler(NodeCompiler):

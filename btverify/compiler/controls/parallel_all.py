@@ -8,7 +8,7 @@ this tick: SKIPPED; otherwise RUNNING.
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext, literal_int
-from btverify.compiler.controls.parallel import threshold
+from btverify.counts import parallel_threshold as threshold
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 

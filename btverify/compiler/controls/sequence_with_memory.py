@@ -3,10 +3,10 @@
 Like AsyncSequence (it yields after every synchronous SUCCESS), but a FAILURE resets
 only the children from the failed one onwards and keeps the index, so the next
 activation resumes at the failed child; halting resets the children and keeps the index.
-SKIPPED is counted from the tick the node starts from IDLE, across ticks (BT.CPP's
-`skipped_count_`, reset only when IDLE): the result is SKIPPED only when that count equals
-the number of children, so a node left RUNNING by an all-skipped tick returns SUCCESS
-when its children are all skipped again (saturated at children + 1).
+SKIPPED is counted across ticks (BT.CPP's `skipped_count_`, reset when the node starts
+from IDLE and when a pass reaches the last child): the result after the last child is
+SKIPPED when that count equals the number of children. A node that returned SKIPPED
+stays RUNNING, and a new all-skipped pass returns SKIPPED again.
 """
 
 from __future__ import annotations
@@ -62,6 +62,8 @@ class SequenceWithMemoryCompiler(NodeCompiler):
         done = m.ite(m.eq(c.get(skipped), m.const(n)), c.S("SKIPPED"), c.S("SUCCESS")) \
             if tracks_skips else c.S("SUCCESS")
         c.set(index, m.ite_chain(new_index, m.const(0)), m.or_(at, *(k for k, _ in new_index)))
+        if tracks_skips:
+            c.set(skipped, m.const(0), at)
         c.reset_children(inst, at)
         return m.ite_chain(outcomes, done)
 

@@ -1,7 +1,7 @@
 """LoopInt, LoopBool, LoopDouble, LoopString (BT.CPP include/behaviortree_cpp/
 decorators/loop_node.h; ports `queue`, `value`, `if_empty` default SUCCESS).
 
-Only a static queue (`queue="1;2;3"`, items split at `;`, empty items dropped) is
+Only a static queue (`queue="1;2;3"`, read by `btverify.convert.from_string`) is
 compiled: it is copied each time the node is ticked while IDLE, which the state keeps
 as `popped.<uid>`, how many items of the copy have been popped. A `{key}` queue is the
 blackboard's list, which the spec cannot give a domain to: an `InputError` (refused, not
@@ -16,15 +16,15 @@ LoopDouble items must be integers (the verifier has no reals).
 
 from __future__ import annotations
 
+from btverify import catalogue
 from btverify.compiler.context import NodeCompiler, TickContext
 from btverify.compiler.entries import pointer_key
 from btverify.compiler.scripts import Text
+from btverify.convert import ConversionError, from_string
 from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 
-_BOOLS = {"true": True, "TRUE": True, "True": True, "1": True,
-          "false": False, "FALSE": False, "False": False, "0": False}
 _RESULTS = ("SUCCESS", "FAILURE", "RUNNING", "SKIPPED")
 
 
@@ -41,20 +41,27 @@ class LoopCompiler(NodeCompiler):
                              "is not supported by the verifier", inst.node.location,
                              hint="the spec cannot describe a list entry; give the queue "
                                   "literally, e.g. queue=\"1;2;3\"")
-        return [self.parse(inst, item) for item in text.split(";") if item != ""]
+        queue_type = next(p.type for p in catalogue.builtin(inst.id, 4).ports
+                          if p.name == "queue")
+        try:
+            items = from_string(text, queue_type)
+        except ConversionError:
+            raise InputError(f"The port with name \"queue\" and value \"{text}\" can not be "
+                             f"converted to {queue_type}", inst.node.location,
+                             hint="BehaviorTree.CPP refuses to create this tree") from None
+        return [self.item(inst, item) for item in items]
 
-    def parse(self, inst: Instance, item: str):
+    def item(self, inst: Instance, item):
+        """A queue item as the compiler holds it: a `Text`, a bool or an integer."""
         if self.item_type == "string":
             return Text(item)
-        if self.item_type == "bool":
-            if item not in _BOOLS:
-                raise InputError(f"{inst.id}: \"{item}\" is not a bool", inst.node.location)
-            return _BOOLS[item]
-        try:
-            return int(item.strip())
-        except ValueError:
-            raise InputError(f"{inst.id}: queue item \"{item}\" must be an integer for "
-                             "verification", inst.node.location) from None
+        if isinstance(item, float):
+            if not item.is_integer():
+                raise InputError(f"{inst.id}: queue item {item} must be an integer for "
+                                 "verification", inst.node.location,
+                                 hint="the verifier has no real numbers")
+            return int(item)
+        return item
 
     def if_empty(self, inst: Instance) -> str:
         text = (inst.node.port("if_empty") or "SUCCESS").strip()

@@ -10,12 +10,14 @@ tick: the second time it starts from IDLE, and either yields or finishes. The ot
 completed result clears the counter and is returned; RUNNING is returned; SKIPPED resets
 the child and is returned (the counter is kept). No cycles left: counter 0, the counted
 result (SUCCESS for Repeat, FAILURE for Retry). Halt clears the counter. A count of -1
-means forever (no counter in the state).
+means forever (no counter in the state); any other negative count, no cycle
+(`btverify.counts`).
 """
 
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext, literal_int
+from btverify.counts import counted_cycles, loops_forever
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 
@@ -27,11 +29,13 @@ class LoopingDecorator(NodeCompiler):
         self.other = "FAILURE" if counted == "SUCCESS" else "SUCCESS"
         self.source = source
 
-    def limit(self, inst: Instance) -> int:
-        return literal_int(inst, self.port, None)
+    def limit(self, inst: Instance) -> int | None:
+        """The number of cycles, None for forever (`btverify.counts`)."""
+        value = literal_int(inst, self.port, None)
+        return None if loops_forever(value) else counted_cycles(value)
 
     def declare(self, c: TickContext, inst: Instance) -> None:
-        if self.limit(inst) >= 0:
+        if self.limit(inst) is not None:
             c.int_state(inst, "count", self.limit(inst), f"{self.port} counter")
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
@@ -41,7 +45,7 @@ class LoopingDecorator(NodeCompiler):
         child = inst.children[0]
 
         def more() -> Expr:
-            return m.TRUE if limit < 0 else m.lt(c.get(counter), m.const(limit))
+            return m.TRUE if limit is None else m.lt(c.get(counter), m.const(limit))
 
         c.set_status(inst, c.S("RUNNING"), g)
         outcomes: list[tuple[Expr, Expr]] = []
@@ -53,7 +57,7 @@ class LoopingDecorator(NodeCompiler):
             counted = m.and_(at, c.is_(result, self.counted))
             other = m.and_(at, c.is_(result, self.other))
             skipped = m.and_(at, c.is_(result, "SKIPPED"))
-            if limit >= 0:
+            if limit is not None:
                 c.set(counter, m.add(c.get(counter), m.const(1)), counted)
                 c.set(counter, m.const(0), other)
             c.reset(child, m.or_(counted, other, skipped))
@@ -64,12 +68,12 @@ class LoopingDecorator(NodeCompiler):
                          (yields, c.S("RUNNING"))]
             finished = m.or_(finished, m.and_(counted, m.not_(more())))
             at = m.and_(again, m.not_(yields))
-        if limit >= 0:
+        if limit is not None:
             c.set(counter, m.const(0), finished)
         return m.ite_chain(outcomes, c.S(self.counted))
 
     def halt(self, c: TickContext, inst: Instance, g: Expr) -> None:
-        if self.limit(inst) >= 0:
+        if self.limit(inst) is not None:
             c.set(f"count.{inst.uid}", c.m.const(0), g)
         c.reset_children(inst, g)
 

@@ -12,14 +12,10 @@ number of children throws at tick. Halt clears the counters.
 
 from __future__ import annotations
 
+from btverify.counts import parallel_threshold as threshold
 from btverify.executor.errors import logic_error
 from btverify.executor.node import ControlNode
 from btverify.executor.status import Status
-
-
-def threshold(value: int, children: int) -> int:
-    """A port threshold as a count: negative t counts from the end (-1 = all)."""
-    return max(children + value + 1, 0) if value < 0 else value
 
 
 class Parallel(ControlNode):

@@ -9,7 +9,7 @@ max_failures than children throws at tick. Halt clears the counters.
 
 from __future__ import annotations
 
-from btverify.executor.controls.parallel import threshold
+from btverify.counts import parallel_threshold as threshold
 from btverify.executor.errors import logic_error
 from btverify.executor.node import ControlNode
 from btverify.executor.status import Status

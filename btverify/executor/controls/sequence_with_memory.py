@@ -4,7 +4,8 @@ Like Sequence, but it yields (wake-up, RUNNING) after every child that succeeds
 synchronously with children left; a child FAILURE resets only the children from the
 failed one onwards, keeps the index and returns FAILURE, so the next activation resumes
 at the failed child. Halt resets the children but keeps the index. After the last child:
-resetChildren, index 0, SUCCESS (SKIPPED if all were skipped).
+resetChildren, index 0, skipped count 0, SUCCESS (SKIPPED if all were skipped; the node
+then stays RUNNING, and a new pass counts its skipped children afresh).
 """
 
 from __future__ import annotations
@@ -48,4 +49,5 @@ class SequenceWithMemory(ControlNode):
         if self.current == count:
             self.reset_children()
             self.current = 0
+            self.skipped = 0
         return Status.SKIPPED if all_skipped else Status.SUCCESS

@@ -10,6 +10,7 @@ reset the child, SKIPPED (count kept). All cycles done -> count 0, SUCCESS. Halt
 
 from __future__ import annotations
 
+from btverify.counts import cycles_remain
 from btverify.executor.node import DecoratorNode
 from btverify.executor.status import Status
 
@@ -21,14 +22,14 @@ class Repeat(DecoratorNode):
 
     def tick(self) -> Status:
         cycles = self.required_input("num_cycles", "RepeatNode")
-        looping = self.count < cycles or cycles == -1
+        looping = cycles_remain(self.count, cycles)
         self.set_status(Status.RUNNING)
         while looping:
             previous = self.child.status
             result = self.child.execute_tick()
             if result is Status.SUCCESS:
                 self.count += 1
-                looping = self.count < cycles or cycles == -1
+                looping = cycles_remain(self.count, cycles)
                 self.reset_child()
                 if previous is Status.IDLE and looping:
                     self.runtime.emit_wake_up()

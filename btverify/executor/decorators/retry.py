@@ -10,6 +10,7 @@ SKIPPED. No attempts left -> attempts 0, FAILURE. Halt: attempts 0, reset child,
 
 from __future__ import annotations
 
+from btverify.counts import cycles_remain
 from btverify.executor.node import DecoratorNode, PortError
 from btverify.executor.status import Status
 
@@ -21,7 +22,7 @@ class RetryUntilSuccessful(DecoratorNode):
 
     def tick(self) -> Status:
         limit = self.required_input("num_attempts", "RetryNode")
-        looping = self.attempts < limit or limit == -1
+        looping = cycles_remain(self.attempts, limit)
         self.set_status(Status.RUNNING)
         while looping:
             previous = self.child.status
@@ -36,7 +37,7 @@ class RetryUntilSuccessful(DecoratorNode):
                     limit = self.get_input("num_attempts")
                 except PortError:
                     pass
-                looping = self.attempts < limit or limit == -1
+                looping = cycles_remain(self.attempts, limit)
                 self.reset_child()
                 if previous is Status.IDLE and looping:
                     self.runtime.emit_wake_up()
