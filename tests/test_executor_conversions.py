@@ -56,7 +56,7 @@ def test_port_literals_the_engine_cannot_convert_stop_the_tree_at_creation(body)
 
 
 @pytest.mark.parametrize("body", [
-    '<Sleep msec="3abc"/>',
+    '<Sleep msec="0abc"/>',
     '<LoopInt queue="1;2;" value="{v}"><Script code="r := v"/></LoopInt>',
     '<LoopInt queue="1;2.5x;3" value="{v}"><Script code="r := v"/></LoopInt>',
     '<LoopString queue="a;;b" value="{v}"><Script code="r := v"/></LoopString>',
@@ -114,3 +114,27 @@ def test_sequence_with_memory_returns_skipped_again_when_re_ticked_after_skippin
                 '<AlwaysSuccess _skipIf="true"/></SequenceWithMemory>'
                 '<Script code="r := 1"/></Parallel>', {"x": 0}, ticks=3)
     assert [s.root for s in run["steps"]] == ["RUNNING"] * 3
+
+
+@pytest.mark.parametrize("before,blackboard", [
+    ("", {"s": "a"}), ("<Script code=\"s := 'z'\"/>", {}), ("", {"x": 1}),
+    ("<Script code=\"x := 1\"/>", {}), ('<WasEntryUpdated entry="{s}"/>', {}),
+    ("<Script code=\"t := 'z'\"/><SetBlackboard output_key=\"s\" value=\"{t}\"/>", {}),
+])
+@pytest.mark.parametrize("value", ["b", "7", "{s}", "{x}"])
+def test_set_blackboard_writes_with_the_stored_type_of_the_entry(before, blackboard, value):
+    """SetBlackboard is `set<BT::Any>`: a string into an AnyTypeAllowed entry (set from
+    outside or by a script) leaves no value, the next one throws; a script's long into
+    an int entry throws; a typed entry converts."""
+    for key in ("s", "x", "n"):
+        agree(f'<Sequence>{before}<SetBlackboard output_key="{key}" value="{value}"/>'
+              f'<SetBlackboard output_key="{key}" value="{value}"/>'
+              f'<Switch2 variable="{{{key}}}" case_1="b" case_2="7"><Script code="r := 1"/>'
+              '<Script code="r := 2"/><Script code="r := 3"/></Switch2></Sequence>',
+              blackboard, ticks=1)
+
+
+def test_a_scripts_long_copied_into_an_int_entry_is_a_type_error():
+    run = agree('<Sequence><Script code="u := 5"/><SetBlackboard output_key="x" '
+                'value="{u}"/></Sequence>', {"x": 0}, ticks=1)
+    assert "once declared, the type of a port shall not change" in run["steps"][0].error

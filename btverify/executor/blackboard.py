@@ -8,7 +8,9 @@ A `Blackboard` is one scope: the root tree's, or one per SubTree instance, whose
 is the scope the SubTree node sits in. A key is looked up locally first, then through
 the SubTree's remapping (`port="{key}"`), then, with `_autoremap`, in the parent (keys
 starting with `_` excepted). `@key` always names the root scope's `key`. `unset` only
-removes a local entry, as BT.CPP does.
+removes a local entry, as BT.CPP does. An entry's `type` is None for
+`BT::AnyTypeAllowed` (no string converter) and `BT::Any` after a `set<BT::Any>` (whose
+converter throws); neither is strongly typed.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Mapping
 
 from btverify.executor.errors import logic_error, runtime_error
 from btverify.executor.types import (
-    STRING_TYPE, ConversionError, casting_is_safe, from_string, is_strongly_typed, value_type,
+    ANY_TYPE, STRING_TYPE, ConversionError, casting_is_safe, from_string, is_strongly_typed, value_type,
 )
 from btverify.script.values import EMPTY
 
@@ -92,7 +94,7 @@ class Blackboard:
         forward = self._forward(key)
         if forward is not None:
             return self.parent.create_entry(forward, cpp_type)
-        entry = Entry(cpp_type if is_strongly_typed(cpp_type) else None)
+        entry = Entry(cpp_type if is_strongly_typed(cpp_type) or cpp_type == ANY_TYPE else None)
         self.storage[key] = entry
         return entry
 
@@ -117,6 +119,28 @@ class Blackboard:
                 cpp_type = entry.type
             value = self._converted(key, entry, value, cpp_type)
         entry.write(value, cpp_type)
+
+    def set_any(self, key: str, value: object, held_type: str | None) -> None:
+        """BT.CPP `Blackboard::set<BT::Any>` (what SetBlackboard does): no conversion.
+        A new entry takes the held value's type; an entry that is not strongly typed
+        becomes a `BT::Any` entry; a strongly typed entry must already have the held
+        type, else it is BT.CPP's LogicError."""
+        if key.startswith("@"):
+            self.root.set_any(key[1:], value, held_type)
+            return
+        entry = self.storage.get(key)
+        if entry is None:
+            self.create_entry(key, held_type).write(value, held_type)
+            return
+        if not is_strongly_typed(entry.type):
+            entry.type = ANY_TYPE
+            entry.write(value, held_type)
+            return
+        if entry.type != held_type:
+            raise logic_error(
+                f"Blackboard::set({key}): once declared, the type of a port shall not "
+                f"change. Previously declared type [{entry.type}], current type [{ANY_TYPE}]")
+        entry.write(value, held_type)
 
     @staticmethod
     def _converted(key: str, entry: Entry, value: object, cpp_type: str | None) -> object:

@@ -19,8 +19,11 @@ from btverify.convert import (
 from btverify.executor.status import Status
 from btverify.script.values import EMPTY
 
-__all__ = ["ConversionError", "INTEGER_TYPES", "REAL_TYPES", "STRING_TYPE", "UNTYPED",
-           "cast", "casting_is_safe", "from_string", "is_strongly_typed", "queue_item_type",
+ANY_TYPE = "BT::Any"
+
+__all__ = ["ANY_TYPE", "ConversionError", "INTEGER_TYPES", "REAL_TYPES", "STRING_TYPE", "UNTYPED",
+           "cast", "casting_is_safe", "from_string", "is_strongly_typed", "parse_string",
+           "queue_item_type",
            "value_type"]
 
 
@@ -41,6 +44,18 @@ def value_type(value: object) -> str | None:
 
 def is_strongly_typed(cpp_type: str | None) -> bool:
     return cpp_type not in UNTYPED
+
+
+def parse_string(cpp_type: str | None, text: str) -> tuple[object, str | None]:
+    """BT.CPP `TypeInfo::parseString` of an entry's type: (value, its type). An entry
+    without a converter (`AnyTypeAllowed`) gives `EMPTY`; a `BT::Any` entry's converter
+    throws; a string entry keeps the text."""
+    if cpp_type is None or cpp_type == "BT::AnyTypeAllowed":
+        return EMPTY, None
+    if cpp_type == ANY_TYPE:
+        raise ConversionError("You didn't implement the template specialization of "
+                              "convertFromString for this type: BT::Any")
+    return from_string(text, cpp_type), cpp_type
 
 
 def cast(value: object, cpp_type: str | None) -> object:

@@ -1,11 +1,13 @@
 """SetBlackboard (BT.CPP include/behaviortree_cpp/actions/set_blackboard_node.h; ports
 `output_key`, `value`).
 
-Writes `value` into the entry named by `output_key`, SUCCESS. A literal is written as a
-string (a new entry becomes a `std::string` entry; into an existing entry of another
-declared type it is converted with that type's `convertFromString`). `value="{src}"`
-copies the source entry's value (and, for a new destination, its declared type); a
-missing source throws; a source without a value gives FAILURE.
+Writes `value` into the entry named by `output_key` with `Blackboard::set<BT::Any>`
+(`Blackboard.set_any`), SUCCESS. A literal is a string; `value="{src}"` copies the
+source entry's value (a new destination is first created with the source's type); a
+missing source throws; a source without a value gives FAILURE. A string written into an
+existing entry that is not a string entry goes through that entry's `parseString`
+first: converted for a typed entry, no value at all for an `AnyTypeAllowed` entry (a
+string written from outside or by a script), an error for a `BT::Any` entry.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from btverify.executor.builtin_leaf import BuiltinSyncAction
 from btverify.executor.errors import logic_error, runtime_error
 from btverify.executor.node import PortError, blackboard_key
 from btverify.executor.status import Status
-from btverify.executor.types import STRING_TYPE, ConversionError, from_string
+from btverify.executor.types import STRING_TYPE, ConversionError, parse_string
 from btverify.script.values import EMPTY
 
 
@@ -38,13 +40,13 @@ class SetBlackboard(BuiltinSyncAction):
             value, value_type = raw_value, STRING_TYPE
         if value is EMPTY:
             return Status.FAILURE
-        if (destination is not None and destination.type not in (None, STRING_TYPE)
+        if (destination is not None and destination.type != STRING_TYPE
                 and isinstance(value, str)):
             try:
-                value = from_string(value, destination.type)
+                value, value_type = parse_string(destination.type, value)
             except ConversionError as error:
-                raise logic_error(f"Can't convert string [{value}] to type "
-                                  f"[{destination.type}]: {error}") from None
-            value_type = destination.type
-        self.blackboard.set(output_key, value, value_type)
+                shown = destination.type or "BT::AnyTypeAllowed"
+                raise logic_error(f"Can't convert string [{value}] to type [{shown}]: "
+                                  f"{error}") from None
+        self.blackboard.set_any(output_key, value, value_type)
         return Status.SUCCESS
