@@ -16,12 +16,14 @@ Benchmarks call `verify` directly; the command line is `btverify.commands.check`
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import os
 import time
 from dataclasses import dataclass
 
-from btverify import engines
+from btverify import builtin_checks, engines
+from btverify.builtin_checks import CHECKS, BuiltinCheck, ending, site_reached
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
@@ -45,7 +47,8 @@ ENGINES = ("auto", "explicit")
 @dataclass(frozen=True)
 class Options:
     """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
+    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide the built-in
+    checks too (`btverify.builtin_checks`)."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -53,6 +56,7 @@ class Options:
     timeout_s: float | None = None
     main_tree: str | None = None
     trace_dir: str | None = None
+    builtin_checks: bool = True
 
 
 @dataclass
@@ -82,25 +86,44 @@ def verify(tree_path: str, spec_path: str | None = None,
     plans = [_plan(compilation, env, spec) for spec in selected]
     for plan in plans:
         notes += plan.notes
+    builtins = list(CHECKS) if options.builtin_checks else []
+    _refuse_clashes(env, builtins)
     if options.trace_dir:
-        _prepare_trace_dir(options.trace_dir, selected)
+        _prepare_trace_dir(options.trace_dir, [spec.name for spec in selected]
+                           + [check.name for check in builtins])
+    alive = compilation.manager.not_(compilation.error())
     translations = [query_for(compilation.system, plan.formula,
-                              [f for _, f in plan.assumptions], plan.atoms.__getitem__)
+                              [f for _, f in plan.assumptions], plan.atoms.__getitem__, alive)
                     for plan in plans]
-    session = engines.Session([translation.query for translation in translations])
-    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
+    checked = [builtin_checks.translation(compilation, check) for check in builtins]
+    session = engines.Session([t.query for t in translations + checked])
+    results = [_check(compilation, env, _Subject.of(plan), t, options, tree_path, spec_file,
                       session)
-               for plan, translation in zip(plans, translations)]
+               for plan, t in zip(plans, translations)]
+    builtin = [_check(compilation, env, _Subject.builtin(check, tree_path), t, options,
+                      tree_path, spec_file, session)
+               for check, t in zip(builtins, checked)]
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
+        builtin=tuple(builtin),
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         seconds=time.perf_counter() - started)
 
 
-def _prepare_trace_dir(directory: str, selected: list[PropertySpec]) -> None:
+def _refuse_clashes(env: Environment, builtins: list[BuiltinCheck]) -> None:
+    for check in builtins:
+        spec = env.properties.get(check.name)
+        if spec is not None:
+            raise InputError(f"the property name `{check.name}` is the name of a built-in "
+                             "check", spec.location,
+                             hint="rename the property, or leave the built-in checks out "
+                                  "with --no-builtin-checks")
+
+
+def _prepare_trace_dir(directory: str, names: list[str]) -> None:
     """Create `directory`, and refuse it before any search when a counterexample could
     not be written there, or would replace a file that is not a trace."""
     try:
@@ -108,8 +131,8 @@ def _prepare_trace_dir(directory: str, selected: list[PropertySpec]) -> None:
     except OSError as error:
         raise InputError(f"cannot use {directory} as the trace directory: "
                          f"{error.strerror}", hint="give --trace-dir a directory") from None
-    for spec in selected:
-        check_writable(os.path.join(directory, f"{spec.name}.json"))
+    for name in names:
+        check_writable(os.path.join(directory, f"{name}.json"))
 
 
 def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
@@ -146,35 +169,63 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     return _Plan(spec, formula, assumptions, atoms, compiler.nodes, notes)
 
 
-def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
+@dataclass(frozen=True)
+class _Subject:
+    """What one verdict is about: a spec property (with its plan) or a built-in check."""
+
+    name: str
+    sentence: str
+    formula: str
+    location: Location
+    nodes: tuple
+    assumptions: tuple[str, ...] = ()
+    builtin: BuiltinCheck | None = None
+
+    @staticmethod
+    def of(plan: _Plan) -> "_Subject":
+        spec = plan.spec
+        return _Subject(spec.name, spec.text, spec.formula.text, spec.formula.location,
+                        tuple(plan.nodes), tuple(name for name, _ in plan.assumptions))
+
+    @staticmethod
+    def builtin(check: BuiltinCheck, tree_path: str) -> "_Subject":
+        return _Subject(check.name, check.sentence, "(built-in check)", Location(tree_path, 1),
+                        (), (), check)
+
+
+def _check(compilation, env: Environment, subject: _Subject, translation: Translation,
            options: Options, tree_path: str, spec_file: str,
            session: engines.Session) -> PropertyResult:
     limits = engines.Limits(options.max_states, options.timeout_s)
     result = engines.check(translation.query, limits, engine="explicit", session=session)
-    spec = plan.spec
-    used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
-        else ()
+    used = subject.assumptions if translation.kind == "liveness" else ()
     trace: Trace | None = None
     trace_file = None
+    formula, location = subject.formula, subject.location
     if result.verdict is engines.Verdict.VIOLATED:
-        trace = build_trace(compilation, result, translation, plan.nodes,
-                            property_name=spec.name, formula=spec.formula.text,
+        trace = build_trace(compilation, result, translation, list(subject.nodes),
+                            property_name=subject.name, formula=subject.formula,
                             tree_path=tree_path, spec_path=spec_file)
+        site = site_reached(compilation, trace.steps[-1].state) if subject.builtin else None
+        if site is not None:
+            trace = dataclasses.replace(
+                trace, replay={**trace.replay, "ends_with": ending(compilation, site)})
+            formula, location = site.message, site.location or location
         outcome = replay(trace, compilation.tree, env)
         if not outcome.reproduced:
             raise InternalError(
-                f"the counterexample to {spec.name} does not replay on the reference "
+                f"the counterexample to {subject.name} does not replay on the reference "
                 f"executor (tick {outcome.tick}: {outcome.difference})")
         if options.trace_dir:
-            trace_file = os.path.join(options.trace_dir, f"{spec.name}.json")
+            trace_file = os.path.join(options.trace_dir, f"{subject.name}.json")
             write_trace(trace, trace_file)
     return PropertyResult(
-        name=spec.name, sentence=spec.text, formula=spec.formula.text,
-        location=spec.formula.location, kind=translation.kind, verdict=result.verdict,
+        name=subject.name, sentence=subject.sentence, formula=formula,
+        location=location, kind=translation.kind, verdict=result.verdict,
         engine=result.engine or "explicit", states=result.states_explored,
         transitions=result.transitions, depth=result.max_depth, seconds=result.seconds,
         reason=result.reason, sliced=result.sliced, assumptions=used,
-        nodes=tuple(_ref(inst) for inst in plan.nodes), trace=trace,
+        nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
 
 

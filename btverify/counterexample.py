@@ -19,6 +19,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
+from btverify.builtin_checks import check_ending
 from btverify.document import Location
 from btverify.compiler.scripts import domain_sort
 from btverify.errors import InputError
@@ -412,7 +413,8 @@ class ReplayOutcome:
 def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     """Re-run `trace` on the reference executor, the spec's leaf models
     (`btverify.leafmodels`) answering from the trace's choices, and compare every tick's
-    node statuses and world variables with the trace. A lasso's loop is run twice, so
+    node statuses and world variables with the trace; a trace that ends with an error
+    (`ends_with`, `btverify.builtin_checks`) is compared on its last tick by that error. A lasso's loop is run twice, so
     that going round it again is checked too. `tree` and `env` default to loading the
     trace's files again (what `btverify replay` does)."""
     if tree is None or env is None:
@@ -442,6 +444,10 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         oracle.next_tick()
         record = executor.tick()
         tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
+        ending = trace.replay.get("ends_with") if index == len(steps) - 1 else None
+        if ending is not None:
+            difference = check_ending(ending, record.error, board, world)
+            return ReplayOutcome(not difference, tick, difference)
         if record.error is not None:
             return ReplayOutcome(False, tick, f"the executor raised: {record.error}")
         difference = _difference(step.state, executor, world)

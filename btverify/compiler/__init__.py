@@ -11,7 +11,10 @@ State: the status of every instance (`status.<uid>`), node memories (`index.<uid
 can be absent or empty, and `updated.<uid>` flags of the nodes watching it,
 `btverify.compiler.entries`), world variables (`world.<name>`),
 leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
-a latched `error` flag when some tick can raise a run-time error. Inputs: one sample
+and, when some tick can raise a run-time error or leave a spec range, `error` (the last
+tick raised) and `error_site` (which error site it reached first, 0: none). A state with an error has no
+successor: the run ends where BT.CPP throws, and no run goes on from a value the
+abstraction had to cut. Inputs: one sample
 per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),
 havoc values written to output ports (`write.<uid>.<port>`).
 
@@ -36,7 +39,9 @@ from btverify.compiler.actions.sleep import SleepLeaf
 from btverify.compiler.actions.unset_blackboard import UNSET_BLACKBOARD
 from btverify.compiler.actions.was_entry_updated import WAS_ENTRY_UPDATED
 from btverify.compiler.compared import with_compared_domains
-from btverify.compiler.context import RETURNED, STATUS, NodeCompiler, TickContext
+from btverify.compiler.context import (
+    ERROR_KINDS, RETURNED, STATUS, ErrorSite, NodeCompiler, TickContext,
+)
 from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
 from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
 from btverify.compiler.controls.parallel import PARALLEL
@@ -64,7 +69,7 @@ from btverify.compiler.scripts import ScriptCompiler
 from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
-from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
+from btverify.ir.expr import BOOL, Expr, ExprManager, IntSort, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.spec.model import Environment
 
@@ -87,6 +92,8 @@ _BUILTINS: dict[str, NodeCompiler] = {
 _TIMED = {"Delay": DelayCompiler, "Timeout": TimeoutCompiler, "Sleep": SleepLeaf}
 
 EVENT_KINDS = ("ticked", "started", "halted")
+ERROR = "error"
+ERROR_SITE = "error_site"
 
 
 def compile_tree(tree: InstanceTree, env: Environment) -> "Compilation":
@@ -225,38 +232,57 @@ class Compilation:
         state_vars = list(c.state_vars.values())
         next_state = {v.name: c.cur[v.name] for v in state_vars}
         init = dict(c.init)
+        constraints = list(c.constraints)
         if c.errors:
-            state_vars.append(StateVar("error", BOOL, "a run-time error happened"))
-            next_state["error"] = m.or_(m.var("error", BOOL), *(e.condition for e in c.errors))
-            init["error"] = m.FALSE
+            sort = self._error_sort()
+            state_vars.append(StateVar(ERROR, BOOL, "the last tick raised an error"))
+            next_state[ERROR] = m.or_(*(site.condition for site in c.errors))
+            init[ERROR] = m.FALSE
+            state_vars.append(StateVar(ERROR_SITE, sort, "the error site the last tick "
+                                                         "reached first (0: none)"))
+            next_state[ERROR_SITE] = m.ite_chain(
+                [(site.condition, m.const(k, sort)) for k, site in enumerate(c.errors, 1)],
+                m.const(0, sort))
+            init[ERROR_SITE] = m.const(0, sort)
+            constraints.append(m.not_(m.var(ERROR, BOOL)))
         for var, next_expr, init_expr in self._observations.values():
             state_vars.append(var)
             next_state[var.name] = next_expr
             init[var.name] = init_expr
         inputs = self._ordered_inputs()
         return TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
-                                m.and_(*c.constraints))
+                                m.and_(*constraints))
+
+    def _error_sort(self) -> IntSort:
+        return IntSort(0, len(self.context.errors))
 
     def _ordered_inputs(self) -> list[InputVar]:
         """Leaf inputs in creation order, each sensor input right after the last input its
-        guard reads (the guard: some leaf reading it is ticked; TRUE when the sensor is
-        observed by a property, constrained, or its guard would read it back)."""
-        c, m = self.context, self.manager
-        inputs = list(c.inputs)
-        names = [i.name for i in inputs]
+        guard reads (the guard: some leaf reading it is ticked). The guard is TRUE when the
+        sensor is observed by a property or constrained, and when no such place exists: the
+        guard reads the sample itself (a second read of the sensor is ticked only after a
+        first one saw it), an earlier input's guard reads the sample, or sensors' guards
+        read each other's samples in a cycle."""
+        m = self.manager
+        inputs = list(self.context.inputs)
+        pending = {}
         for name in sorted(self.scripts.sensor_reads):
             sensor = self.env.sensors[name]
             var = f"sensor.{name}"
-            sort = domain_sort(var, sensor.domain)
             guard = self.scripts.sensor_reads[name]
             if name in self._observed_sensors or name in self._sensors_constrained:
                 guard = m.TRUE
-            read = {v.value for v in free_vars(guard)}
-            after = max((k for k, n in enumerate(names) if n in read), default=-1)
-            if any(var in {v.value for v in free_vars(i.guard)} for i in inputs[:after + 1]):
-                guard, after = m.TRUE, -1
-            inputs.insert(after + 1, InputVar(var, sort, f"sample of sensor {name}", guard))
-            names.insert(after + 1, var)
+            pending[var] = (InputVar(var, domain_sort(var, sensor.domain),
+                                     f"sample of sensor {name}", guard))
+        while pending:
+            placed = next((var for var, sample in pending.items()
+                           if not {v.value for v in free_vars(sample.guard)} & set(pending)),
+                          None)
+            if placed is None:
+                for sample in pending.values():
+                    inputs.insert(0, _unguarded(sample, m))
+                break
+            inputs = _insert_after_guard(inputs, pending.pop(placed), m)
         return inputs
 
     def _observe(self, name: str, sort, label: str, next_expr: Expr, init) -> Expr:
@@ -332,14 +358,23 @@ class Compilation:
         return self._observe(f"obs.sensor.{name}", sort, f"sample of sensor {name}",
                              self.manager.var(f"sensor.{name}", sort), sort.values()[0])
 
-    def error(self) -> Expr:
-        """Bool: a run-time error has happened (FALSE when none can)."""
+    def error(self, kinds: tuple[str, ...] = ERROR_KINDS) -> Expr:
+        """Bool: the last tick raised an error of one of `kinds` (FALSE when none can).
+        A tick that raises ends the run: such a state has no successor."""
         if not self.context.errors:
             return self.manager.FALSE
-        return self.manager.var("error", BOOL)
+        if set(kinds) >= set(ERROR_KINDS):
+            return self.manager.var(ERROR, BOOL)
+        sort = self._error_sort()
+        raised = [self.manager.eq(self.manager.var(ERROR_SITE, sort),
+                                  self.manager.const(k, sort))
+                  for k, site in enumerate(self.context.errors, 1) if site.kind in kinds]
+        return self.manager.or_(*raised)
 
     @property
-    def error_sites(self):
+    def error_sites(self) -> list[ErrorSite]:
+        """The error sites in tick order; the state variable `error_site` holds the
+        1-based index of the one the last tick raised (`error`: some did)."""
         return list(self.context.errors)
 
     def resolve_node(self, text: str, location: Location | None = None) -> Instance:
@@ -395,3 +430,20 @@ class Compilation:
             elif head == "write":
                 view["writes"][rest.split("#")[0]] = value
         return view
+
+
+def _unguarded(sample: InputVar, m: ExprManager) -> InputVar:
+    return InputVar(sample.name, sample.sort, sample.label, m.TRUE)
+
+
+def _insert_after_guard(inputs: list[InputVar], sample: InputVar,
+                        m: ExprManager) -> list[InputVar]:
+    """`inputs` with `sample` right after the last input its guard reads; unguarded at the
+    front when its guard reads the sample itself or an earlier input's guard reads it."""
+    read = {v.value for v in free_vars(sample.guard)}
+    after = max((k for k, i in enumerate(inputs) if i.name in read), default=-1)
+    reads_sample = any(sample.name in {v.value for v in free_vars(i.guard)}
+                       for i in inputs[:after + 1])
+    if sample.name in read or reads_sample:
+        return [_unguarded(sample, m)] + inputs
+    return inputs[:after + 1] + [sample] + inputs[after + 1:]

@@ -55,12 +55,14 @@ class ErrorSite:
     """A run-time error and the condition (over the state before the tick and the
     tick's inputs) under which it happens in this tick. `kind` "runtime": BT.CPP throws
     there (the tick aborts); "range": an integer leaves the range the spec gives it, a
-    limit of the abstraction that BT.CPP does not share."""
+    limit of the abstraction that BT.CPP does not share; `variable` is then the state
+    variable that would leave its domain."""
 
     message: str
     location: Location | None
     condition: Expr
     kind: str = "runtime"
+    variable: str | None = None
 
 
 class NodeCompiler:
@@ -133,11 +135,13 @@ class TickContext:
             self.constraints.append(constraint)
 
     def error(self, message: str, condition: Expr, location: Location | None,
-              kind: str = "runtime") -> None:
+              kind: str = "runtime", variable: str | None = None) -> None:
+        """Record an error site, in the order the tick reaches it (the first site whose
+        condition holds is the error the tick raises)."""
         if kind not in ERROR_KINDS:
             raise ValueError(f"error kind {kind!r} is not one of {ERROR_KINDS}")
         if not condition.is_false:
-            self.errors.append(ErrorSite(message, location, condition, kind))
+            self.errors.append(ErrorSite(message, location, condition, kind, variable))
 
     # ---- the store
     def get(self, name: str) -> Expr:

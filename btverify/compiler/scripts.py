@@ -322,7 +322,7 @@ class ScriptCompiler:
         stored, fits = self.stored(value, var.sort, g, where)
         if not fits.is_true:
             self.c.error(self.leaves_domain(var.value, var.sort), m.and_(g, m.not_(fits)),
-                         where, kind="range")
+                         where, kind="range", variable=var.value)
         self.entries.write(entry, stored, m.and_(g, fits))
         return stored
 
@@ -543,7 +543,7 @@ class ScriptCompiler:
         stored, fits = self.stored(value, sort, g, where)
         if not fits.is_true:
             self.c.error(self.leaves_domain(name, sort), m.and_(g, m.not_(fits)), where,
-                         kind="range")
+                         kind="range", variable=name)
         self.c.set(name, stored, m.and_(g, fits))
         return stored
 

@@ -11,6 +11,10 @@
   `assumptions && !property`, with the monitors of its past subformulas. An accepted
   run is a fair run that violates the property.
 
+`alive` (TRUE by default) says that the run is still going in a state: the compiled tree
+gives `!error`, since the tick that throws ends the run. A safety property is judged on
+the states before the throw only; a Büchi run cannot pass a state without successors.
+
 `atom(a)` is the IR expression of an atom (`btverify.properties.atoms` builds it from a
 compiled tree); the translation itself knows nothing about trees.
 """
@@ -45,11 +49,13 @@ class Translation:
 
 def query_for(system: TransitionSystem, formula: ast.Formula,
               assumptions: Sequence[ast.Formula],
-              atom: Callable[[ast.Atom], Expr]) -> Translation:
+              atom: Callable[[ast.Atom], Expr], alive: Expr | None = None) -> Translation:
     encoder = PastEncoder(system.manager, atom)
     bad = bad_formula(formula)
     if bad is not None:
         bad_expr = encoder.now(bad)
+        if alive is not None:
+            bad_expr = system.manager.and_(bad_expr, alive)
         monitors = encoder.monitors()
         query = SafetyQuery(system, bad_expr, monitors.variables, monitors.init,
                             monitors.next)

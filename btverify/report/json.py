@@ -39,6 +39,8 @@ def to_json(report: Report) -> dict:
         "state_variables": report.state_variables, "inputs": report.inputs,
         "havoc": [_node(n) for n in report.havoc], "notes": list(report.notes),
         "properties": [_result(r) for r in report.results],
+        "builtin_checks": [_result(r) for r in report.builtin],
+        "tick_mode": report.tick_mode,
     }
 
 

@@ -50,9 +50,10 @@ class PropertyResult:
 
 @dataclass(frozen=True)
 class Report:
-    """Every property checked on one tree. `havoc` lists the custom nodes without a leaf
-    model (over-approximated: any outcome), `notes` what the loader and compiler
-    assumed."""
+    """Every property checked on one tree. `builtin` holds the verdicts of the built-in
+    checks (`btverify.builtin_checks`), reported like properties. `havoc` lists the nodes
+    without a model (over-approximated: any outcome), `notes` what the loader and compiler
+    assumed, `tick_mode` the tree's tick loop that was verified."""
 
     tree: str
     spec: str
@@ -64,11 +65,18 @@ class Report:
     inputs: int = 0
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    builtin: tuple[PropertyResult, ...] = ()
+    tick_mode: str = "tickExactlyOnce"
+
+    @property
+    def verdicts(self) -> tuple[PropertyResult, ...]:
+        """The spec's properties, then the built-in checks."""
+        return self.results + self.builtin
 
     @property
     def exit_code(self) -> int:
         """1 if a property is violated, else 3 if one is undecided, else 0."""
-        verdicts = {r.verdict for r in self.results}
+        verdicts = {r.verdict for r in self.verdicts}
         if Verdict.VIOLATED in verdicts:
             return EXIT_VIOLATED
         if Verdict.UNKNOWN in verdicts:

@@ -12,15 +12,16 @@ MARKER = "btverify check report"
 
 def render(report: Report) -> str:
     lines = [f"{MARKER}: {report.tree} (tree {report.main_tree}, spec {report.spec})",
-             f"  model: {report.state_variables} state variables, {report.inputs} inputs"]
+             f"  model: {report.state_variables} state variables, {report.inputs} inputs",
+             f"  tick mode: {report.tick_mode}"]
     if report.havoc:
         lines.append("  havoc (no leaf model, any outcome): "
                      + ", ".join(f"{n.path} [{n.id}] at {n.location}" for n in report.havoc))
     lines.extend(f"  note: {note}" for note in report.notes)
     lines.append("")
-    for result in report.results:
+    for result in report.verdicts:
         lines.append(_headline(result))
-    for result in report.results:
+    for result in report.verdicts:
         if result.trace is not None:
             lines.append("")
             lines.append(f"{result.name}: {result.sentence or result.formula}")
@@ -28,7 +29,7 @@ def render(report: Report) -> str:
             lines.append(describe(result.trace))
             if result.trace_file:
                 lines.append(f"trace written to {result.trace_file}")
-    summary = {v: sum(r.verdict is v for r in report.results) for v in Verdict}
+    summary = {v: sum(r.verdict is v for r in report.verdicts) for v in Verdict}
     lines.append("")
     lines.append(f"{summary[Verdict.HOLDS]} hold, {summary[Verdict.VIOLATED]} violated, "
                  f"{summary[Verdict.UNKNOWN]} unknown ({report.seconds:.2f}s)")
