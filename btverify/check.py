@@ -23,7 +23,9 @@ import time
 from dataclasses import dataclass
 
 from btverify import builtin_checks, engines
-from btverify.builtin_checks import CHECKS, BuiltinCheck, ending, site_reached
+from btverify.builtin_checks import (
+    CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
+)
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
@@ -42,13 +44,16 @@ from btverify.spec.load import load as load_spec
 from btverify.spec.model import Environment, PropertySpec
 
 ENGINES = ("auto", "explicit")
+TICK_MODES = {"exactly-once": "tickExactlyOnce", "once": "tickOnce",
+              "while-running": "tickWhileRunning"}
 
 
 @dataclass(frozen=True)
 class Options:
     """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
     property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide the built-in
-    checks too (`btverify.builtin_checks`)."""
+    checks too (`btverify.builtin_checks`). `tick_mode`: the loop the application runs
+    (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are refused."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -57,6 +62,7 @@ class Options:
     main_tree: str | None = None
     trace_dir: str | None = None
     builtin_checks: bool = True
+    tick_mode: str = "exactly-once"
 
 
 @dataclass
@@ -75,6 +81,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     if options.engine not in ENGINES:
         raise InputError(f"unknown engine {options.engine!r}",
                          hint="engines: " + ", ".join(ENGINES))
+    _refuse_tick_mode(options.tick_mode)
     spec_file = find_spec(tree_path, spec_path)
     env = load_spec(spec_file)
     document = load_tree(tree_path)
@@ -103,14 +110,54 @@ def verify(tree_path: str, spec_path: str | None = None,
     builtin = [_check(compilation, env, _Subject.builtin(check, tree_path), t, options,
                       tree_path, spec_file, session)
                for check, t in zip(builtins, checked)]
+    results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
-        builtin=tuple(builtin),
+        builtin=tuple(builtin), tick_mode=TICK_MODES["exactly-once"],
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         seconds=time.perf_counter() - started)
+
+
+def _refuse_tick_mode(mode: str) -> None:
+    if mode not in TICK_MODES:
+        raise InputError(f"unknown tick mode {mode!r}", hint="tick modes: "
+                         + ", ".join(TICK_MODES))
+    if mode != "exactly-once":
+        raise InputError(
+            f"{TICK_MODES[mode]}() is not verified: it ticks the root again within one "
+            "call while a node has asked to be woken up (and tickWhileRunning() until the "
+            "root completes), so each call is not one step of the model",
+            hint="verify with --tick-mode exactly-once; the verdicts then hold for an "
+                 "application that calls tickExactlyOnce()")
+
+
+def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
+                               builtin: list[PropertyResult], options: Options,
+                               session: engines.Session) -> list[PropertyResult]:
+    """The spec's verdicts, where a HOLDS may rest on a run cut where a value leaves its
+    spec range made UNKNOWN: such a run goes on in BT.CPP, beyond what was explored. The
+    range check is decided here when the built-in checks were left out."""
+    if not any(site.kind == "range" for site in compilation.error_sites):
+        return results
+    ranges = next((r for r in builtin if r.name == STAYS_IN_RANGE.name), None)
+    if ranges is None:
+        query = builtin_checks.translation(compilation, STAYS_IN_RANGE).query
+        limits = engines.Limits(options.max_states, options.timeout_s)
+        verdict = engines.check(query, limits, engine="explicit", session=session).verdict
+        where = "a value can leave its spec range"
+    else:
+        verdict, where = ranges.verdict, f"{ranges.location}: {ranges.formula}"
+    if verdict is engines.Verdict.HOLDS:
+        return results
+    reason = (f"the search stops where {where}" if verdict is engines.Verdict.VIOLATED
+              else "whether a value leaves its spec range is undecided")
+    reason += "; BT.CPP goes on there, so the verdict holds only for the ticks before " \
+              "(widen the range in the spec)"
+    return [dataclasses.replace(r, verdict=engines.Verdict.UNKNOWN, reason=reason)
+            if r.verdict is engines.Verdict.HOLDS else r for r in results]
 
 
 def _refuse_clashes(env: Environment, builtins: list[BuiltinCheck]) -> None:

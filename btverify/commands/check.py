@@ -1,6 +1,6 @@
 """`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
 [--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
-[--main-tree ID]`: prove or refute the properties of a spec (`btverify.check.verify`).
+[--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]`: prove or refute the properties of a spec (`btverify.check.verify`).
 
 Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
 undecided (a limit was reached), 2 bad input, 4 internal error. The checker is imported
@@ -13,6 +13,7 @@ import argparse
 import sys
 
 HELP = "check the properties of a spec on a behaviour tree"
+TICK_MODES = ("exactly-once", "once", "while-running")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,6 +35,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="explore at most N states per property (then UNKNOWN)")
     parser.add_argument("--timeout", type=_positive_float, metavar="S",
                         help="spend at most S seconds per property (then UNKNOWN)")
+    parser.add_argument("--no-builtin-checks", action="store_false", dest="builtin_checks",
+                        help="leave out the built-in checks never_throws and "
+                             "stays_in_range")
+    parser.add_argument("--tick-mode", choices=TICK_MODES, default="exactly-once",
+                        help="the application's tick loop: tickExactlyOnce() (verified), "
+                             "tickOnce() or tickWhileRunning() (refused: they re-tick "
+                             "within one call)")
     parser.add_argument("--main-tree", metavar="ID",
                         help="the BehaviorTree ID to check (default: the spec's "
                              "main_tree, else the file's main tree)")
@@ -59,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
 
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
-                      main_tree=args.main_tree, trace_dir=args.trace_dir)
+                      main_tree=args.main_tree, trace_dir=args.trace_dir,
+                      builtin_checks=args.builtin_checks, tick_mode=args.tick_mode)
     report = verify(args.tree, args.spec, options)
     content = reports.RENDERERS[args.format](report)
     if args.output:

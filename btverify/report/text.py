@@ -27,6 +27,11 @@ def render(report: Report) -> str:
             lines.append(f"{result.name}: {result.sentence or result.formula}")
             lines.append(f"  {result.location}: {result.formula}")
             lines.append(describe(result.trace))
+            ending = result.trace.replay.get("ends_with")
+            if ending:
+                lines.append(f"tick {result.trace.steps[-1].tick} raises: "
+                             f"{ending['message']}; the run ends there (the values shown "
+                             "for that tick are not checked)")
             if result.trace_file:
                 lines.append(f"trace written to {result.trace_file}")
     summary = {v: sum(r.verdict is v for r in report.verdicts) for v in Verdict}

@@ -1,0 +1,161 @@
+"""The built-in checks: the tree never throws, every value stays in its spec range.
+
+Each tree is also run on the real engine (behaviortreepy), which witnesses the throw or
+the value beyond the range at the tick the counterexample ends with."""
+
+from __future__ import annotations
+
+from btverify.cli import main
+from btverify.counterexample import read_trace, replay
+from btverify.engines import Verdict
+from btverify.errors import InputError
+from btcpp_oracle import run_btcpp
+from check_helpers import check_files, result, tree_xml, verdicts
+
+import pytest
+
+COUNTER = """
+[blackboard]
+x = { type = "int", range = [0, 2], initial = 0 }
+[leaves.Act]
+kind = "sync_action"
+outcomes = ["SUCCESS"]
+[property.bounded]
+formula = "G (x <= 2)"
+"""
+COUNTER_TREE = """
+    <Sequence>
+      <Script code="x := x + 1"/>
+      <Act/>
+    </Sequence>"""
+ACT = {"Act": {"kind": "sync_action", "returns": "SUCCESS"}}
+
+
+def test_leaving_a_spec_range_is_a_violation_at_the_tick_the_engine_leaves_it(tmp_path):
+    report = check_files(tmp_path, COUNTER_TREE, COUNTER)
+    ranges = result(report, "stays_in_range")
+    assert ranges.verdict is Verdict.VIOLATED
+    assert len(ranges.trace.steps) == 3
+    assert ranges.location.line == 5 and "x leaves its range 0..2" in ranges.formula
+    real = run_btcpp(tree_xml(COUNTER_TREE), ACT, 3, blackboard={"x": 0})
+    assert [step.blackboard["x"] for step in real.steps] == [1, 2, 3]
+    assert report.exit_code == 1
+
+
+def test_a_holds_never_rests_on_a_run_cut_at_a_range_limit(tmp_path):
+    report = check_files(tmp_path, COUNTER_TREE, COUNTER)
+    bounded = result(report, "bounded")
+    assert bounded.verdict is Verdict.UNKNOWN and "x leaves its range" in bounded.reason
+    quiet = check_files(tmp_path, COUNTER_TREE, COUNTER, builtin_checks=False)
+    assert verdicts(quiet) == {"bounded": "UNKNOWN"}
+
+
+def test_a_wide_enough_range_lets_the_property_be_decided(tmp_path):
+    wide = COUNTER.replace("range = [0, 2]", "range = [0, 9]").replace("x <= 2", "x <= 9")
+    body = COUNTER_TREE.replace("<Act/>", "<Act/><Script code=\"x := 0\"/>")
+    report = check_files(tmp_path, body, wide)
+    assert verdicts(report) == {"bounded": "HOLDS", "never_throws": "HOLDS",
+                                "stays_in_range": "HOLDS"}
+
+
+SKIPPED_CONDITION = """
+    <Sequence>
+      <Script code="x := x + 1"/>
+      <IfThenElse>
+        <Script code="y := 1" _skipIf="x == 2"/>
+        <Act/>
+        <Act/>
+      </IfThenElse>
+    </Sequence>"""
+SKIPPED_SPEC = """
+[blackboard]
+x = { type = "int", range = [0, 5], initial = 0 }
+y = { type = "int", range = [0, 1], initial = 0 }
+[leaves.Act]
+kind = "sync_action"
+outcomes = ["SUCCESS"]
+[property.below_three]
+formula = "G (x < 3)"
+"""
+
+
+def test_an_if_then_else_whose_condition_is_skipped_throws(tmp_path):
+    report = check_files(tmp_path, SKIPPED_CONDITION, SKIPPED_SPEC)
+    throws = result(report, "never_throws")
+    assert throws.verdict is Verdict.VIOLATED
+    assert "IfThenElseNode" in throws.formula and throws.location.line == 6
+    assert len(throws.trace.steps) == 2
+    assert replay(throws.trace).reproduced
+    real = run_btcpp(tree_xml(SKIPPED_CONDITION), ACT, 4, blackboard={"x": 0, "y": 0})
+    assert [step.error is not None for step in real.steps] == [False, True]
+    assert "IfThenElseNode" in real.steps[-1].error
+
+
+def test_a_run_that_throws_ends_there(tmp_path):
+    """x would reach 3 at tick 3, had the throw at tick 2 not ended the run."""
+    report = check_files(tmp_path, SKIPPED_CONDITION, SKIPPED_SPEC)
+    assert result(report, "below_three").verdict is Verdict.HOLDS
+    assert result(report, "stays_in_range").verdict is Verdict.HOLDS
+
+
+def test_a_throw_trace_replays_from_its_file_and_a_wrong_ending_does_not(tmp_path, capsys):
+    tree = tmp_path / "tree.xml"
+    tree.write_text(tree_xml(SKIPPED_CONDITION))
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SKIPPED_SPEC)
+    traces = tmp_path / "traces"
+    assert main(["check", str(tree), "--spec", str(spec), "--trace-dir", str(traces)]) == 1
+    out = capsys.readouterr().out
+    assert "tick 2 raises: Something unexpected happened in IfThenElseNode" in out
+    assert main(["replay", str(traces / "never_throws.json")]) == 0
+    trace = read_trace(str(traces / "never_throws.json"))
+    early = type(trace)(**{**trace.__dict__, "steps": trace.steps[:1],
+                           "replay": {**trace.replay,
+                                      "choices": trace.replay["choices"][:1]}})
+    assert not replay(early).reproduced
+
+
+def test_the_built_in_checks_can_be_left_out(tmp_path, capsys):
+    tree = tmp_path / "tree.xml"
+    tree.write_text(tree_xml(SKIPPED_CONDITION))
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SKIPPED_SPEC)
+    assert main(["check", str(tree), "--spec", str(spec), "--no-builtin-checks"]) == 0
+    assert "never_throws" not in capsys.readouterr().out
+
+
+def test_a_property_named_like_a_built_in_check_is_refused(tmp_path):
+    spec = SKIPPED_SPEC + '[property.never_throws]\nformula = "G true"\n'
+    with pytest.raises(InputError, match="built-in check") as raised:
+        check_files(tmp_path, SKIPPED_CONDITION, spec)
+    assert "--no-builtin-checks" in raised.value.hint
+
+
+def test_reading_a_missing_entry_throws_at_the_script(tmp_path):
+    body = """
+    <Sequence>
+      <Act/>
+      <Script code="x := y + 1"/>
+    </Sequence>"""
+    spec = """
+[blackboard]
+x = { type = "int", range = [0, 5], initial = 0 }
+y = { type = "int", range = [0, 5] }
+[leaves.Act]
+kind = "sync_action"
+outcomes = ["SUCCESS"]
+"""
+    report = check_files(tmp_path, body, spec)
+    throws = result(report, "never_throws")
+    assert throws.verdict is Verdict.VIOLATED and throws.location.line == 6
+    real = run_btcpp(tree_xml(body), ACT, 1, blackboard={"x": 0})
+    assert real.steps[0].error is not None
+
+
+def test_the_report_says_which_tick_loop_was_verified(tmp_path, capsys):
+    report = check_files(tmp_path, COUNTER_TREE, COUNTER)
+    assert report.tick_mode == "tickExactlyOnce"
+    tree = tmp_path / "tree.xml"
+    assert main(["check", str(tree), "--spec", str(tmp_path / "spec.toml"),
+                 "--format", "json"]) == 1
+    assert '"tick_mode": "tickExactlyOnce"' in capsys.readouterr().out
