@@ -29,6 +29,7 @@ from btverify.counterexample import (
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
+from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
@@ -44,8 +45,9 @@ ENGINES = ("auto", "explicit")
 
 @dataclass(frozen=True)
 class Options:
-    """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
+    """`properties`: names to check (empty: all). `max_states`: a limit per property,
+    `timeout_s`: one for the whole run, unless `verify` is given a `Budget` (reaching one
+    gives UNKNOWN). `trace_dir`: where to write counterexamples."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -66,31 +68,50 @@ class _Plan:
 
 
 def verify(tree_path: str, spec_path: str | None = None,
-           options: Options = Options()) -> Report:
+           options: Options = Options(), budget: Budget | None = None) -> Report:
+    """Check the properties; `budget` (default: from `options.timeout_s`) bounds the time
+    and memory of every stage. A limit reached before the properties are compiled raises
+    `LimitReached`; after, the properties not yet decided are UNKNOWN, with the reason."""
     started = time.perf_counter()
+    budget = budget or Budget(options.timeout_s)
     if options.engine not in ENGINES:
         raise InputError(f"unknown engine {options.engine!r}",
                          hint="engines: " + ", ".join(ENGINES))
-    spec_file = find_spec(tree_path, spec_path)
-    env = load_spec(spec_file)
-    document = load_tree(tree_path)
-    tree = expand(document, options.main_tree or env.main_tree)
-    compilation = compile_tree(tree, env)
+    with budget.stage("loading the spec"):
+        spec_file = find_spec(tree_path, spec_path)
+        env = load_spec(spec_file)
+    with budget.stage("loading the tree"):
+        document = load_tree(tree_path)
+    with budget.stage("expanding the tree"):
+        tree = expand(document, options.main_tree or env.main_tree, budget)
+    with budget.stage("compiling the tree"):
+        compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
              if note.severity == "warning"]
-    plans = [_plan(compilation, env, spec) for spec in selected]
+    with budget.stage("compiling the properties"):
+        plans = [_plan(compilation, env, spec) for spec in selected]
     for plan in plans:
         notes += plan.notes
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, selected)
-    translations = [query_for(compilation.system, plan.formula,
-                              [f for _, f in plan.assumptions], plan.atoms.__getitem__)
-                    for plan in plans]
+    with budget.stage("building the property automata"):
+        translations = [query_for(compilation.system, plan.formula,
+                                  [f for _, f in plan.assumptions], plan.atoms.__getitem__)
+                        for plan in plans]
     session = engines.Session([translation.query for translation in translations])
-    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
-                      session)
-               for plan, translation in zip(plans, translations)]
+    results = []
+    for plan, translation in zip(plans, translations):
+        try:
+            with budget.stage(f"checking property {plan.spec.name}"):
+                results.append(_check(compilation, env, plan, translation, options,
+                                      tree_path, spec_file, session, budget))
+        except LimitReached as reached:
+            results.append(_undecided(plan, translation, str(reached)))
+        except MemoryError:
+            session = engines.Session([translation.query for translation in translations])
+            results.append(_undecided(plan, translation, f"{budget.memory_limit()} reached "
+                                      f"while checking property {plan.spec.name}"))
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -98,6 +119,16 @@ def verify(tree_path: str, spec_path: str | None = None,
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         seconds=time.perf_counter() - started)
+
+
+def _undecided(plan: _Plan, translation: Translation, reason: str) -> PropertyResult:
+    spec = plan.spec
+    return PropertyResult(
+        name=spec.name, sentence=spec.text, formula=spec.formula.text,
+        location=spec.formula.location, kind=translation.kind,
+        verdict=engines.Verdict.UNKNOWN, engine="explicit",
+        reason=f"{reason}; this property was not decided",
+        nodes=tuple(_ref(inst) for inst in plan.nodes))
 
 
 def _prepare_trace_dir(directory: str, selected: list[PropertySpec]) -> None:
@@ -148,8 +179,8 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
 
 def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
            options: Options, tree_path: str, spec_file: str,
-           session: engines.Session) -> PropertyResult:
-    limits = engines.Limits(options.max_states, options.timeout_s)
+           session: engines.Session, budget: Budget) -> PropertyResult:
+    limits = engines.Limits(options.max_states, budget.remaining())
     result = engines.check(translation.query, limits, engine="explicit", session=session)
     spec = plan.spec
     used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
@@ -157,6 +188,7 @@ def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
     trace: Trace | None = None
     trace_file = None
     if result.verdict is engines.Verdict.VIOLATED:
+        budget.current = f"rebuilding the counterexample to {spec.name}"
         trace = build_trace(compilation, result, translation, plan.nodes,
                             property_name=spec.name, formula=spec.formula.text,
                             tree_path=tree_path, spec_path=spec_file)

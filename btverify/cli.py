@@ -2,28 +2,44 @@
 
 Each subcommand module exposes `HELP` (one line), `add_arguments(parser)` and
 `run(args) -> int`. This module owns only what is common to all of them: argument
-parsing, turning an `InputError` into `file:line:col: error: ...` with exit code 2,
-and an `InternalError` (or any exception that escapes, which is a bug of ours) into
-exit code 4, with the traceback only when `BTVERIFY_DEBUG` is set. Exit codes (DESIGN.md): 0 all hold / clean,
-1 a violation / error findings, 2 bad input or usage, 3 inconclusive, 4 internal error.
+parsing (the run-wide limits `--timeout` and `--max-memory` included), turning an
+`InputError` into `file:line:col: error: ...` with exit code 2, a limit reached into
+`UNKNOWN` with exit code 3, Ctrl-C into one line and exit code 130, and an
+`InternalError` (or any exception that escapes, which is a bug of ours) into exit code
+4, with the traceback only when `BTVERIFY_DEBUG` is set. Exit codes (DESIGN.md): 0 all
+hold / clean, 1 a violation / error findings, 2 bad input or usage, 3 inconclusive, 4
+internal error.
+
+The command runs in a worker thread (with a stack deep enough for the deepest tree
+accepted); the main thread watches the clock and the memory. A stage that does not look
+at its `Budget` in time gets `LimitReached` raised in it (`PyThreadState_SetAsyncExc`),
+as Ctrl-C gets `KeyboardInterrupt`, so its `finally` blocks remove what it was writing;
+one that still does not stop (inside a long C call) is ended after `STOP_GRACE_S` with
+the same message and exit code. Everything printed goes through `errors.printable`.
 """
 
 from __future__ import annotations
 
 import argparse
+import ctypes
 import importlib
+import io
 import os
 import sys
 import threading
+import time
 import traceback
 
 from btverify import __version__
-from btverify.errors import InputError, InternalError
+from btverify.errors import InputError, InternalError, printable
+from btverify.limits import Budget, LimitReached, UsageError, parse_memory, parse_timeout
 
 SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show")
 
+EXIT_INCONCLUSIVE = 3
 EXIT_INPUT_ERROR = 2
 EXIT_INTERNAL_ERROR = 4
+EXIT_INTERRUPTED = 130
 
 RECURSION_LIMIT = 50_000
 STACK_BYTES = 512 * 1024 * 1024
@@ -32,9 +48,39 @@ STACK_BYTES = 512 * 1024 * 1024
 level, like BehaviorTree.CPP itself. A command therefore runs in a thread with a stack
 large enough for that depth, rather than each stage carrying its own explicit stack."""
 
+WATCH_EVERY_S = 0.05
+"""How often the main thread looks at the clock and the memory of the run."""
+
+LATE_S = 0.5
+"""How long past its deadline a stage may run before `LimitReached` is raised in it."""
+
+STOP_GRACE_S = 3.0
+"""How long a stage interrupted that way may take to unwind before the process ends."""
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse exits with 2 on a usage error, which is our 'bad input' code."""
+
+
+def _argument_type(parse, what: str):
+    def convert(text: str):
+        try:
+            return parse(text)
+        except UsageError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+    convert.__name__ = what
+    return convert
+
+
+def _limit_arguments() -> argparse.ArgumentParser:
+    limits = argparse.ArgumentParser(add_help=False)
+    group = limits.add_argument_group("limits of the whole run")
+    group.add_argument("--timeout", type=_argument_type(parse_timeout, "seconds"),
+                       metavar="S", help="stop after S seconds in all (then UNKNOWN, exit 3)")
+    group.add_argument("--max-memory", type=_argument_type(parse_memory, "memory size"),
+                       metavar="SIZE", help="use at most SIZE of memory, e.g. 2G (default: "
+                       "half the machine's memory; then UNKNOWN, exit 3)")
+    return limits
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -42,32 +88,102 @@ def build_parser() -> argparse.ArgumentParser:
                      description="Prove properties of BehaviorTree.CPP behaviour trees.")
     parser.add_argument("--version", action="version", version=f"btverify {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    limits = _limit_arguments()
     for name in SUBCOMMANDS:
         module = importlib.import_module(f"btverify.commands.{name}")
-        command = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        command = sub.add_parser(name, help=module.HELP, description=module.HELP,
+                                 parents=[limits])
         module.add_arguments(command)
         command.set_defaults(handler=module.run)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run one command. Called without `argv` (the `btverify` program), the process is
+    the command's own: its address space is capped to the memory budget, and a run that
+    cannot be stopped otherwise ends the process."""
+    standalone = argv is None
+    stdout, stderr = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _EscapingStream(stdout), _EscapingStream(stderr)
+    try:
+        args = build_parser().parse_args(argv)
+        budget = Budget(args.timeout, args.max_memory)
+        args.budget = budget
+        return _supervise(args, budget, standalone)
+    except KeyboardInterrupt:  # while the command line is read, before any file is
+        print("btverify: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        sys.stdout, sys.stderr = stdout, stderr
+
+
+def _supervise(args: argparse.Namespace, budget: Budget, standalone: bool) -> int:
     outcome: list[int] = []
     previous_limit = sys.getrecursionlimit()
     previous_stack = threading.stack_size(STACK_BYTES)
+    if standalone:
+        budget.cap_address_space(reserved=STACK_BYTES)
     try:
         sys.setrecursionlimit(max(previous_limit, RECURSION_LIMIT))
         worker = threading.Thread(target=lambda: outcome.append(_run(args)),
                                   name="btverify", daemon=True)
         worker.start()
-        worker.join()
-    except KeyboardInterrupt:  # delivered to the main thread; the daemon worker dies with us
-        print("btverify: interrupted", file=sys.stderr)
-        return 130
+        try:
+            _watch(worker, budget, standalone)
+        except KeyboardInterrupt:
+            _stop(worker, KeyboardInterrupt, standalone, "btverify: interrupted",
+                  EXIT_INTERRUPTED)
+            print("btverify: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
     finally:
         threading.stack_size(previous_stack)
         sys.setrecursionlimit(previous_limit)
     return outcome[0] if outcome else EXIT_INTERNAL_ERROR
+
+
+def _watch(worker: threading.Thread, budget: Budget, standalone: bool) -> None:
+    """Wait for the worker; raise `LimitReached` in it once a limit is passed."""
+    while worker.is_alive():
+        worker.join(WATCH_EVERY_S)
+        limit = _passed(budget) if worker.is_alive() else None
+        if limit is not None:
+            _stop(worker, LimitReached, standalone,
+                  f"btverify: UNKNOWN: {limit} reached while {budget.current}",
+                  EXIT_INCONCLUSIVE, (limit, budget.current))
+            return
+
+
+def _passed(budget: Budget) -> str | None:
+    """The limit the run is past: its memory budget, or its deadline by `LATE_S`."""
+    deadline = budget.deadline
+    if deadline is not None and time.monotonic() > deadline + LATE_S:
+        return budget.time_limit()
+    limit = budget.exceeded()
+    return limit if limit == budget.memory_limit() else None
+
+
+def _stop(worker: threading.Thread, exception: type[BaseException], standalone: bool,
+          message: str, code: int, arguments: tuple = ()) -> None:
+    """Raise `exception` in the worker and wait for it to unwind; a worker that does not
+    (it is inside a long C call) ends the process when it is the command's own."""
+    _raise_in(worker, exception, arguments)
+    worker.join(STOP_GRACE_S)
+    if worker.is_alive() and standalone:
+        print(printable(message), file=sys.__stderr__, flush=True)
+        os._exit(code)
+
+
+def _raise_in(worker: threading.Thread, exception: type[BaseException],
+              arguments: tuple) -> None:
+    """Raise `exception(*arguments)` in `worker` at its next bytecode."""
+    base = exception
+    if arguments:
+        exception = type(base.__name__, (base,),
+                         {"__init__": lambda self: base.__init__(self, *arguments)})
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
+                                               ctypes.py_object(exception))
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -77,6 +193,15 @@ def _run(args: argparse.Namespace) -> int:
     except InputError as error:
         print(str(error), file=sys.stderr)
         return EXIT_INPUT_ERROR
+    except LimitReached as reached:
+        print(f"btverify: UNKNOWN: {reached}", file=sys.stderr)
+        return EXIT_INCONCLUSIVE
+    except MemoryError:
+        print(f"btverify: UNKNOWN: {args.budget.memory_limit()} reached while "
+              f"{args.budget.current}", file=sys.stderr)
+        return EXIT_INCONCLUSIVE
+    except KeyboardInterrupt:
+        return EXIT_INTERRUPTED
     except InternalError as error:
         print(f"btverify: internal error: {error}", file=sys.stderr)
         print("  this is a btverify bug; please report it with the files involved",
@@ -90,6 +215,33 @@ def _run(args: argparse.Namespace) -> int:
             print("  this is a btverify bug; set BTVERIFY_DEBUG=1 for the traceback and "
                   "please report it with the files involved", file=sys.stderr)
         return EXIT_INTERNAL_ERROR
+
+
+class _EscapingStream(io.TextIOBase):
+    """A text stream that prints through `errors.printable`, and writes characters its
+    encoding cannot hold as backslash escapes rather than failing."""
+
+    def __init__(self, stream):
+        self.stream = stream
+
+    @property
+    def encoding(self) -> str:
+        return getattr(self.stream, "encoding", None) or "utf-8"
+
+    def write(self, text: str) -> int:
+        safe = printable(text)
+        try:
+            self.stream.write(safe)
+        except UnicodeEncodeError:
+            self.stream.write(safe.encode(self.encoding, "backslashreplace")
+                              .decode(self.encoding))
+        return len(text)
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def isatty(self) -> bool:
+        return self.stream.isatty()
 
 
 if __name__ == "__main__":

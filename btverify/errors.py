@@ -35,3 +35,30 @@ class InputError(Exception):
 
 class InternalError(Exception):
     """A btverify bug: two engines disagree, or an invariant broke."""
+
+
+_BIDI_AND_SEPARATORS = frozenset(
+    "\u061c\u200e\u200f\u2028\u2029\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
+    "\ufeff")
+
+
+def printable(text: str) -> str:
+    """`text` safe to print on a terminal: control characters other than newline and tab
+    become `\\xNN`, C1 controls, bidirectional overrides and line separators `\\uNNNN`,
+    so a file name, a port value or an option cannot move the cursor, change colours or
+    reorder what the reader sees. JSON stays JSON: its encoder never emits a raw control
+    character, and `\\uNNNN` is a JSON escape."""
+    if text.isprintable() or all(c.isprintable() or c in "\n\t" for c in text):
+        return text
+    out = []
+    for char in text:
+        code = ord(char)
+        if char in "\n\t":
+            out.append(char)
+        elif code < 0x20 or code == 0x7f:
+            out.append(f"\\x{code:02x}")
+        elif 0x80 <= code < 0xa0 or char in _BIDI_AND_SEPARATORS:
+            out.append(f"\\u{code:04x}")
+        else:
+            out.append(char)
+    return "".join(out)

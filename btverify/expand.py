@@ -30,16 +30,31 @@ from btverify import catalogue
 from btverify.document import Document, Location, Node, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree, Remapping
+from btverify.limits import Budget
 
 SUBTREE_TAGS = ("SubTree", "SubTreePlus")
+
+MAX_INSTANCES = 100_000
+"""Most node instances an expanded tree may have (SubTrees inlined). Counted on the
+trees before anything is expanded, so a SubTree used twice by each of 30 nested trees
+(2^30 instances) is refused at once."""
+
+MAX_INSTANCE_DEPTH = 2_000
+"""Deepest nesting of an expanded tree, SubTrees included (a file alone is bounded by
+`xmlsafe.MAX_DEPTH`); the executor and the compiler recurse along it."""
+
+_CHECK_EVERY = 4096
 
 _TRUE = ("true", "True", "TRUE", "1")
 _FALSE = ("false", "False", "FALSE", "0")
 
 
-def expand(document: Document, main_tree: str | None = None) -> InstanceTree:
+def expand(document: Document, main_tree: str | None = None,
+           budget: Budget | None = None) -> InstanceTree:
     """Instantiate `main_tree` (default: the document's main tree) with every SubTree
-    inlined. Unknown or recursive SubTrees and unusable remappings are `InputError`s."""
+    inlined. Unknown or recursive SubTrees, unusable remappings and a tree larger than
+    `MAX_INSTANCES` or deeper than `MAX_INSTANCE_DEPTH` are `InputError`s; `budget` is
+    checked while instances are made."""
     tree_id = main_tree or document.main_tree
     if tree_id is None:
         names = ", ".join(document.trees) or "none"
@@ -50,7 +65,87 @@ def expand(document: Document, main_tree: str | None = None) -> InstanceTree:
     if tree_id not in document.trees:
         raise InputError(f"there is no tree \"{tree_id}\" (trees: {', '.join(document.trees)})",
                          Location(document.path, 1), rule="main-tree")
-    return _Expansion(document).run(tree_id)
+    _check_size(document, tree_id)
+    return _Expansion(document, budget).run(tree_id)
+
+
+@dataclass(frozen=True)
+class _Size:
+    """What one tree expands to: its number of instances and its depth."""
+
+    instances: int
+    depth: int
+
+
+def _check_size(document: Document, tree_id: str) -> None:
+    """Refuse, before expanding, a main tree whose expansion is too large or too deep.
+    Trees are measured once each, callees first, without recursion; a SubTree cycle or
+    an unknown tree is left to the expansion, which reports it at its place."""
+    sizes: dict[str, _Size] = {}
+    pending = [tree_id]
+    open_trees: set[str] = set()
+    while pending:
+        current = pending[-1]
+        if current in sizes:
+            pending.pop()
+            continue
+        tree = document.trees.get(current)
+        calls = _subtree_calls(tree.root) if tree is not None and tree.root else []
+        waiting = [c.id for c, _ in calls if c.id not in sizes and c.id in document.trees
+                   and c.id not in open_trees]
+        if waiting and current not in open_trees:
+            open_trees.add(current)
+            pending.extend(waiting)
+            continue
+        pending.pop()
+        open_trees.discard(current)
+        sizes[current] = _measure(document, tree.root if tree else None, calls, sizes)
+    size = sizes[tree_id]
+    where = document.trees[tree_id].location
+    if size.instances > MAX_INSTANCES:
+        raise InputError(f"tree \"{tree_id}\" expands to {size.instances} node instances "
+                         f"(SubTrees inlined), more than the {MAX_INSTANCES} accepted",
+                         where, rule="tree-too-large",
+                         hint="a SubTree used several times by trees that are themselves "
+                         "used several times multiplies; check the tree with a smaller "
+                         "main tree (--main-tree)")
+    if size.depth > MAX_INSTANCE_DEPTH:
+        raise InputError(f"tree \"{tree_id}\" nests {size.depth} levels deep with its "
+                         f"SubTrees inlined, more than the {MAX_INSTANCE_DEPTH} accepted",
+                         where, rule="tree-too-deep",
+                         hint="SubTrees inside SubTrees add their depths; flatten the "
+                         "nesting, or check a smaller main tree (--main-tree)")
+
+
+def _subtree_calls(root: Node) -> list[tuple[Node, int]]:
+    """The SubTree elements under `root` with their depth (root: 1), in any order."""
+    calls = []
+    stack = [(root, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if node.tag in SUBTREE_TAGS and node.kind is NodeKind.SUBTREE:
+            calls.append((node, depth))
+        stack.extend((child, depth + 1) for child in node.children)
+    return calls
+
+
+def _measure(document: Document, root: Node | None, calls: list[tuple[Node, int]],
+             sizes: dict[str, _Size]) -> _Size:
+    if root is None:
+        return _Size(0, 0)
+    own, depth, stack = 0, 0, [(root, 1)]
+    while stack:
+        node, level = stack.pop()
+        own += 1
+        depth = max(depth, level)
+        stack.extend((child, level + 1) for child in node.children)
+    instances = own
+    for call, level in calls:
+        inner = sizes.get(call.id)
+        if inner is not None:
+            instances += inner.instances
+            depth = max(depth, level + inner.depth)
+    return _Size(instances, depth)
 
 
 @dataclass
@@ -80,9 +175,10 @@ class _Context:
 
 
 class _Expansion:
-    def __init__(self, document: Document):
+    def __init__(self, document: Document, budget: Budget | None):
         self.document = document
         self.version = document.format_version
+        self.budget = budget
 
     def run(self, tree_id: str) -> InstanceTree:
         slots: list[_Slot] = []
@@ -90,6 +186,8 @@ class _Expansion:
         while stack:
             node, parent, context = stack.pop()
             uid = len(slots) + 1
+            if self.budget is not None and uid % _CHECK_EVERY == 0:
+                self.budget.check()
             instance_name = node.name if node.name is not None else node.id
             path = context.prefix + instance_name
             if instance_name == node.id:

@@ -149,12 +149,12 @@ class _Loader:
             cycle = " -> ".join(chain[chain.index(real):] + (real,))
             raise InputError(f"include cycle: {cycle}", where, rule="include-cycle",
                              hint="remove one of the <include>s of this cycle")
-        if not resolved.is_file():
+        if not os.path.lexists(resolved):
             raise InputError(f"included file not found: {resolved}", where, rule="include-missing",
                              hint="include paths are relative to the including file")
         if any(os.path.realpath(f) == real for f in self.files):
             return
-        included = parse_file(resolved)
+        included = parse_file(resolved, referenced_at=where)
         root = self.root_element(included)
         declared = root.get("BTCPP_format")
         if declared is not None and declared.strip()[:1] != str(self.version):

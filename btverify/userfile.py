@@ -10,6 +10,7 @@ is an input error like a missing file.
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 
@@ -36,12 +37,13 @@ def read_bytes(path: str | os.PathLike[str], what: str, limit: int = MAX_INPUT_B
             raise InputError(f"cannot read {what} {name}: it is a directory", where,
                              hint=hint or f"name a {what}, not the directory holding it")
         if not stat.S_ISREG(mode):
-            raise InputError(f"cannot read {what} {name}: not a regular file", where,
-                             hint=hint or f"name a {what} on disk")
+            raise InputError(f"cannot read {what} {name}: it is {_kind_of(mode)}, not a "
+                             "regular file", where, hint=hint or f"name a {what} on disk")
         with open(name, "rb") as handle:
             data = handle.read(limit + 1)
     except OSError as error:
-        raise InputError(f"cannot read {what} {name}: {error.strerror}", where,
+        loop = " (a symbolic link loop)" if error.errno == errno.ELOOP else ""
+        raise InputError(f"cannot read {what} {name}: {error.strerror}{loop}", where,
                          hint=hint) from None
     except ValueError:  # the name holds a NUL character, which no file name can
         raise InputError(f"cannot read {what} {name!r}: a file name cannot contain a NUL "
@@ -50,3 +52,62 @@ def read_bytes(path: str | os.PathLike[str], what: str, limit: int = MAX_INPUT_B
         raise InputError(f"{what} {name} is larger than the {limit} bytes accepted",
                          Location(name, 1), hint="is this the right file?", rule=oversize_rule)
     return data
+
+
+def check_output_file(path: str, option: str) -> None:
+    """Refuse at once, before any work, a file to write that is not a regular file (a
+    FIFO would block the run, a device swallow the report), or whose directory is
+    missing or not writable."""
+    name = os.fspath(path)
+    try:
+        mode = os.stat(name).st_mode
+    except FileNotFoundError:
+        mode = None
+    except (OSError, ValueError) as error:
+        raise InputError(f"cannot write {option} {name!r}: "
+                         f"{getattr(error, 'strerror', None) or error}",
+                         hint=f"give {option} a file in a writable directory") from None
+    if mode is not None and not stat.S_ISREG(mode):
+        raise InputError(f"cannot write {option} {name}: it is {_kind_of(mode)}, not a "
+                         "regular file", hint=f"give {option} a file name")
+    check_output_dir(os.path.dirname(os.path.abspath(name)), option, create=False,
+                     what=f"the directory of {name}")
+
+
+def check_output_dir(path: str, option: str, create: bool = True,
+                     what: str = "the output directory") -> None:
+    """Refuse at once a directory to write into that is something else, or that this
+    process cannot write. A missing directory is accepted when it can be created
+    (`create`), that is when its nearest existing parent is a writable directory."""
+    name = os.fspath(path)
+    probe = os.path.abspath(name)
+    try:
+        while not os.path.lexists(probe) and create:
+            probe = os.path.dirname(probe)
+        mode = os.stat(probe).st_mode
+    except (OSError, ValueError) as error:
+        raise InputError(f"cannot use {name!r} as {what} ({option}): "
+                         f"{getattr(error, 'strerror', None) or error}",
+                         hint=f"give {option} an existing, writable directory") from None
+    if not stat.S_ISDIR(mode):
+        raise InputError(f"cannot use {name} as {what} ({option}): {probe} is "
+                         f"{_kind_of(mode)}, not a directory",
+                         hint=f"give {option} a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"cannot use {name} as {what} ({option}): {probe} is not "
+                         "writable",
+                         hint=f"give {option} a directory you can write to")
+
+
+def _kind_of(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    if stat.S_ISREG(mode):
+        return "a regular file"
+    return "not a regular file"

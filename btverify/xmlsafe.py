@@ -67,10 +67,14 @@ class ParsedXml:
         return Location(self.path, line, column)
 
 
-def parse_file(path: str | Path) -> ParsedXml:
-    """Read and parse `path`; every problem is an `InputError` naming file:line:col."""
+def parse_file(path: str | Path, referenced_at: Location | None = None) -> ParsedXml:
+    """Read and parse `path`; every problem is an `InputError` naming file:line:col.
+    A file that cannot be read is reported at `referenced_at` (an `<include>`) if given."""
     name = str(path)
-    data = read_bytes(name, "XML file", MAX_BYTES, oversize_rule="xml-too-large")
+    data = read_bytes(name, "XML file", MAX_BYTES, referenced_at=referenced_at,
+                      oversize_rule="xml-too-large",
+                      hint="include paths are relative to the including file"
+                      if referenced_at else None)
     return parse_bytes(data, name)
 
 

@@ -32,8 +32,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write each counterexample as DIR/<property>.json")
     parser.add_argument("--max-states", type=_positive_int, metavar="N",
                         help="explore at most N states per property (then UNKNOWN)")
-    parser.add_argument("--timeout", type=_positive_float, metavar="S",
-                        help="spend at most S seconds per property (then UNKNOWN)")
     parser.add_argument("--main-tree", metavar="ID",
                         help="the BehaviorTree ID to check (default: the spec's "
                              "main_tree, else the file's main tree)")
@@ -46,21 +44,19 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def _positive_float(text: str) -> float:
-    value = float(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError("must be positive")
-    return value
-
-
 def run(args: argparse.Namespace) -> int:
     from btverify import report as reports
     from btverify.check import Options, verify
+    from btverify.userfile import check_output_dir, check_output_file
 
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir)
-    report = verify(args.tree, args.spec, options)
+    if args.output:
+        check_output_file(args.output, "--output")
+    if args.trace_dir:
+        check_output_dir(args.trace_dir, "--trace-dir", what="the trace directory")
+    report = verify(args.tree, args.spec, options, args.budget)
     content = reports.RENDERERS[args.format](report)
     if args.output:
         reports.write(content, args.output)
