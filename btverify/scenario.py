@@ -27,7 +27,7 @@ from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.script.values import EMPTY
-from btverify.userfile import read_bytes
+from btverify.userfile import parse_json, read_bytes
 
 ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
 
@@ -55,20 +55,7 @@ class Scenario:
 
 
 def load_scenario(path: str) -> Scenario:
-    data = read_bytes(path, "scenario")
-    try:
-        raw = json.loads(data.decode("utf-8"))
-    except UnicodeDecodeError as error:
-        line = data[:error.start].count(b"\n") + 1
-        raise InputError("the scenario is not valid UTF-8", Location(path, line)) from None
-    except json.JSONDecodeError as error:
-        raise InputError(f"not JSON: {error.msg}",
-                         Location(path, error.lineno, error.colno)) from None
-    except RecursionError:
-        raise InputError("the scenario nests arrays or objects too deeply",
-                         Location(path, 1)) from None
-    except ValueError as error:  # a number of more digits than Python converts
-        raise InputError(f"not JSON: {error}", Location(path, 1)) from None
+    raw = parse_json(read_bytes(path, "scenario"), path, "scenario")
     return parse_scenario(raw, path)
 
 

@@ -11,7 +11,9 @@ is an input error like a missing file.
 from __future__ import annotations
 
 import errno
+import json
 import os
+import re
 import stat
 
 from btverify.document import Location
@@ -111,3 +113,53 @@ def _kind_of(mode: int) -> str:
     if stat.S_ISREG(mode):
         return "a regular file"
     return "not a regular file"
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, key: str):
+        super().__init__(key)
+        self.key = key
+
+
+def _refuse_duplicates(pairs: list[tuple[str, object]]) -> dict:
+    result: dict = {}
+    for key, value in pairs:
+        if key in result:
+            raise _DuplicateKey(key)
+        result[key] = value
+    return result
+
+
+def parse_json(data: bytes, path: str, what: str) -> object:
+    """The JSON document `data` (the content of the `what` at `path`). Invalid UTF-8 or
+    JSON, nesting too deep for the parser, a number of more digits than Python
+    converts, and a key written twice in one object (which JSON readers resolve
+    differently: the last wins in Python) are `InputError`s at their line."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data[:error.start].count(b"\n") + 1
+        raise InputError(f"the {what} is not valid UTF-8", Location(path, line, 1)) from None
+    try:
+        return json.loads(text, object_pairs_hook=_refuse_duplicates)
+    except json.JSONDecodeError as error:
+        raise InputError(f"not JSON: {error.msg}",
+                         Location(path, error.lineno, error.colno)) from None
+    except RecursionError:
+        raise InputError(f"the {what} nests arrays or objects too deeply",
+                         Location(path, 1, 1)) from None
+    except _DuplicateKey as duplicate:
+        raise InputError(f"key {json.dumps(duplicate.key)} is written twice in one object",
+                         _second_occurrence(text, duplicate.key, path),
+                         hint="keep one of them") from None
+    except ValueError as error:  # a number of more digits than Python converts
+        raise InputError(f"not JSON: {error}", Location(path, 1, 1)) from None
+
+
+def _second_occurrence(text: str, key: str, path: str) -> Location:
+    """Where `key` is written as a key for the second time (its first one else)."""
+    pattern = re.compile(re.escape(json.dumps(key)) + r"\s*:")
+    matches = [m.start() for m, _ in zip(pattern.finditer(text), range(2))]
+    offset = matches[-1] if matches else 0
+    line = text.count("\n", 0, offset) + 1
+    return Location(path, line, offset - (text.rfind("\n", 0, offset) + 1) + 1)

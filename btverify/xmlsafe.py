@@ -117,13 +117,7 @@ def _decode(data: bytes, path: str) -> str:
     if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
         encoding = "utf-16"
     elif declared:
-        try:
-            encoding = codecs.lookup(declared.group(1).decode("ascii")).name
-        except LookupError:
-            raise InputError(f"unknown encoding {declared.group(1).decode('ascii')!r}",
-                             Location(path, 1), rule="xml-encoding") from None
-        if encoding == "utf-8":
-            encoding = "utf-8-sig"
+        encoding = _declared_encoding(declared.group(1).decode("ascii"), path)
     try:
         text = data.decode(encoding)
     except UnicodeDecodeError as error:
@@ -134,11 +128,36 @@ def _decode(data: bytes, path: str) -> str:
                              f"{encoding.replace('-sig', '')} text (a binary file?)",
                              Location(path, line), rule="xml-binary") from None
         text = data[:nul].decode(encoding, errors="replace") + "\x00"
+    except (UnicodeError, ValueError, TypeError) as error:
+        raise InputError(f"the file cannot be read as {encoding} text: {error}",
+                         Location(path, 1, 1), rule="xml-encoding",
+                         hint="save the file as UTF-8 (what BehaviorTree.CPP reads)") from None
+    if declared and not text.lstrip("\ufeff \t\r\n").startswith("<?xml"):
+        raise InputError(f"encoding {encoding!r} does not read this file's own XML "
+                         "declaration back: it is not the file's encoding",
+                         Location(path, 1, 1), rule="xml-encoding",
+                         hint="save the file as UTF-8 (what BehaviorTree.CPP reads)")
     if "\x00" in text:
         raise InputError("NUL character: this is a binary file, not XML",
                          Location(path, text.count("\n", 0, text.index("\x00")) + 1),
                          rule="xml-binary")
     return text
+
+
+def _declared_encoding(name: str, path: str) -> str:
+    """The codec of a declared encoding; one Python does not know, or knows as a
+    transform of bytes (`rot13`, `base64`, `zlib`) rather than a text encoding, is
+    refused at 1:1."""
+    try:
+        info = codecs.lookup(name)
+    except LookupError:
+        raise InputError(f"unknown encoding {name!r}", Location(path, 1, 1),
+                         rule="xml-encoding") from None
+    if not getattr(info, "_is_text_encoding", True) or info.name == "undefined":
+        raise InputError(f"encoding {name!r} is not a text encoding", Location(path, 1, 1),
+                         rule="xml-encoding",
+                         hint="declare encoding=\"UTF-8\" (what BehaviorTree.CPP reads)")
+    return "utf-8-sig" if info.name == "utf-8" else info.name
 
 
 def _blank(text: str) -> str:

@@ -68,16 +68,31 @@ def _mapped_spec(pyproject: str, tree: str) -> str | None:
     try:
         text = read_bytes(pyproject, "pyproject.toml").decode("utf-8")
         data = tomllib.loads(text)
-    except (InputError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError):
+    except (InputError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError,
+            ValueError):
         return None  # not ours to judge: only a usable btverify table counts
-    table = data.get("tool", {}).get("btverify", {})
-    specs = table.get("specs") if isinstance(table, dict) else None
-    if not isinstance(specs, dict):
+    tool = data.get("tool")
+    if not isinstance(tool, dict) or "btverify" not in tool:
         return None
+    positions = locate(text, pyproject)
+    table = tool["btverify"]
+    if not isinstance(table, dict):
+        raise InputError(f"[tool.btverify] must be a table, found {_kind(table)}",
+                         positions.value(("tool", "btverify")),
+                         hint="write [tool.btverify] then specs = { \"tree.xml\" = "
+                              "\"spec.toml\" }")
+    specs = table.get("specs")
+    if specs is None:
+        return None
+    if not isinstance(specs, dict):
+        raise InputError(f"[tool.btverify] specs must be a table from tree files to spec "
+                         f"files, found {_kind(specs)}",
+                         positions.value(("tool", "btverify", "specs")),
+                         hint="write specs = { \"trees/a.xml\" = \"properties/a.toml\" }")
     root = os.path.dirname(pyproject)
     for tree_key, spec in specs.items():
         if os.path.normpath(os.path.join(root, tree_key)) == tree:
-            where = locate(text, pyproject).value(("tool", "btverify", "specs", tree_key))
+            where = positions.value(("tool", "btverify", "specs", tree_key))
             if not isinstance(spec, str):
                 raise InputError(f"[tool.btverify] specs: the spec of {tree_key} must be "
                                  "a file name", where)
@@ -87,3 +102,9 @@ def _mapped_spec(pyproject: str, tree: str) -> str | None:
                                  hint=f"[tool.btverify] specs maps {tree_key} to it")
             return os.path.relpath(path)
     return None
+
+
+def _kind(value: object) -> str:
+    names = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
+             list: "an array"}
+    return names.get(type(value), type(value).__name__)

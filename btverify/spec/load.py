@@ -58,7 +58,21 @@ MAX_INT_DOMAIN = 1 << 16
 """Most values an int domain may have: btverify enumerates domains (the explicit engine
 explores at most 256 values per variable), so a wider range is a mistake, not a model."""
 
+MAX_ENUM_VALUES = MAX_INT_DOMAIN
+"""Most values an enum domain may list (like an int range)."""
+MAX_PROPERTIES = 1_000
+"""Most properties (and, separately, assumptions) in a spec with its imports."""
+MAX_IMPORT_DEPTH = 64
+"""Longest chain of imports (a imports b imports c ...)."""
+MAX_SPEC_FILES = 1_000
+"""Most spec files one spec may bring in through its imports."""
+MAX_SUGGESTION_CHOICES = 1_000
+"""A did-you-mean search looks through at most this many names (it is quadratic)."""
+INT_RANGE = (-(1 << 63), (1 << 63) - 1)
+"""Integers a spec may write: BehaviorTree.CPP stores numbers in 64 bits at most."""
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_LONG_NUMBER = re.compile(r"[0-9_]{4000,}")
 
 
 def load(path: str | os.PathLike[str]) -> Environment:
@@ -93,6 +107,8 @@ def _read(path: str, referenced_at: Location | None) -> _File:
         positions = locate(text, path)
     except tomllib.TOMLDecodeError as error:
         raise _toml_error(path, str(error)) from None
+    except ValueError:  # an integer of more digits than Python converts
+        raise _long_number_error(text, path) from None
     except RecursionError:  # both tomllib and the scanner recurse per nesting level
         raise InputError("the spec nests arrays or inline tables too deeply",
                          Location(path, 1), hint="a spec needs a few levels at most") from None
@@ -109,33 +125,70 @@ def _toml_error(path: str, message: str) -> InputError:
                       Location(path, int(match.group(1)), int(match.group(2))))
 
 
+def _long_number_error(text: str, path: str) -> InputError:
+    match = _LONG_NUMBER.search(text)
+    offset = match.start() if match else 0
+    line = text.count("\n", 0, offset) + 1
+    column = offset - (text.rfind("\n", 0, offset) + 1) + 1
+    return InputError("an integer of more than 4300 digits", Location(path, line, column),
+                      hint=f"spec integers lie within {INT_RANGE[0]}..{INT_RANGE[1]}")
+
+
+@dataclass
+class _Visit:
+    """A spec file being read: its imports not yet visited, and the chain to it."""
+
+    path: str
+    real: str
+    spec_file: _File
+    imports: list[tuple[str, Location]]
+    chain: tuple[str, ...]
+
+
 def _read_with_imports(path: str) -> list[_File]:
-    """Files in merge order: every import before the file that imports it."""
+    """Files in merge order: every import before the file that imports it. Depth-first
+    with an explicit stack; a chain longer than `MAX_IMPORT_DEPTH` or more than
+    `MAX_SPEC_FILES` files is an error at the import that goes too far."""
     order: list[_File] = []
     done: set[str] = set()
-
-    def visit(path: str, referenced_at: Location | None, chain: tuple[str, ...]) -> None:
-        real = os.path.realpath(path)
+    stack = [_open_visit(path, None, ())]
+    while stack:
+        visit = stack[-1]
+        if not visit.imports:
+            stack.pop()
+            done.add(visit.real)
+            order.append(visit.spec_file)
+            continue
+        target, where = visit.imports.pop(0)
+        real = os.path.realpath(target)
+        chain = visit.chain + (visit.real,)
         if real in chain:
             cycle = " -> ".join(os.path.basename(p) for p in chain[chain.index(real):])
-            raise InputError(f"import cycle: {cycle} -> {os.path.basename(path)}",
-                             referenced_at, hint="remove one of these imports")
+            raise InputError(f"import cycle: {cycle} -> {os.path.basename(target)}",
+                             where, hint="remove one of these imports")
         if real in done:
-            return
-        spec_file = _read(path, referenced_at)
-        entry = _Entry(spec_file, ())
-        imports = entry.optional("import")
-        if imports is not None:
-            for item in imports.items_of(str, "a file name"):
-                if "\0" in item.value:
-                    raise item.error("a file name cannot contain a NUL character")
-                target = os.path.join(os.path.dirname(path), item.value)
-                visit(os.path.normpath(target), item.location, chain + (real,))
-        done.add(real)
-        order.append(spec_file)
-
-    visit(path, None, ())
+            continue
+        if len(chain) >= MAX_IMPORT_DEPTH:
+            raise InputError(f"imports nested more than {MAX_IMPORT_DEPTH} files deep", where,
+                             hint="import the shared files from one place instead of "
+                             "chaining them")
+        if len(done) + len(stack) >= MAX_SPEC_FILES:
+            raise InputError(f"more than {MAX_SPEC_FILES} spec files imported", where)
+        stack.append(_open_visit(target, where, chain))
     return order
+
+
+def _open_visit(path: str, referenced_at: Location | None, chain: tuple[str, ...]) -> _Visit:
+    spec_file = _read(path, referenced_at)
+    imports = []
+    entry = _Entry(spec_file, ()).optional("import")
+    if entry is not None:
+        for item in entry.items_of(str, "a file name"):
+            if "\0" in item.value:
+                raise item.error("a file name cannot contain a NUL character")
+            target = os.path.normpath(os.path.join(os.path.dirname(path), item.value))
+            imports.append((target, item.location))
+    return _Visit(path, os.path.realpath(path), spec_file, imports, chain)
 
 
 # -- typed access with positions -------------------------------------------------------
@@ -200,6 +253,9 @@ class _Entry:
         if not ok:
             raise self.error(f"`{self.dotted}` must be {description}, "
                              f"found {_type_name(value)}")
+        if isinstance(value, int) and not INT_RANGE[0] <= value <= INT_RANGE[1]:
+            raise self.error(f"`{self.dotted}` is outside the 64-bit integers",
+                             hint=f"spec integers lie within {INT_RANGE[0]}..{INT_RANGE[1]}")
         return value
 
     def table(self, allowed: Iterable[str], what: str) -> dict[str, _Entry]:
@@ -271,6 +327,8 @@ def _within_height(tree: script_ast.Node, text: str, where: Location) -> script_
 
 def _did_you_mean(word: str, choices: Iterable[str]) -> str:
     choices = tuple(choices)
+    if len(choices) > MAX_SUGGESTION_CHOICES:
+        return f"it is none of the {len(choices)} names allowed here"
     folded = {choice.lower(): choice for choice in choices}
     close = difflib.get_close_matches(word.lower(), folded, n=1, cutoff=0.6)
     if close:
@@ -321,13 +379,19 @@ def _domain(fields: dict[str, _Entry], owner: _Entry) -> Domain:
     if "values" not in fields:
         raise owner.error(f"`{owner.dotted}` of type enum needs `values = [...]`",
                           at_key=True)
+    if isinstance(fields["values"].value, list) and \
+            len(fields["values"].value) > MAX_ENUM_VALUES:
+        raise fields["values"].error(f"`values` lists {len(fields['values'].value)} values, "
+                                     f"more than the {MAX_ENUM_VALUES} a domain may have")
     items = fields["values"].items_of(str, "string")
     values = tuple(item.value for item in items)
     if not values:
         raise fields["values"].error("`values` must list at least one string")
-    for index, item in enumerate(items):
-        if item.value in values[:index]:
+    seen: set[str] = set()
+    for item in items:
+        if item.value in seen:
             raise item.error(f"`{item.value}` is listed twice")
+        seen.add(item.value)
     is_open = fields["open"].expect(bool, "true or false") if "open" in fields else True
     return EnumDomain(values, is_open)
 
@@ -492,6 +556,7 @@ class _Builder:
     def _assume(self, section: _Entry) -> None:
         for name, entry in section.named_tables("assumption").items():
             self._define("assumption", name, entry)
+            _within_count(self.assumptions, "assumptions", entry)
             entry.table(ASSUME_KEYS, f"assumption `{name}`")
             formula = entry.required("formula", "an LTL formula").source(parse_formula)
             self.assumptions[name] = Assumption(name, formula, entry.key_location)
@@ -499,6 +564,7 @@ class _Builder:
     def _property(self, section: _Entry) -> None:
         for name, entry in section.named_tables("property").items():
             self._define("property", name, entry)
+            _within_count(self.properties, "properties", entry)
             fields = entry.table(PROPERTY_KEYS, f"property `{name}`")
             formula = entry.required("formula", "an LTL formula").source(parse_formula)
             sentence = fields["sentence"].expect(str, "a string") if "sentence" in fields else ""
@@ -513,6 +579,12 @@ class _Builder:
                 assumptions = tuple(item.value for item in items)
             self.properties[name] = PropertySpec(name, sentence, formula, entry.key_location,
                                                  nodes, assumptions)
+
+
+def _within_count(defined: dict, what: str, entry: _Entry) -> None:
+    if len(defined) >= MAX_PROPERTIES:
+        raise entry.error(f"more than {MAX_PROPERTIES} {what} in one spec", at_key=True,
+                          hint="split them over several specs")
 
 
 def _leaf(node_id: str, entry: _Entry) -> LeafModel:
