@@ -33,6 +33,7 @@ from btverify.counterexample import (
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
+from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
@@ -50,9 +51,10 @@ TICK_MODES = {"exactly-once": "tickExactlyOnce", "once": "tickOnce",
 
 @dataclass(frozen=True)
 class Options:
-    """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide the built-in
-    checks too (`btverify.builtin_checks`). `tick_mode`: the loop the application runs
+    """`properties`: names to check (empty: all). `max_states`: a limit per property,
+    `timeout_s`: one for the whole run, unless `verify` is given a `Budget` (reaching one
+    gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide
+    the built-in checks too (`btverify.builtin_checks`). `tick_mode`: the loop the application runs
     (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are refused."""
 
     properties: tuple[str, ...] = ()
@@ -76,21 +78,30 @@ class _Plan:
 
 
 def verify(tree_path: str, spec_path: str | None = None,
-           options: Options = Options()) -> Report:
+           options: Options = Options(), budget: Budget | None = None) -> Report:
+    """Check the properties; `budget` (default: from `options.timeout_s`) bounds the time
+    and memory of every stage. A limit reached before the properties are compiled raises
+    `LimitReached`; after, the properties not yet decided are UNKNOWN, with the reason."""
     started = time.perf_counter()
+    budget = budget or Budget(options.timeout_s)
     if options.engine not in ENGINES:
         raise InputError(f"unknown engine {options.engine!r}",
                          hint="engines: " + ", ".join(ENGINES))
     _refuse_tick_mode(options.tick_mode)
-    spec_file = find_spec(tree_path, spec_path)
-    env = load_spec(spec_file)
-    document = load_tree(tree_path)
-    tree = expand(document, options.main_tree or env.main_tree)
-    compilation = compile_tree(tree, env)
+    with budget.stage("loading the spec"):
+        spec_file = find_spec(tree_path, spec_path)
+        env = load_spec(spec_file)
+    with budget.stage("loading the tree"):
+        document = load_tree(tree_path)
+    with budget.stage("expanding the tree"):
+        tree = expand(document, options.main_tree or env.main_tree, budget)
+    with budget.stage("compiling the tree"):
+        compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
              if note.severity == "warning"]
-    plans = [_plan(compilation, env, spec) for spec in selected]
+    with budget.stage("compiling the properties"):
+        plans = [_plan(compilation, env, spec) for spec in selected]
     for plan in plans:
         notes += plan.notes
     builtins = list(CHECKS) if options.builtin_checks else []
@@ -99,16 +110,16 @@ def verify(tree_path: str, spec_path: str | None = None,
         _prepare_trace_dir(options.trace_dir, [spec.name for spec in selected]
                            + [check.name for check in builtins])
     alive = compilation.manager.not_(compilation.error())
-    translations = [query_for(compilation.system, plan.formula,
-                              [f for _, f in plan.assumptions], plan.atoms.__getitem__, alive)
-                    for plan in plans]
-    checked = [builtin_checks.translation(compilation, check) for check in builtins]
+    with budget.stage("building the property automata"):
+        translations = [query_for(compilation.system, plan.formula,
+                                  [f for _, f in plan.assumptions], plan.atoms.__getitem__,
+                                  alive)
+                        for plan in plans]
+        checked = [builtin_checks.translation(compilation, check) for check in builtins]
     session = engines.Session([t.query for t in translations + checked])
-    results = [_check(compilation, env, _Subject.of(plan), t, options, tree_path, spec_file,
-                      session)
-               for plan, t in zip(plans, translations)]
-    builtin = [_check(compilation, env, _Subject.builtin(check, tree_path), t, options,
-                      tree_path, spec_file, session)
+    run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
+    results = [run.decide(_Subject.of(plan), t) for plan, t in zip(plans, translations)]
+    builtin = [run.decide(_Subject.builtin(check, tree_path), t)
                for check, t in zip(builtins, checked)]
     results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
     system = compilation.system
@@ -240,16 +251,52 @@ class _Subject:
                         (), (), check)
 
 
-def _check(compilation, env: Environment, subject: _Subject, translation: Translation,
-           options: Options, tree_path: str, spec_file: str,
-           session: engines.Session) -> PropertyResult:
-    limits = engines.Limits(options.max_states, options.timeout_s)
-    result = engines.check(translation.query, limits, engine="explicit", session=session)
+@dataclass
+class _Run:
+    """What every verdict of one `verify` shares: the compilation, the engines' session
+    and the run-wide budget."""
+
+    compilation: object
+    env: Environment
+    options: Options
+    tree_path: str
+    spec_file: str
+    session: engines.Session
+    budget: Budget
+
+    def decide(self, subject: "_Subject", translation: Translation) -> PropertyResult:
+        """The verdict on `subject`; UNKNOWN when the run's time or memory runs out."""
+        try:
+            with self.budget.stage(f"checking property {subject.name}"):
+                return _check(self, subject, translation)
+        except LimitReached as reached:
+            return _undecided(subject, translation, str(reached))
+        except MemoryError:
+            self.session = engines.Session(self.session.queries)
+            return _undecided(subject, translation, f"{self.budget.memory_limit()} reached "
+                              f"while checking property {subject.name}")
+
+
+def _undecided(subject: "_Subject", translation: Translation, reason: str) -> PropertyResult:
+    return PropertyResult(
+        name=subject.name, sentence=subject.sentence, formula=subject.formula,
+        location=subject.location, kind=translation.kind,
+        verdict=engines.Verdict.UNKNOWN, engine="explicit",
+        reason=f"{reason}; this property was not decided",
+        nodes=tuple(_ref(inst) for inst in subject.nodes))
+
+
+def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyResult:
+    compilation, env, options = run.compilation, run.env, run.options
+    tree_path, spec_file = run.tree_path, run.spec_file
+    limits = engines.Limits(options.max_states, run.budget.remaining())
+    result = engines.check(translation.query, limits, engine="explicit", session=run.session)
     used = subject.assumptions if translation.kind == "liveness" else ()
     trace: Trace | None = None
     trace_file = None
     formula, location = subject.formula, subject.location
     if result.verdict is engines.Verdict.VIOLATED:
+        run.budget.current = f"rebuilding the counterexample to {subject.name}"
         trace = build_trace(compilation, result, translation, list(subject.nodes),
                             property_name=subject.name, formula=subject.formula,
                             tree_path=tree_path, spec_path=spec_file)
