@@ -7,7 +7,7 @@
    (`btverify.properties.translate`); the queries share an `engines.Session`, so the
    slice of the tree they read is compiled and explored once for all of them;
 4. per property, run the engine within the limits, and for a violation build the trace
-   and replay it on the reference executor (`btverify.counterexample.replay`). A
+   and replay it on the reference executor (`btverify.trace.replay`). A
    counterexample the executor does not reproduce is an `InternalError`, never a
    reported violation.
 
@@ -23,9 +23,10 @@ from dataclasses import dataclass
 
 from btverify import engines
 from btverify.compiler import compile_tree
-from btverify.counterexample import (
-    NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
-)
+from btverify.trace.build import build_trace, source_line
+from btverify.trace.files import check_writable, write_trace
+from btverify.trace.model import NodeRef, Trace
+from btverify.trace.replay import replay
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand

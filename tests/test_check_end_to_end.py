@@ -15,7 +15,7 @@ import pytest
 
 from btverify.check import Options, verify
 from btverify.cli import main
-from btverify.counterexample import read_trace
+from btverify.trace.jsonio import read_trace
 from btverify.engines import Verdict
 from btverify.errors import InputError
 
@@ -151,7 +151,7 @@ def test_show_prints_the_lasso(tmp_path, capsys):
 
 def test_a_counterexample_that_does_not_replay_is_an_internal_error(monkeypatch):
     import btverify.check as check_module
-    from btverify.counterexample import ReplayOutcome
+    from btverify.trace.replay import ReplayOutcome
     from btverify.errors import InternalError
 
     monkeypatch.setattr(check_module, "replay",

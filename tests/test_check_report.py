@@ -7,9 +7,10 @@ import json
 import pytest
 
 from btverify.cli import main
-from btverify.counterexample import (
-    NodeRef, Trace, TraceStep, Variable, read_trace, timeline, write_trace,
-)
+from btverify.trace.files import write_trace
+from btverify.trace.jsonio import read_trace
+from btverify.trace.model import NodeRef, SourceFile, Trace, TraceStep, Variable, sha256
+from btverify.trace.timeline import timeline
 from btverify.document import Location
 from btverify.engines import Verdict
 from btverify.errors import InputError
@@ -17,7 +18,10 @@ from btverify.report import RENDERERS, is_previous_report, write
 from btverify.report.model import PropertyResult, Report
 
 
-def lasso_trace() -> Trace:
+def lasso_trace(folder: str = "") -> Trace:
+    """A hand-made lasso on `folder`/t.xml (as `read_trace` gives it back: paths
+    resolved against the trace file)."""
+    tree, spec = f"{folder}t.xml", f"{folder}s.toml"
     steps = tuple(TraceStep(i + 1, {"in.go": outcome}, state) for i, (outcome, state) in
                   enumerate([("RUNNING", {"status.2": "RUNNING", "world.moving": True,
                                           "ticked.2": True}),
@@ -26,7 +30,7 @@ def lasso_trace() -> Trace:
                              ("FAILURE", {"status.2": "IDLE", "world.moving": False,
                                           "ticked.2": False})]))
     return Trace(
-        property="docks", formula="G F world.docked", tree="t.xml", spec="s.toml",
+        property="docks", formula="G F world.docked", tree=tree, spec=spec,
         main_tree="Main", kind="liveness",
         initial={"status.2": "IDLE", "world.moving": False, "ticked.2": False},
         steps=steps,
@@ -34,8 +38,12 @@ def lasso_trace() -> Trace:
                    Variable("status.2", "status of Main/Go", "status"),
                    Variable("ticked.2", "ticked Main/Go", "event"),
                    Variable("in.go", "outcome of Main/Go", "input")),
-        nodes=(NodeRef("Main/Go", "GoTo", Location("t.xml", 4, 7), '<GoTo name="Go"/>'),),
-        loop_start=1)
+        nodes=(NodeRef("Main/Go", "GoTo", Location(tree, 4, 7), '<GoTo name="Go"/>'),),
+        loop_start=1,
+        replay={"choices": [{"sensors": {}, "outcomes": {"2": [o]}, "writes": {}}
+                            for o in ("RUNNING", "RUNNING", "FAILURE")], "havoc": []},
+        sources=(SourceFile("tree", tree, b"<root/>", sha256(b"<root/>")),
+                 SourceFile("spec", spec, b"\xff", sha256(b"\xff"))))
 
 
 def test_timeline_prints_changes_marks_events_and_the_loop():
@@ -54,10 +62,15 @@ def test_timeline_prints_changes_marks_events_and_the_loop():
     assert "repeat forever" in lines[-1] and "after tick 3 comes tick 2" in lines[-1]
 
 
-def test_trace_json_round_trip(tmp_path):
-    path = tmp_path / "docks.json"
-    write_trace(lasso_trace(), str(path))
-    assert read_trace(str(path)) == lasso_trace()
+def test_trace_json_round_trip_with_paths_relative_to_the_trace(tmp_path):
+    folder = str(tmp_path / "trees") + "/"
+    path = tmp_path / "traces" / "docks.json"
+    path.parent.mkdir()
+    write_trace(lasso_trace(folder), str(path))
+    data = json.loads(path.read_text())
+    assert data["tree"] == "../trees/t.xml" and data["nodes"][0]["file"] == "../trees/t.xml"
+    assert [s.get("text", s.get("base64")) for s in data["sources"]] == ["<root/>", "/w=="]
+    assert read_trace(str(path)) == lasso_trace(folder)
 
 
 def test_a_file_that_is_not_a_trace_is_bad_input(tmp_path):
@@ -65,7 +78,7 @@ def test_a_file_that_is_not_a_trace_is_bad_input(tmp_path):
     path.write_text('{"format": "something-else"}')
     with pytest.raises(InputError, match="not a btverify trace"):
         read_trace(str(path))
-    path.write_text('{"format": "btverify-trace", "version": 1}')
+    path.write_text('{"format": "btverify-trace", "version": 2}')
     with pytest.raises(InputError, match="malformed trace"):
         read_trace(str(path))
     assert main(["show", str(path)]) == 2
@@ -73,11 +86,11 @@ def test_a_file_that_is_not_a_trace_is_bad_input(tmp_path):
 
 def test_show_prints_the_timeline(tmp_path, capsys):
     path = tmp_path / "docks.json"
-    write_trace(lasso_trace(), str(path))
+    write_trace(lasso_trace(str(tmp_path) + "/"), str(path))
     assert main(["show", str(path)]) == 0
     out = capsys.readouterr().out
     assert "property docks: G F world.docked" in out
-    assert "t.xml:4:7: <GoTo name=\"Go\"/>" in out
+    assert f"{tmp_path}/t.xml:4:7: <GoTo name=\"Go\"/>" in out
 
 
 def result(name: str, verdict: Verdict, trace: Trace | None = None) -> PropertyResult:

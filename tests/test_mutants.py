@@ -23,7 +23,8 @@ import tomllib
 import pytest
 
 from btverify.check import Options, verify
-from btverify.counterexample import read_trace, replay
+from btverify.trace.jsonio import read_trace
+from btverify.trace.replay import replay
 from btverify.engines import Verdict
 from btverify.properties import ast
 from btverify.properties.parser import parse_formula

@@ -209,7 +209,8 @@ def with_state(trace: dict, name: str, value) -> dict:
 
 BAD_TRACES = [
     ("not a trace", lambda t: {"steps": []}),
-    ("newer version", lambda t: tampered(t, version=2)),
+    ("newer version", lambda t: tampered(t, version=3)),
+    ("older version", lambda t: tampered(t, version=1)),
     ("version a string", lambda t: tampered(t, version="1")),
     ("no steps", lambda t: {k: v for k, v in t.items() if k != "steps"}),
     ("steps empty", lambda t: tampered(t, steps=[], replay={"choices": []})),
@@ -233,7 +234,26 @@ BAD_TRACES = [
         t, replay={"choices": [{"outcomes": {"x": ["SUCCESS"]}}, {}]})),
     ("sensors a list", lambda t: tampered(t, replay={"choices": [{"sensors": [1]}, {}]})),
     ("havoc a number", lambda t: tampered(t, replay={**t["replay"], "havoc": 5})),
+    ("status keyed by a superscript", lambda t: with_state(t, "status.²", "IDLE")),
+    ("status a word", lambda t: with_state(t, "status.3", "BANANA")),
+    ("event a string", lambda t: with_state(t, "obs.started.3", "yes")),
+    ("outcome a word", lambda t: with_outcome(t, "BANANA")),
+    ("outcome an empty list", lambda t: with_outcome(t, [])),
+    ("outcome IDLE", lambda t: with_outcome(t, ["IDLE"])),
+    ("ticks out of order", lambda t: tampered(t, steps=[dict(s, tick=9) for s in t["steps"]])),
+    ("fewer choices than ticks", lambda t: tampered(t, replay={**t["replay"], "choices": []})),
+    ("source edited, hash kept", lambda t: tampered(t, sources=[
+        dict(s, text=s["text"] + " ") for s in t["sources"]])),
+    ("source role unknown", lambda t: tampered(t, sources=[
+        dict(s, role="other") for s in t["sources"]])),
+    ("no sources", lambda t: {k: v for k, v in t.items() if k != "sources"}),
 ]
+
+
+def with_outcome(trace: dict, answers) -> dict:
+    choices = copy.deepcopy(trace["replay"]["choices"])
+    choices[0]["outcomes"] = {"3": answers}
+    return tampered(trace, replay={**trace["replay"], "choices": choices})
 
 
 @pytest.mark.parametrize("command", ["show", "replay"])
@@ -245,134 +265,69 @@ def test_a_tampered_trace_is_an_input_error(tmp_path, capsys, traces, command, t
     refused(capsys, [command, str(path)], path)
 
 
+def test_a_tampered_key_is_placed_at_its_line_and_column(tmp_path, capsys, traces):
+    path = tmp_path / "t.json"
+    path.write_text(json.dumps(with_state(traces["keeps_moving"], "status.²", "IDLE"),
+                               indent=1, ensure_ascii=False), encoding="utf-8")
+    err = refused(capsys, ["replay", str(path)], path)
+    lines = path.read_text(encoding="utf-8").splitlines()
+    line, column = map(int, re.match(rf"{re.escape(str(path))}:(\d+):(\d+):", err).groups())
+    assert lines[line - 1][column - 1:].startswith('"status.²"')
+
+
+def test_a_duplicate_key_is_an_input_error(tmp_path, capsys, traces):
+    path = tmp_path / "t.json"
+    text = json.dumps(traces["keeps_moving"])
+    path.write_text(text.replace('"kind": ', '"kind": "safety", "kind": ', 1), encoding="utf-8")
+    assert "appears twice" in refused(capsys, ["show", str(path)], path)
+
+
+def test_a_trace_longer_than_the_bound_is_refused(tmp_path, capsys, traces):
+    from btverify.trace.jsonio import MAX_TRACE_TICKS
+    trace = traces["keeps_moving"]
+    step = trace["steps"][0]
+    many = tampered(trace, steps=[dict(step, tick=k + 1) for k in range(MAX_TRACE_TICKS + 1)])
+    path = tmp_path / "t.json"
+    path.write_text(json.dumps(many), encoding="utf-8")
+    for command in ("show", "replay"):
+        assert "more than the" in refused(capsys, [command, str(path)], path)
+
+
 def test_a_trace_naming_a_node_the_tree_lacks(tmp_path, capsys, traces):
     path = tmp_path / "t.json"
     path.write_text(json.dumps(with_state(traces["keeps_moving"], "status.99", "IDLE")),
                     encoding="utf-8")
-    assert "no node of the tree has that uid" in refused(capsys, ["replay", str(path)], TREE)
+    assert "no node of the tree has that uid" in refused(capsys, ["replay", str(path)],
+                                                         TREE)
 
 
-def test_a_tampered_state_does_not_reproduce(tmp_path, capsys, traces):
+def recorded_tree_replaced(trace: dict, old: str, new: str) -> dict:
+    """The trace with its copy of the tree edited and its hash made to match."""
+    from btverify.trace.model import sha256
+    sources = []
+    for source in trace["sources"]:
+        if source["role"] == "tree":
+            text = source["text"].replace(old, new)
+            source = dict(source, text=text, sha256=sha256(text.encode("utf-8")))
+        sources.append(source)
+    return tampered(trace, sources=sources)
+
+
+def test_a_recorded_tree_whose_node_changed_kind_is_an_input_error(tmp_path, capsys, traces):
     path = tmp_path / "t.json"
-    path.write_text(json.dumps(with_state(traces["keeps_moving"], "status.3", "SUCCESS")),
-                    encoding="utf-8")
-    assert main(["replay", str(path)]) == 1
-    assert "NOT reproduced" in capsys.readouterr().out
+    edited = recorded_tree_replaced(traces["keeps_moving"], '<MoveTo name="Move"/>',
+                                    '<Sequence name="Move"/>')
+    path.write_text(json.dumps(edited), encoding="utf-8")
+    code = main(["replay", "--recorded", str(path)])
+    err = capsys.readouterr().err
+    assert code == EXIT_INPUT_ERROR and "internal error" not in err, err
+    assert re.match(r"\S+:\d+:\d+: error: the trace does not match its tree", err), err
 
 
-@pytest.mark.parametrize("name", ["keeps_moving", "stops_eventually_unfair"])
-def test_the_untampered_traces_show_and_replay(tmp_path, capsys, traces, name):
+def test_a_recorded_leaf_that_changed_kind_does_not_reproduce(tmp_path, capsys, traces):
     path = tmp_path / "t.json"
-    path.write_text(json.dumps(traces[name]), encoding="utf-8")
-    assert main(["show", str(path)]) == 0
-    assert main(["replay", str(path)]) == 0
-    assert "reproduced" in capsys.readouterr().out
-
-
-@settings(max_examples=120, deadline=None, suppress_health_check=[
-    HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-@given(data=st.data())
-def test_a_mutated_trace_shows_replays_or_is_an_input_error(tmp_path_factory, traces, data):
-    trace = traces[data.draw(st.sampled_from(sorted(traces)))]
-    path = data.draw(st.sampled_from(paths_of(trace)))
-    file = tmp_path_factory.mktemp("t") / "t.json"
-    file.write_text(json.dumps(replaced(trace, path, data.draw(json_values))),
-                    encoding="utf-8")
-    for command in ("show", "replay"):
-        code, err = quietly([command, str(file)])
-        assert "internal error" not in err and "Traceback" not in err, err
-        assert code in (0, 1, 2)
-        if code == EXIT_INPUT_ERROR:
-            assert re.match(r"\S+:\d+:\d+: error: ", err), err
-
-
-# -- names that are not readable files --------------------------------------------------
-
-
-def commands_reading(path: str, scenario: Path) -> list[list[str]]:
-    return [["check", path, "--spec", str(SPEC)], ["check", str(TREE), "--spec", path],
-            ["tree", path], ["run", path, "--scenario", str(scenario)],
-            ["run", str(TREE), "--scenario", path], ["show", path], ["replay", path]]
-
-
-@pytest.mark.parametrize("kind", ["missing", "directory", "device"])
-def test_a_name_that_is_no_readable_file(tmp_path, capsys, kind):
-    scenario = tmp_path / "s.json"
-    scenario.write_text(json.dumps(SCENARIO), encoding="utf-8")
-    path = {"missing": str(tmp_path / "absent"), "directory": str(tmp_path),
-            "device": "/dev/zero"}[kind]
-    for argv in commands_reading(path, scenario):
-        code = main(argv)
-        err = capsys.readouterr().err
-        assert code == EXIT_INPUT_ERROR and "internal error" not in err, (argv, err)
-        assert path in err, (argv, err)
-
-
-def test_an_unreadable_file(tmp_path, capsys, monkeypatch):
-    """chmod 000 does not stop root, so the refusal of the operating system is staged."""
-    def refuse(*args, **kwargs):
-        raise PermissionError(13, "Permission denied")
-    monkeypatch.setattr(userfile, "open", refuse, raising=False)
-    scenario = tmp_path / "s.json"
-    scenario.write_text("{}", encoding="utf-8")
-    err = refused(capsys, ["run", str(TREE), "--scenario", str(scenario)], scenario)
-    assert "Permission denied" in err
-    refused(capsys, ["tree", str(TREE)], TREE)
-    refused(capsys, ["check", str(TREE), "--spec", str(SPEC)], SPEC)
-
-
-def test_a_file_over_the_limit_is_refused(tmp_path, capsys):
-    path = tmp_path / "s.json"
-    path.write_text(json.dumps(SCENARIO) + " " * userfile.MAX_INPUT_BYTES, encoding="utf-8")
-    assert "larger than" in refused(capsys, ["run", str(TREE), "--scenario", str(path)], path)
-
-
-# -- where check writes -----------------------------------------------------------------
-
-
-def checking(*extra: str) -> list[str]:
-    return ["check", str(TREE), "--spec", str(SPEC), "--property", "keeps_moving", *extra]
-
-
-def test_output_never_replaces_a_file_of_the_user(tmp_path, capsys):
-    notes = tmp_path / "notes.txt"
-    notes.write_text("my notes\n", encoding="utf-8")
-    refused(capsys, checking("--output", str(notes)), notes)
-    assert notes.read_text(encoding="utf-8") == "my notes\n"
-
-
-def test_output_replaces_a_previous_report(tmp_path, capsys):
-    report = tmp_path / "report.txt"
-    assert main(checking("--output", str(report))) == 1
-    first = report.read_text(encoding="utf-8")
-    assert main(checking("--output", str(report))) == 1
-    assert report.read_text(encoding="utf-8").splitlines()[0] == first.splitlines()[0]
-
-
-@pytest.mark.parametrize("where", ["missing/report.txt", "."])
-def test_output_where_no_file_can_be_written(tmp_path, capsys, where):
-    assert main(checking("--output", str(tmp_path / where))) == EXIT_INPUT_ERROR
-    err = capsys.readouterr().err
-    assert "internal error" not in err and str(tmp_path) in err
-
-
-def test_trace_dir_never_replaces_a_file_of_the_user(tmp_path, capsys):
-    mine = tmp_path / "keeps_moving.json"
-    mine.write_text("my data\n", encoding="utf-8")
-    err = refused(capsys, checking("--trace-dir", str(tmp_path)), mine)
-    assert "not overwriting" in err and mine.read_text(encoding="utf-8") == "my data\n"
-
-
-def test_trace_dir_replaces_a_previous_trace(tmp_path):
-    assert main(checking("--trace-dir", str(tmp_path))) == 1
-    assert main(checking("--trace-dir", str(tmp_path))) == 1
-    assert json.loads((tmp_path / "keeps_moving.json").read_text())["format"] == "btverify-trace"
-
-
-@pytest.mark.parametrize("where", ["a_file", "a_file/sub"])
-def test_trace_dir_that_cannot_be_a_directory(tmp_path, capsys, where):
-    (tmp_path / "a_file").write_text("x", encoding="utf-8")
-    assert main(checking("--trace-dir", str(tmp_path / where))) == EXIT_INPUT_ERROR
-    err = capsys.readouterr().err
-    assert "internal error" not in err and "trace directory" in err
-    assert (tmp_path / "a_file").read_text(encoding="utf-8") == "x"
+    edited = recorded_tree_replaced(traces["keeps_moving"], '<MoveTo name="Move"/>',
+                                    '<IsPathClear name="Move"/>')
+    path.write_text(json.dumps(edited), encoding="utf-8")
+    assert main(["replay", "--recorded", str(path)]) == 1
+    assert "its model allows only SUCCESS" in capsys.readouterr().out

@@ -60,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir)
+    if args.output:
+        reports.check_output(args.output)
     report = verify(args.tree, args.spec, options)
     content = reports.RENDERERS[args.format](report)
     if args.output:

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import argparse
 
-from btverify.counterexample import describe, read_trace
-
 HELP = "print a counterexample trace as a timeline"
 
 
@@ -15,6 +13,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from btverify.trace.jsonio import read_trace
+    from btverify.trace.timeline import describe
+
     trace = read_trace(args.trace)
     print(f"tree {trace.tree} (main tree {trace.main_tree}), spec {trace.spec}")
     print(f"property {trace.property}: {trace.formula}")

@@ -10,8 +10,7 @@ from __future__ import annotations
 import json as _json
 import os
 
-from btverify.document import Location
-from btverify.errors import InputError
+from btverify.outputfile import check_replaceable, write_output
 from btverify.report import json, text
 from btverify.report.model import PropertyResult, Report
 
@@ -19,7 +18,9 @@ RENDERERS = {"text": text.render, "json": json.render}
 
 
 def is_previous_report(path: str) -> bool:
-    """Whether the file at `path` is a report btverify wrote (text or json)."""
+    """Whether the regular file at `path` is a report btverify wrote (text or json)."""
+    if not os.path.isfile(path) or os.path.islink(path):
+        return False
     try:
         with open(path, encoding="utf-8") as handle:
             content = handle.read(1 << 20)
@@ -34,18 +35,19 @@ def is_previous_report(path: str) -> bool:
     return isinstance(data, dict) and data.get("format") == json.REPORT_FORMAT
 
 
+_HINT = "choose another --output file, or remove this one first"
+
+
+def check_output(path: str) -> None:
+    """Refuse `path` as a report file before any work, as `write` would."""
+    check_replaceable(path, is_previous_report, "report", _HINT)
+
+
 def write(content: str, path: str) -> None:
-    """Write a report to `path`, replacing only a previous btverify report."""
-    if os.path.exists(path) and not is_previous_report(path):
-        raise InputError(f"{path} exists and is not a btverify report; not overwriting it",
-                         Location(path, 1), hint="choose another --output file, or remove this one first")
-    try:
-        with open(path, "w", encoding="utf-8") as handle:
-            handle.write(content)
-    except OSError as error:
-        raise InputError(f"cannot write the report to {path}: {error.strerror}",
-                         hint="choose an --output file in an existing, writable "
-                              "directory") from None
+    """Write a report to `path` atomically, replacing only a previous btverify report,
+    never through a symbolic link."""
+    write_output(path, content, is_previous_report, "report", _HINT)
 
 
-__all__ = ["RENDERERS", "PropertyResult", "Report", "is_previous_report", "write"]
+__all__ = ["RENDERERS", "PropertyResult", "Report", "check_output", "is_previous_report",
+           "write"]

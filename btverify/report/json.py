@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import json
 
-from btverify.counterexample import NodeRef
+from btverify.trace.jsonio import to_json as trace_json
+from btverify.trace.model import NodeRef
 from btverify.report.model import PropertyResult, Report
 
 REPORT_FORMAT = "btverify-report"
@@ -26,7 +27,7 @@ def _result(result: PropertyResult) -> dict:
         "seconds": round(result.seconds, 4), "reason": result.reason,
         "sliced": result.sliced, "assumptions": list(result.assumptions),
         "nodes": [_node(n) for n in result.nodes],
-        "trace": result.trace.to_json() if result.trace else None,
+        "trace": trace_json(result.trace) if result.trace else None,
         "trace_file": result.trace_file,
     }
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from btverify.counterexample import NodeRef, Trace
+from btverify.trace.model import NodeRef, Trace
 from btverify.document import Location
 from btverify.engines import Verdict
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from btverify.counterexample import describe
+from btverify.trace.timeline import describe
 from btverify.engines import Verdict
 from btverify.report.model import PropertyResult, Report
 

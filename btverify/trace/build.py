@@ -1,0 +1,133 @@
+"""Building the `Trace` of an engine's counterexample on a compiled tree."""
+
+from __future__ import annotations
+
+from btverify.document import Location
+from btverify.ir.expr import evaluate
+from btverify.ir.system import default_value
+from btverify.trace.model import NodeRef, SourceFile, Trace, TraceStep, Variable, sha256
+from btverify.userfile import read_bytes
+
+_EVENT_KINDS = ("ticked", "started", "halted")
+
+
+def _group(name: str) -> str | None:
+    """The timeline group of a state variable of a compiled tree (None: internal)."""
+    head, _, rest = name.partition(".")
+    if head == "status":
+        return "status"
+    if head == "bb":
+        return "blackboard"
+    if head == "world":
+        return "world"
+    if name == "error":
+        return "error"
+    if head == "obs":
+        kind = rest.partition(".")[0]
+        if kind == "sensor":
+            return "sensor"
+        return "event" if kind in _EVENT_KINDS else "status"
+    return None
+
+
+def build_trace(compilation, result, translation, nodes, *, property_name: str,
+                formula: str, tree_path: str, spec_path: str) -> Trace:
+    """The `Trace` of a VIOLATED engine result on `compilation`.
+
+    Shown: the statuses of `nodes` (the property's) and of every leaf whose status
+    changes, every observation the property reads, the world and blackboard variables
+    that change, the error flag when it rises, and the inputs that mattered (an input
+    the engine did not report, or whose guard is false in a tick, is shown as `-`).
+    Monitor variables and node memories are left out of the table; the whole state is
+    recorded for replay. The tree, its includes, the spec and its imports are read
+    again and carried with their hashes (`Trace.sources`).
+    """
+    system = translation.query.system
+    hidden = set(translation.monitor_names)
+    initial = {k: v for k, v in result.trace_init.items() if k not in hidden}
+    steps: list[TraceStep] = []
+    before = dict(result.trace_init)
+    for index, step in enumerate(result.trace):
+        chosen = {i.name: step.inputs.get(i.name, default_value(i.sort))
+                  for i in system.inputs}
+        known = {**before, **chosen}
+        inputs = {i.name: (step.inputs[i.name]
+                           if i.name in step.inputs and evaluate(i.guard, known) else None)
+                  for i in system.inputs}
+        state = {k: v for k, v in step.state.items() if k not in hidden}
+        steps.append(TraceStep(index + 1, inputs, state))
+        before = dict(step.state)
+    variables = _shown(compilation, system, hidden, initial, steps, nodes)
+    choices = []
+    before = dict(result.trace_init)
+    for step in result.trace:
+        choices.append(_json_keys(compilation.choices(before, step.inputs)))
+        before = dict(step.state)
+    return Trace(
+        property=property_name, formula=formula, tree=tree_path, spec=spec_path,
+        main_tree=compilation.tree.main_tree, kind=translation.kind, initial=initial,
+        steps=tuple(steps), variables=tuple(variables),
+        nodes=tuple(node_ref(inst) for inst in nodes), loop_start=result.loop_start,
+        replay={"choices": choices,
+                "havoc": sorted({inst.id for inst in compilation.havoc_nodes})},
+        sources=sources_of(compilation.tree.document, compilation.env))
+
+
+def _shown(compilation, system, hidden, initial, steps, nodes) -> list[Variable]:
+    relevant = {f"status.{inst.uid}" for inst in nodes}
+    leaves = {f"status.{inst.uid}" for inst in compilation.tree.nodes if not inst.children}
+    variables = []
+    for var in system.state_vars:
+        group = _group(var.name)
+        if group is None or var.name in hidden:
+            continue
+        changes = any(s.state.get(var.name) != initial.get(var.name) for s in steps)
+        if (var.name in relevant or var.name.startswith("obs.")
+                or (changes and (group in ("world", "blackboard", "error")
+                                 or var.name in leaves))):
+            variables.append(Variable(var.name, var.label or var.name, group))
+    observed = {v.name for v in variables}
+    for var in system.inputs:
+        if f"obs.{var.name}" in observed:  # a sensor sample the property reads: shown once
+            continue
+        if any(s.inputs.get(var.name) is not None for s in steps):
+            variables.append(Variable(var.name, var.label or var.name, "input"))
+    return variables
+
+
+def sources_of(document, env) -> tuple[SourceFile, ...]:
+    """The files a check read: the tree and its includes, the spec and its imports."""
+    files = [("tree" if path == document.path else "include", path)
+             for path in (document.files or (document.path,))]
+    files += [("spec" if path == env.path else "import", path)
+              for path in (env.files or (env.path,))]
+    sources = []
+    for role, path in files:
+        content = read_bytes(path, "source file")
+        sources.append(SourceFile(role, path, content, sha256(content)))
+    return tuple(sources)
+
+
+def _json_keys(value):
+    if isinstance(value, dict):
+        return {str(k): _json_keys(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_keys(v) for v in value]
+    return value
+
+
+def node_ref(inst) -> NodeRef:
+    """The `NodeRef` of an instance, with its XML line."""
+    return NodeRef(inst.path, inst.id, inst.node.location, source_line(inst.node.location))
+
+
+def source_line(location: Location) -> str:
+    """The text of the line `location` points at ("" when the file cannot be read)."""
+    try:
+        with open(location.file, encoding="utf-8", errors="replace") as handle:
+            for number, line in enumerate(handle, 1):
+                if number == location.line:
+                    return line.strip()
+    except OSError:
+        return ""
+    return ""

@@ -1,0 +1,292 @@
+"""Replay: re-run a trace on the reference executor and compare everything it records.
+
+The spec's leaf models (`btverify.leafmodels`) answer from the trace's choices; every
+tick, every state variable the trace records whose meaning the executor can observe is
+compared (`btverify.trace.variables`): node statuses, the events ticked / started /
+halted and what each node returned, blackboard entries (presence and value), world
+variables, sensor samples and the run-time error flag. A choice the models refuse (an
+outcome the node cannot return then) is a difference too. A lasso's loop is run twice,
+so that going round it again is checked as well.
+
+Internal variables of the model (node memories, monitor states) have no counterpart on
+the executor and are not compared; the values `<other>` (any string outside an entry's
+enumerated domain) match any string.
+
+`replay_files(trace)` first compares the files the trace was found on with those now on
+disk (paths resolved against the trace file): a changed file is reported as `changed`,
+never as reproduced; missing files are replaced by the trace's recorded copies.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+from btverify.compiler.domains import OTHER
+from btverify.compiler.scripts import domain_sort
+from btverify.document import Location
+from btverify.errors import InputError
+from btverify.executor import Blackboard, Executor
+from btverify.executor.errors import CreationError
+from btverify.expand import expand
+from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
+from btverify.loader import load as load_tree
+from btverify.script.values import EMPTY
+from btverify.spec.load import load as load_spec
+from btverify.trace.model import SourceFile, Trace, sha256
+from btverify.trace.timeline import show_value
+from btverify.trace.variables import StateName, parse_state_name
+
+
+@dataclass(frozen=True)
+class ReplayOutcome:
+    """`reproduced`, else the first tick (1-based) where the executor differs and how.
+    `changed`: the source files that differ from the trace's copies (then nothing was
+    replayed); `from_copies`: the trace's recorded copies were replayed."""
+
+    reproduced: bool
+    tick: int | str = 0
+    difference: str = ""
+    changed: tuple[str, ...] = ()
+    from_copies: bool = False
+
+
+def replay_files(trace: Trace, recorded: bool = False) -> ReplayOutcome:
+    """Replay `trace` on the files it names, or on its recorded copies when `recorded`
+    is set or the files are gone. A file that differs from its copy is `changed`."""
+    states = {source.path: _disk_state(source) for source in trace.sources}
+    changed = tuple(path for path, state in states.items() if state == "changed")
+    if not trace.sources:
+        raise InputError("the trace records none of the files it was found on",
+                         Location(trace.tree, 1, 1), hint="write it again with btverify check")
+    if changed and not recorded:
+        return ReplayOutcome(False, difference="changed since the trace was written: "
+                             + ", ".join(changed), changed=changed)
+    if recorded or "missing" in states.values():
+        with tempfile.TemporaryDirectory(prefix="btverify-replay-") as directory:
+            paths = _materialise(trace.sources, directory)
+            outcome = _replay_loaded(trace, paths[trace.tree], paths[trace.spec])
+        return ReplayOutcome(outcome.reproduced, outcome.tick, outcome.difference,
+                             from_copies=True)
+    return _replay_loaded(trace, trace.tree, trace.spec)
+
+
+def _disk_state(source: SourceFile) -> str:
+    try:
+        with open(source.path, "rb") as handle:
+            content = handle.read(len(source.content) + 1)
+    except OSError:
+        return "missing"
+    return "same" if sha256(content) == source.digest else "changed"
+
+
+def _materialise(sources: Sequence[SourceFile], directory: str) -> dict[str, str]:
+    """Write the copies under `directory`, keeping their relative layout."""
+    absolute = [os.path.abspath(s.path) for s in sources]
+    root = os.path.commonpath([os.path.dirname(p) for p in absolute])
+    paths = {}
+    for source, path in zip(sources, absolute):
+        target = os.path.join(directory, os.path.relpath(path, root))
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        with open(target, "wb") as handle:
+            handle.write(source.content)
+        paths[source.path] = target
+    return paths
+
+
+def _replay_loaded(trace: Trace, tree_path: str, spec_path: str) -> ReplayOutcome:
+    if tree_path is None or spec_path is None:
+        raise InputError("the trace does not record its tree and spec among its sources",
+                         Location(trace.tree, 1, 1), hint="write it again with btverify check")
+    env = load_spec(spec_path)
+    tree = expand(load_tree(tree_path), trace.main_tree)
+    return replay(trace, tree, env)
+
+
+def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
+    """Re-run `trace` on `tree` with the spec `env` (both default to the trace's files,
+    as `replay_files`), comparing every tick with what the trace records."""
+    if tree is None or env is None:
+        return replay_files(trace)
+    names = _names(trace)
+    steps = list(trace.steps)
+    choices = [_choices_from_json(c) for c in trace.replay.get("choices") or []]
+    if len(choices) != len(steps):
+        raise InputError("the trace has no replay data for every tick",
+                         Location(trace.tree, 1, 1), hint="write traces with btverify check")
+    if trace.is_lasso:
+        steps += steps[trace.loop_start:]
+        choices += choices[trace.loop_start:]
+    defaults = {name: domain_sort(f"sensor.{name}", sensor.domain).values()[0]
+                for name, sensor in env.sensors.items()}
+    oracle = _AuditedOracle(choices, defaults)
+    world = initial_world(env)
+    board = Blackboard()
+    for key, value in env.blackboard.items():
+        board.set(key, value)
+    leaves = model_leaves(env, world, oracle, tuple(trace.replay.get("havoc") or ()))
+    try:
+        executor = Executor(tree, leaves, blackboard=board)
+    except CreationError as error:
+        raise InputError(f"the trace does not match its tree: the executor cannot build "
+                         f"it ({error})", Location(trace.tree, 1, 1),
+                         hint="was the tree changed since the trace was written?") from None
+    _check_nodes(trace, names, {node.uid for node in executor.nodes})
+    observer = _Observer(executor)
+    for index, step in enumerate(steps):
+        if index:
+            executor.advance(env.tick_period_ms)
+        oracle.next_tick()
+        observer.clear()
+        record = executor.tick()
+        tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
+        if oracle.refused:
+            return ReplayOutcome(False, tick, oracle.refused)
+        expected_error = step.state.get("error")
+        if record.error is not None:
+            if expected_error is True:
+                return ReplayOutcome(True)
+            return ReplayOutcome(False, tick, f"the executor raised: {record.error}")
+        if expected_error is True:
+            return ReplayOutcome(False, tick, "the trace records a run-time error, the "
+                                              "executor raised none")
+        view = _ExecutorView(executor, world, observer, oracle)
+        difference = _difference(step.state, names, view)
+        if difference:
+            return ReplayOutcome(False, tick, difference)
+    return ReplayOutcome(True)
+
+
+def _names(trace: Trace) -> dict[str, StateName]:
+    names = {}
+    for step in trace.steps:
+        for name in step.state:
+            if name not in names:
+                names[name] = parse_state_name(name)
+    return names
+
+
+def _check_nodes(trace: Trace, names: Mapping[str, StateName], uids: set[int]) -> None:
+    """Every node the trace's state names is a node of the tree."""
+    for name, parsed in names.items():
+        if parsed.uid is not None and parsed.uid not in uids:
+            raise InputError(f"the trace does not match its tree: it shows `{name}`, "
+                             "and no node of the tree has that uid",
+                             Location(trace.tree, 1, 1),
+                             hint="was the tree changed since the trace was written?")
+
+
+class _AuditedOracle(ScriptedOracle):
+    """A `ScriptedOracle` that notes the first answer of the trace the models refuse."""
+
+    def __init__(self, ticks, defaults):
+        super().__init__(ticks, defaults)
+        self.refused = ""
+
+    def outcome(self, instance, allowed):
+        answers = self._now().get("outcomes", {}).get(instance.uid, [])
+        k = self._used.get(instance.uid, 0)
+        if k < len(answers) and answers[k] not in allowed and not self.refused:
+            self.refused = (f"the trace has {instance.path} return {answers[k]}; its model "
+                            f"allows only {', '.join(allowed)} there")
+        return super().outcome(instance, allowed)
+
+
+class _Observer:
+    """Records, per tick, which nodes were ticked, started (ticked while IDLE), halted
+    while RUNNING, and what each returned last."""
+
+    def __init__(self, executor: Executor):
+        self.ticked: set[int] = set()
+        self.started: set[int] = set()
+        self.halted: set[int] = set()
+        self.returned: dict[int, str] = {}
+        for node in executor.nodes:
+            self._wrap(node)
+
+    def clear(self) -> None:
+        self.ticked, self.started, self.halted, self.returned = set(), set(), set(), {}
+
+    def _wrap(self, node) -> None:
+        execute_tick, halt_node = node.execute_tick, node.halt_node
+
+        def ticked():
+            self.ticked.add(node.uid)
+            if node.status.name == "IDLE":
+                self.started.add(node.uid)
+            result = execute_tick()
+            self.returned[node.uid] = result.name
+            return result
+
+        def halted():
+            if node.status.name == "RUNNING":
+                self.halted.add(node.uid)
+            halt_node()
+
+        node.execute_tick, node.halt_node = ticked, halted
+
+
+@dataclass(frozen=True)
+class _ExecutorView:
+    executor: Executor
+    world: Mapping[str, Any]
+    observer: _Observer
+    oracle: ScriptedOracle
+
+    def value(self, name: StateName) -> tuple[bool, Any]:
+        """(whether the executor has a counterpart, its value) of a state variable."""
+        kind = name.kind
+        if kind == "status":
+            return True, self.executor.status(name.uid).name
+        if kind in ("ticked", "started", "halted"):
+            return True, name.uid in getattr(self.observer, kind)
+        if kind == "returned":
+            return True, self.observer.returned.get(name.uid, "NONE")
+        if kind == "world":
+            return True, self.world.get(name.key)
+        if kind == "sensor":
+            return True, self.oracle.sensor(name.key)
+        if kind in ("entry", "presence"):
+            entry = self.executor.blackboard(name.scope).storage.get(name.key)
+            presence = ("absent" if entry is None else
+                        "empty" if entry.value is EMPTY else "set")
+            if kind == "presence":
+                return True, presence
+            return presence == "set", None if entry is None else entry.value
+        return False, None
+
+
+def _difference(state: Mapping[str, Any], names: Mapping[str, StateName],
+                view: _ExecutorView) -> str:
+    for name, expected in state.items():
+        parsed = names[name]
+        if parsed.kind == "entry" and state.get(f"presence.{parsed.suffix}", "set") != "set":
+            continue
+        comparable, actual = view.value(parsed)
+        if comparable and not same_value(expected, actual):
+            return (f"{name} is {show_value(actual)} on the executor, "
+                    f"{show_value(expected)} in the trace")
+    return ""
+
+
+def same_value(expected: Any, actual: Any) -> bool:
+    """Whether the executor's `actual` is the trace's `expected` value."""
+    if expected == OTHER:
+        return isinstance(actual, str)
+    if isinstance(expected, str) or isinstance(actual, str):
+        return expected == actual
+    if isinstance(expected, bool):
+        return actual in (0, 1) and not isinstance(actual, float) and bool(actual) is expected
+    if expected is None or actual is None:
+        return expected is actual
+    return float(actual) == float(expected)
+
+
+def _choices_from_json(view: Mapping[str, Any]) -> dict:
+    """`Compilation.choices` as it was before JSON turned its uid keys into strings."""
+    return {"sensors": dict(view.get("sensors") or {}),
+            "outcomes": {int(uid): list(answers)
+                         for uid, answers in (view.get("outcomes") or {}).items()},
+            "writes": dict(view.get("writes") or {})}
