@@ -35,7 +35,7 @@ from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
 from btverify.properties.parser import parse_formula
 from btverify.properties.translate import Translation, query_for
-from btverify.report.model import PropertyResult, Report
+from btverify.report.model import PropertyResult, Report, ReportNote
 from btverify.spec.discover import find_spec
 from btverify.spec.load import load as load_spec
 from btverify.spec.model import Environment, PropertySpec
@@ -63,7 +63,7 @@ class _Plan:
     assumptions: list[tuple[str, ast.Formula]]
     atoms: dict[ast.Atom, object]
     nodes: list
-    notes: list[str]
+    notes: list[ReportNote]
 
 
 def verify(tree_path: str, spec_path: str | None = None,
@@ -78,7 +78,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     tree = expand(document, options.main_tree or env.main_tree)
     compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
-    notes = [f"{note.location}: {note.message}" for note in document.notes
+    notes = [ReportNote(note.message, note.location) for note in document.notes
              if note.severity == "warning"]
     plans = [_plan(compilation, env, spec) for spec in selected]
     for plan in plans:
@@ -131,7 +131,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     """Parse a property and its assumptions and compile their atoms."""
     formula = parse_formula(spec.formula.text, spec.formula.location)
     compiler = AtomCompiler(compilation, spec.formula)
-    notes = [note for name in spec.nodes
+    notes = [ReportNote(note) for name in spec.nodes
              if (note := compiler.node_named(name, spec.location)) is not None]
     atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
     assumptions = []

@@ -74,13 +74,14 @@ def test_state_limit_gives_unknown_never_holds():
 def test_exit_codes_and_json_through_the_command_line(tmp_path, capsys):
     base = ["check", TREE, "--spec", SPEC, "--format", "json"]
     assert main(base + ["--property", "stops_when_blocked"]) == 0
-    assert json.loads(capsys.readouterr().out)["properties"][0]["verdict"] == "HOLDS"
+    assert json.loads(capsys.readouterr().out)["trees"][0]["properties"][0]["verdict"] == \
+        "HOLDS"
     assert main(base + ["--property", "stops_eventually", "--max-states", "2"]) == 3
     capsys.readouterr()
     traces = tmp_path / "traces"
     assert main(base + ["--property", "keeps_moving", "--trace-dir", str(traces)]) == 1
     data = json.loads(capsys.readouterr().out)
-    trace_file = data["properties"][0]["trace_file"]
+    trace_file = data["trees"][0]["properties"][0]["trace_file"]
     assert read_trace(trace_file).property == "keeps_moving"
     assert main(["replay", trace_file]) == 0
     assert "reproduced" in capsys.readouterr().out
@@ -165,4 +166,4 @@ def test_a_missing_node_in_the_nodes_list_is_a_note():
     report = check("names_a_removed_node")
     assert only(report).verdict is Verdict.HOLDS
     assert [n.id for n in only(report).nodes] == ["MoveTo"]
-    assert any('no node is called "Dock"' in note for note in report.notes)
+    assert any('no node is called "Dock"' in note.message for note in report.notes)

@@ -14,8 +14,8 @@ from btverify.trace.timeline import timeline
 from btverify.document import Location
 from btverify.engines import Verdict
 from btverify.errors import InputError
-from btverify.report import RENDERERS, is_previous_report, write
-from btverify.report.model import PropertyResult, Report
+from btverify.report import FORMATS, is_previous_report, renderer, write
+from btverify.report.model import PropertyResult, Report, RunReport
 
 
 def lasso_trace(folder: str = "") -> Trace:
@@ -115,24 +115,26 @@ def test_renderings_carry_verdicts_and_traces():
     report = Report("t.xml", "s.toml", "Main",
                     (result("ok", Verdict.HOLDS),
                      result("docks", Verdict.VIOLATED, lasso_trace())))
-    text = RENDERERS["text"](report)
+    text = renderer("text").render(RunReport((report,)))
     assert "HOLDS     ok" in text and "VIOLATED  docks" in text
     assert "counterexample to docks (a lasso" in text
-    data = json.loads(RENDERERS["json"](report))
+    data = json.loads(renderer("json").render(RunReport((report,))))
     assert data["exit_code"] == 1
-    assert [p["verdict"] for p in data["properties"]] == ["HOLDS", "VIOLATED"]
-    assert data["properties"][1]["trace"]["loop_start"] == 1
+    [tree] = data["trees"]
+    assert [p["verdict"] for p in tree["properties"]] == ["HOLDS", "VIOLATED"]
+    assert tree["properties"][1]["trace"]["loop_start"] == 1
 
 
 def test_output_never_overwrites_a_users_file(tmp_path):
     report = Report("t.xml", "s.toml", "Main", (result("ok", Verdict.HOLDS),))
     target = tmp_path / "out.txt"
     target.write_text("my notes\n")
+    run = RunReport((report,))
     with pytest.raises(InputError, match="not overwriting"):
-        write(RENDERERS["text"](report), str(target))
+        write(renderer("text").render(run), str(target))
     assert target.read_text() == "my notes\n"
-    for fmt in ("text", "json"):
+    for fmt in FORMATS:
         previous = tmp_path / f"previous.{fmt}"
-        write(RENDERERS[fmt](report), str(previous))
+        write(renderer(fmt).render(run), str(previous))
         assert is_previous_report(str(previous))
-        write(RENDERERS[fmt](report), str(previous))
+        write(renderer(fmt).render(run), str(previous))

@@ -32,7 +32,7 @@ def test_sarif_golden(findings):
         log = json.loads(text)
         log["runs"][0]["tool"]["driver"].pop("version")
         return log
-    assert without_version(render_sarif(findings, ["mixed.xml"], RULES)) == \
+    assert without_version(render_sarif(findings, ["mixed.xml"], RULES, str(DATA))) == \
         without_version((DATA / "mixed.sarif").read_text())
 
 
@@ -44,7 +44,7 @@ def test_text_lines_follow_the_compiler_convention(findings):
 
 
 def test_sarif_results_point_at_rules_and_places(findings):
-    log = json.loads(render_sarif(findings, ["mixed.xml"], RULES))
+    log = json.loads(render_sarif(findings, ["mixed.xml"], RULES, str(DATA)))
     assert log["version"] == "2.1.0"
     run = log["runs"][0]
     rule_ids = [rule["id"] for rule in run["tool"]["driver"]["rules"]]

@@ -1,22 +1,33 @@
-"""`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
-[--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
-[--main-tree ID]`: prove or refute the properties of a spec (`btverify.check.verify`).
+"""`btverify check [TREE.xml|DIR]... [--spec FILE] [--property NAME]... [--engine
+auto|explicit] [--format FORMAT] [--output FILE] [--base-dir DIR] [--trace-dir DIR]
+[--max-states N] [--timeout S] [--main-tree ID] [--jobs N] [--cache-dir DIR |
+--no-cache]`: prove or refute the properties of specs on trees (`btverify.check.verify`,
+many trees through `btverify.batch`).
 
-Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
-undecided (a limit was reached), 2 bad input, 4 internal error. The checker is imported
-when the command runs, so that building the command line stays cheap.
+No tree named: the `trees` of `[tool.btverify]` in pyproject.toml. Several trees are
+checked in parallel and reported together; the exit code is the worst of the trees':
+0 every property holds, 1 one is violated, 3 none violated but one is undecided (a limit
+was reached), 2 bad input, 4 internal error. `--format` choices come from the renderer
+registry (`btverify.report.formats`). The checker is imported when the command runs, so
+that building the command line stays cheap.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
-HELP = "check the properties of a spec on a behaviour tree"
+from btverify.report.formats import FORMATS
+
+HELP = "check the properties of a spec on behaviour trees"
+DEFAULT_CACHE = ".btverify-cache"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("tree", metavar="TREE.xml", help="the tree to check")
+    parser.add_argument("trees", nargs="*", metavar="TREE.xml|DIR",
+                        help="trees, or folders of trees, to check (default: the `trees` "
+                             "of [tool.btverify] in pyproject.toml)")
     parser.add_argument("--spec", metavar="FILE",
                         help="the spec (default: [tool.btverify] in pyproject.toml, "
                              "else properties/<tree stem>.toml)")
@@ -24,12 +35,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         metavar="NAME", help="check only this property (repeatable)")
     parser.add_argument("--engine", choices=("auto", "explicit"), default="auto",
                         help="model-checking engine (default: auto)")
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="report format (default: text)")
+    parser.add_argument("--format", choices=tuple(FORMATS), default="text",
+                        help="report format: " + "; ".join(
+                            f"{f.name}: {f.summary}" for f in FORMATS.values()))
     parser.add_argument("--output", metavar="FILE",
                         help="write the report here (only replacing a previous report)")
+    parser.add_argument("--base-dir", metavar="DIR",
+                        help="file URIs of sarif and junit reports are relative to DIR "
+                             "(default: the repository root, else the working directory)")
     parser.add_argument("--trace-dir", metavar="DIR",
-                        help="write each counterexample as DIR/<property>.json")
+                        help="write each counterexample as DIR/<property>.json "
+                             "(several trees: DIR/<tree>/<property>.json)")
     parser.add_argument("--max-states", type=_positive_int, metavar="N",
                         help="explore at most N states per property (then UNKNOWN)")
     parser.add_argument("--timeout", type=_positive_float, metavar="S",
@@ -37,35 +53,64 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--main-tree", metavar="ID",
                         help="the BehaviorTree ID to check (default: the spec's "
                              "main_tree, else the file's main tree)")
+    parser.add_argument("--jobs", type=_positive_int, metavar="N",
+                        help="check at most N trees at once (default: the machine's cores)")
+    parser.add_argument("--cache-dir", metavar="DIR",
+                        help=f"where results are cached by content (default: "
+                             f"{DEFAULT_CACHE} when several trees are checked)")
+    parser.add_argument("--no-cache", action="store_true", help="neither read nor write "
+                                                                "the cache")
 
 
 def _positive_int(text: str) -> int:
-    value = int(text)
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
     if value <= 0:
         raise argparse.ArgumentTypeError("must be a positive integer")
     return value
 
 
 def _positive_float(text: str) -> float:
-    value = float(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError("must be positive")
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError("must be a positive, finite number")
     return value
 
 
 def run(args: argparse.Namespace) -> int:
     from btverify import report as reports
-    from btverify.check import Options, verify
+    from btverify.batch import check_all, targets
+    from btverify.check import Options
+    from btverify.errors import InputError
+    from btverify.report.sarif import repository_root
 
+    if args.output:
+        reports.check_output(args.output)
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir)
-    if args.output:
-        reports.check_output(args.output)
-    report = verify(args.tree, args.spec, options)
-    content = reports.RENDERERS[args.format](report)
+    plan = targets(list(args.trees), args.spec, tuple(args.properties))
+    if not plan.jobs:
+        raise InputError("no tree to check: " + (
+            f"none of the {len(plan.skipped)} XML files found has a spec"
+            if plan.skipped else "the folders named hold no XML file"),
+            hint="a tree needs a spec: --spec FILE, [tool.btverify] specs, or "
+                 "properties/<tree stem>.toml")
+    cached = not args.no_cache and (args.cache_dir or len(plan.jobs) > 1 or not args.trees)
+    cache_dir = (args.cache_dir or DEFAULT_CACHE) if cached else None
+    run_report = check_all(plan, options, args.jobs, cache_dir)
+    if len(plan.jobs) == 1 and run_report.failures:
+        failure = run_report.failures[0]
+        raise InputError(failure.message, failure.location)
+    render_options = reports.RenderOptions(base_dir=args.base_dir or repository_root())
+    content = reports.renderer(args.format).render(run_report, render_options)
     if args.output:
         reports.write(content, args.output)
     else:
         sys.stdout.write(content)
-    return report.exit_code
+    return run_report.exit_code

@@ -17,6 +17,7 @@ from btverify.errors import InputError
 from btverify.lint import Finding, has_errors
 from btverify.lint.formats import render_json, render_sarif, render_text
 from btverify.loader import load
+from btverify.report.sarif import repository_root
 from btverify.spec.load import load as load_spec
 
 HELP = "structural checks of behaviour-tree XML files (no spec needed)"
@@ -32,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="read the files as this BT.CPP format, whatever they say")
     parser.add_argument("--spec", metavar="FILE",
                         help="a spec whose leaf models and initial blackboard lint may use")
+    parser.add_argument("--base-dir", metavar="DIR",
+                        help="SARIF file URIs are relative to DIR (default: the repository "
+                             "root, else the working directory)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             findings.append(_unreadable(error, path))
             continue
         findings.extend(lint_rules.lint(document, environment))
-    sys.stdout.write(_render(args.format, findings, list(args.trees)))
+    sys.stdout.write(_render(args.format, findings, list(args.trees), args.base_dir))
     if unreadable:
         return EXIT_UNREADABLE
     return EXIT_ERRORS if has_errors(findings) else EXIT_CLEAN
@@ -57,9 +61,11 @@ def _unreadable(error: InputError, path: str) -> Finding:
     return Finding(location, "error", error.message, error.rule or "unreadable", error.hint)
 
 
-def _render(output_format: str, findings: list[Finding], files: list[str]) -> str:
+def _render(output_format: str, findings: list[Finding], files: list[str],
+            base_dir: str | None) -> str:
     if output_format == "json":
         return render_json(findings, files)
     if output_format == "sarif":
-        return render_sarif(findings, files, lint_rules.RULES)
+        return render_sarif(findings, files, lint_rules.RULES,
+                            base_dir or repository_root())
     return render_text(findings, files)

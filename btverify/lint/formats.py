@@ -2,8 +2,9 @@
 
 Text: one `file:line:col: severity: message [rule]` line per finding, a `  hint:` line
 under it when there is one, and a summary line. JSON: `{"findings": [...], "summary":
-{...}}`. SARIF: one run whose driver lists the rules that fired; each result has
-`ruleId`, `level` and a physical location with `startLine` and `startColumn`.
+{...}}`. SARIF: the log of `btverify.report.sarif` (shared with `check`): one run whose
+driver lists the rules that fired; each result has `ruleId`, `level`, a location with
+a URI relative to the base directory, and a fingerprint.
 """
 
 from __future__ import annotations
@@ -11,10 +12,8 @@ from __future__ import annotations
 import json
 from typing import Iterable, Mapping
 
-from btverify import __version__
 from btverify.lint.finding import SEVERITIES, Finding, Rule
-
-SARIF_SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
+from btverify.report.sarif import SarifResult, SarifRule, artifact_uri, dumps, sarif_log
 
 
 def summary(findings: Iterable[Finding]) -> dict[str, int]:
@@ -50,39 +49,21 @@ def render_json(findings: list[Finding], files: list[str]) -> str:
     return json.dumps(document, indent=2) + "\n"
 
 
-def render_sarif(findings: list[Finding], files: list[str], rules: Mapping[str, Rule]) -> str:
+def render_sarif(findings: list[Finding], files: list[str], rules: Mapping[str, Rule],
+                 base_dir: str) -> str:
+    """SARIF 2.1.0 through `btverify.report.sarif`: URIs relative to `base_dir`."""
     fired = sorted({finding.rule for finding in findings})
-    descriptors = [_rule_descriptor(rule_id, rules.get(rule_id)) for rule_id in fired]
-    index = {rule_id: position for position, rule_id in enumerate(fired)}
-    results = []
-    for finding in findings:
-        text = finding.message + (f" (hint: {finding.hint})" if finding.hint else "")
-        results.append({
-            "ruleId": finding.rule,
-            "ruleIndex": index[finding.rule],
-            "level": finding.severity,
-            "message": {"text": text},
-            "locations": [{"physicalLocation": {
-                "artifactLocation": {"uri": finding.location.file},
-                "region": {"startLine": finding.location.line,
-                           "startColumn": finding.location.column},
-            }}],
-        })
-    log = {
-        "$schema": SARIF_SCHEMA,
-        "version": "2.1.0",
-        "runs": [{
-            "tool": {"driver": {"name": "btverify", "version": __version__,
-                                "rules": descriptors}},
-            "artifacts": [{"location": {"uri": path}} for path in files],
-            "results": results,
-        }],
-    }
-    return json.dumps(log, indent=2) + "\n"
+    descriptors = [_rule(rule_id, rules.get(rule_id)) for rule_id in fired]
+    results = [SarifResult(
+        rule=finding.rule, level=finding.severity,
+        message=finding.message + (f" (hint: {finding.hint})" if finding.hint else ""),
+        locations=(finding.location,),
+        fingerprint=(finding.rule, artifact_uri(finding.location.file, base_dir),
+                     finding.message)) for finding in findings]
+    return dumps(sarif_log(descriptors, results, files, base_dir))
 
 
-def _rule_descriptor(rule_id: str, rule: Rule | None) -> dict:
+def _rule(rule_id: str, rule: Rule | None) -> SarifRule:
     if rule is None:
-        return {"id": rule_id, "shortDescription": {"text": rule_id}}
-    return {"id": rule.id, "shortDescription": {"text": rule.summary},
-            "defaultConfiguration": {"level": rule.severity}}
+        return SarifRule(rule_id, rule_id, "error")
+    return SarifRule(rule.id, rule.summary, rule.severity)

@@ -1,41 +1,32 @@
-"""Rendering a `Report` (`btverify.report.model`) and writing it where asked.
+"""Rendering a `RunReport` (`btverify.report.model`) and writing it where asked.
 
-`RENDERERS` maps a `--format` name to a function `Report -> str`; a new format (junit,
-sarif) is one more module and one more entry. `write(text, path)` refuses to overwrite
-a file that is not a previous btverify report.
+`FORMATS` (`btverify.report.formats`) maps a `--format` name to its module, whose
+`Renderer` `renderer(name)` gives; a new format is one more module registered there. `write(text, path)` refuses to overwrite a
+file that no renderer recognises as one of its reports, and never writes through a
+symbolic link (`btverify.outputfile`).
 """
 
 from __future__ import annotations
 
-import json as _json
 import os
 
 from btverify.outputfile import check_replaceable, write_output
-from btverify.report import json, text
-from btverify.report.model import PropertyResult, Report
+from btverify.report.formats import FORMATS, RenderOptions, Renderer, renderer
+from btverify.report.model import PropertyResult, Report, RunReport
 
-RENDERERS = {"text": text.render, "json": json.render}
+_HINT = "choose another --output file, or remove this one first"
 
 
 def is_previous_report(path: str) -> bool:
-    """Whether the regular file at `path` is a report btverify wrote (text or json)."""
+    """Whether the regular file at `path` is a report btverify wrote (any format)."""
     if not os.path.isfile(path) or os.path.islink(path):
         return False
     try:
         with open(path, encoding="utf-8") as handle:
-            content = handle.read(1 << 20)
+            content = handle.read(64 << 20)
     except (OSError, UnicodeDecodeError):
         return False
-    if content.startswith(text.MARKER):
-        return True
-    try:
-        data = _json.loads(content)
-    except ValueError:
-        return False
-    return isinstance(data, dict) and data.get("format") == json.REPORT_FORMAT
-
-
-_HINT = "choose another --output file, or remove this one first"
+    return any(f.renderer().recognises(content) for f in FORMATS.values())
 
 
 def check_output(path: str) -> None:
@@ -49,5 +40,5 @@ def write(content: str, path: str) -> None:
     write_output(path, content, is_previous_report, "report", _HINT)
 
 
-__all__ = ["RENDERERS", "PropertyResult", "Report", "check_output", "is_previous_report",
-           "write"]
+__all__ = ["FORMATS", "PropertyResult", "RenderOptions", "Renderer", "Report", "RunReport",
+           "check_output", "is_previous_report", "renderer", "write"]

@@ -1,8 +1,9 @@
-"""What `btverify check` found: one `PropertyResult` per property, in a `Report`.
+"""What `btverify check` found: one `PropertyResult` per property, in a `Report` per
+tree, the reports of one run in a `RunReport`.
 
-These objects are what every output format renders (`btverify.report.text`,
-`btverify.report.json`; junit and sarif render the same fields) and what the Python API
-(`btverify.check.verify`) returns.
+These objects are what every output format renders (`btverify.report.formats`) and what
+the Python API (`btverify.check.verify`) returns. Notes keep their place
+(`ReportNote`), so that each format can point at it.
 """
 
 from __future__ import annotations
@@ -15,7 +16,28 @@ from btverify.engines import Verdict
 
 EXIT_HOLDS = 0
 EXIT_VIOLATED = 1
+EXIT_INPUT_ERROR = 2
 EXIT_INCONCLUSIVE = 3
+EXIT_INTERNAL = 4
+
+_SEVERITY = (EXIT_HOLDS, EXIT_INCONCLUSIVE, EXIT_VIOLATED, EXIT_INPUT_ERROR, EXIT_INTERNAL)
+"""Exit codes from best to worst: the code of a run is the worst of its trees."""
+
+
+def worst(codes) -> int:
+    return max(codes, key=_SEVERITY.index, default=EXIT_HOLDS)
+
+
+@dataclass(frozen=True)
+class ReportNote:
+    """Something the loader or the checker assumed or could not do: what, and where
+    (None when it is about no place of a file)."""
+
+    message: str
+    location: Location | None = None
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}" if self.location else self.message
 
 
 @dataclass(frozen=True)
@@ -59,7 +81,7 @@ class Report:
     main_tree: str
     results: tuple[PropertyResult, ...]
     havoc: tuple[NodeRef, ...] = ()
-    notes: tuple[str, ...] = ()
+    notes: tuple[ReportNote, ...] = ()
     state_variables: int = 0
     inputs: int = 0
     seconds: float = 0.0
@@ -74,3 +96,37 @@ class Report:
         if Verdict.UNKNOWN in verdicts:
             return EXIT_INCONCLUSIVE
         return EXIT_HOLDS
+
+
+@dataclass(frozen=True)
+class TreeFailure:
+    """A tree of a run that could not be checked: the input error (exit 2) that stopped
+    it, as it would be printed."""
+
+    tree: str
+    message: str
+    location: Location | None = None
+    exit_code: int = EXIT_INPUT_ERROR
+
+
+@dataclass(frozen=True)
+class RunReport:
+    """Everything one `btverify check` run checked: a `Report` per tree (`failures` for
+    the trees that could not be checked), the time it took, and per tree whether it came
+    from the cache."""
+
+    reports: tuple[Report, ...]
+    failures: tuple[TreeFailure, ...] = ()
+    seconds: float = 0.0
+    cached: tuple[str, ...] = ()
+
+    @property
+    def exit_code(self) -> int:
+        """The worst of the trees' codes."""
+        return worst([r.exit_code for r in self.reports]
+                     + [f.exit_code for f in self.failures])
+
+    @property
+    def results(self) -> tuple[tuple[Report, PropertyResult], ...]:
+        return tuple((report, result) for report in self.reports
+                     for result in report.results)

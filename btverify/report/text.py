@@ -1,17 +1,21 @@
-"""The human-readable report: a verdict line per property, then each counterexample."""
+"""The human-readable report: per tree a verdict line per property, then each
+counterexample; a combined summary when the run checked several trees."""
 
 from __future__ import annotations
 
-from btverify.trace.timeline import describe
 from btverify.engines import Verdict
-from btverify.report.model import PropertyResult, Report
+from btverify.report.formats import FORMATS, RenderOptions, Renderer
+from btverify.report.model import PropertyResult, Report, RunReport
+from btverify.trace.timeline import describe
 
 MARKER = "btverify check report"
 """The first words of every text report (how `--output` recognises a previous one)."""
 
 
-def render(report: Report) -> str:
-    lines = [f"{MARKER}: {report.tree} (tree {report.main_tree}, spec {report.spec})",
+def render_tree(report: Report, cached: bool = False) -> list[str]:
+    origin = ", from the cache" if cached else ""
+    lines = [f"{MARKER}: {report.tree} (tree {report.main_tree}, spec {report.spec}"
+             f"{origin})",
              f"  model: {report.state_variables} state variables, {report.inputs} inputs"]
     if report.havoc:
         lines.append("  havoc (no leaf model, any outcome): "
@@ -28,11 +32,35 @@ def render(report: Report) -> str:
             lines.append(describe(result.trace))
             if result.trace_file:
                 lines.append(f"trace written to {result.trace_file}")
-    summary = {v: sum(r.verdict is v for r in report.results) for v in Verdict}
     lines.append("")
-    lines.append(f"{summary[Verdict.HOLDS]} hold, {summary[Verdict.VIOLATED]} violated, "
-                 f"{summary[Verdict.UNKNOWN]} unknown ({report.seconds:.2f}s)")
+    lines.append(_summary([r for r in report.results], report.seconds))
+    return lines
+
+
+def render(run: RunReport, options: RenderOptions = RenderOptions()) -> str:
+    lines: list[str] = []
+    for report in run.reports:
+        if lines:
+            lines.append("")
+        lines.extend(render_tree(report, report.tree in run.cached))
+    for failure in run.failures:
+        if lines:
+            lines.append("")
+        where = f"{failure.location}: " if failure.location else ""
+        lines.append(f"{MARKER}: {failure.tree} not checked")
+        lines.append(f"  {where}error: {failure.message}")
+    if len(run.reports) + len(run.failures) > 1:
+        lines.append("")
+        lines.append(f"all {len(run.reports) + len(run.failures)} trees: "
+                     + _summary([r for _, r in run.results], run.seconds)
+                     + (f", {len(run.failures)} not checked" if run.failures else ""))
     return "\n".join(lines) + "\n"
+
+
+def _summary(results: list[PropertyResult], seconds: float) -> str:
+    counts = {v: sum(r.verdict is v for r in results) for v in Verdict}
+    return (f"{counts[Verdict.HOLDS]} hold, {counts[Verdict.VIOLATED]} violated, "
+            f"{counts[Verdict.UNKNOWN]} unknown ({seconds:.2f}s)")
 
 
 def _headline(result: PropertyResult) -> str:
@@ -46,3 +74,10 @@ def _headline(result: PropertyResult) -> str:
     if result.sliced:
         line += f"\n          sliced: {result.sliced}"
     return line
+
+
+def recognises(content: str) -> bool:
+    return content.startswith(MARKER)
+
+
+RENDERER = Renderer("text", FORMATS["text"].summary, render, recognises)

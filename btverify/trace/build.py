@@ -5,7 +5,9 @@ from __future__ import annotations
 from btverify.document import Location
 from btverify.ir.expr import evaluate
 from btverify.ir.system import default_value
-from btverify.trace.model import NodeRef, SourceFile, Trace, TraceStep, Variable, sha256
+from btverify.trace.model import (
+    InstanceRef, NodeRef, SourceFile, Trace, TraceStep, Variable, sha256,
+)
 from btverify.userfile import read_bytes
 
 _EVENT_KINDS = ("ticked", "started", "halted")
@@ -70,7 +72,20 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
         nodes=tuple(node_ref(inst) for inst in nodes), loop_start=result.loop_start,
         replay={"choices": choices,
                 "havoc": sorted({inst.id for inst in compilation.havoc_nodes})},
-        sources=sources_of(compilation.tree.document, compilation.env))
+        sources=sources_of(compilation.tree.document, compilation.env),
+        instances=instances_of(compilation.tree))
+
+
+def instances_of(tree) -> tuple[InstanceRef, ...]:
+    """Every instance of `tree`, parents before children."""
+    refs = []
+    for inst in tree.nodes:
+        for child in inst.children:
+            refs.append((child.uid, inst.uid))
+    parent = dict(refs)
+    return tuple(InstanceRef(inst.uid, parent.get(inst.uid, 0), inst.path, inst.id,
+                             inst.node.name or "", inst.kind.value, inst.node.location)
+                 for inst in tree.nodes)
 
 
 def _shown(compilation, system, hidden, initial, steps, nodes) -> list[Variable]:

@@ -25,7 +25,7 @@ from typing import Any, Mapping
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.trace.model import (
-    ROLES, NodeRef, SourceFile, Trace, TraceStep, Variable, sha256,
+    ROLES, InstanceRef, NodeRef, SourceFile, Trace, TraceStep, Variable, sha256,
 )
 from btverify.userfile import MAX_INPUT_BYTES, read_bytes
 
@@ -66,7 +66,9 @@ def _source_json(source: SourceFile, base: str | None) -> dict:
 def to_json(trace: Trace, relative_to: str | None = None) -> dict[str, Any]:
     """The JSON object of `trace`; paths relative to the directory `relative_to` (None:
     as the trace names them)."""
-    rel = lambda path: _relative(path, relative_to)  # noqa: E731
+    def rel(path: str) -> str:
+        return _relative(path, relative_to)
+
     return {
         "format": TRACE_FORMAT, "version": TRACE_VERSION,
         "property": trace.property, "formula": trace.formula, "kind": trace.kind,
@@ -78,6 +80,10 @@ def to_json(trace: Trace, relative_to: str | None = None) -> dict[str, Any]:
         "nodes": [{"path": n.path, "id": n.id, "file": rel(n.location.file),
                    "line": n.location.line, "column": n.location.column, "xml": n.xml}
                   for n in trace.nodes],
+        "instances": [{"uid": i.uid, "parent": i.parent, "path": i.path, "id": i.id,
+                       "name": i.name, "kind": i.kind, "file": rel(i.location.file),
+                       "line": i.location.line, "column": i.location.column}
+                      for i in trace.instances],
         "initial": dict(trace.initial),
         "steps": [{"tick": s.tick, "inputs": dict(s.inputs), "state": dict(s.state)}
                   for s in trace.steps],
@@ -277,7 +283,23 @@ def from_json(data: Any, path: str, raw: str = "") -> Trace:
                             Location(_resolved(n.get("file", str), base), n.get("line", int),
                                      n.get("column", int)), n.get("xml", str))
                     for n in top.items("nodes")),
-        loop_start=loop_start, replay=replay.value, sources=_sources(top, base))
+        loop_start=loop_start, replay=replay.value, sources=_sources(top, base),
+        instances=_instances(top, base))
+
+
+def _instances(top: _Field, base: str) -> tuple[InstanceRef, ...]:
+    instances = []
+    for entry in top.items("instances", optional=True):
+        uid, parent = entry.get("uid", int), entry.get("parent", int)
+        if uid != len(instances) + 1:
+            raise entry.error("uid", f"is {uid}; instances are listed by uid 1, 2, 3, ...")
+        if not 0 <= parent < uid or (parent == 0) != (uid == 1):
+            raise entry.error("parent", f"is {parent}, not the uid of an earlier instance")
+        instances.append(InstanceRef(
+            uid, parent, entry.get("path", str), entry.get("id", str), entry.get("name", str),
+            entry.get("kind", str), Location(_resolved(entry.get("file", str), base),
+                                             entry.get("line", int), entry.get("column", int))))
+    return tuple(instances)
 
 
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:

@@ -59,6 +59,21 @@ class NodeRef:
 
 
 @dataclass(frozen=True)
+class InstanceRef:
+    """A node instance of the checked tree: its uid (BT.CPP's, 1 = root), its parent's
+    uid (0 for the root), path, registration ID, name, kind (`NodeKind` value) and where
+    it is written. What exports (SARIF code flows, HTML, Groot2 logs) draw the tree from."""
+
+    uid: int
+    parent: int
+    path: str
+    id: str
+    name: str
+    kind: str
+    location: Location
+
+
+@dataclass(frozen=True)
 class TraceStep:
     """Tick `tick` (1-based): the choices made during it and the state after it."""
 
@@ -83,10 +98,11 @@ class Trace:
     replay: Mapping[str, Any] = field(default_factory=dict)
     """What the executor needs to re-run the trace (per-tick oracle answers)."""
     sources: tuple[SourceFile, ...] = ()
+    instances: tuple[InstanceRef, ...] = ()
 
     @property
     def is_lasso(self) -> bool:
         return self.loop_start is not None
 
-    def source(self, role: str) -> SourceFile | None:
-        return next((s for s in self.sources if s.role == role), None)
+    def instance(self, uid: int) -> InstanceRef | None:
+        return next((i for i in self.instances if i.uid == uid), None)
