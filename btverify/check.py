@@ -7,7 +7,7 @@
    (`btverify.properties.translate`); the queries share an `engines.Session`, so the
    slice of the tree they read is compiled and explored once for all of them;
 4. per property, run the engine within the limits, and for a violation build the trace
-   and replay it on the reference executor (`btverify.counterexample.replay`). A
+   and replay it on the reference executor (`btverify.trace.replay`). A
    counterexample the executor does not reproduce is an `InternalError`, never a
    reported violation.
 
@@ -27,9 +27,10 @@ from btverify.builtin_checks import (
     CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
 )
 from btverify.compiler import compile_tree
-from btverify.counterexample import (
-    NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
-)
+from btverify.trace.build import build_trace, source_line
+from btverify.trace.files import check_writable, write_trace
+from btverify.trace.model import NodeRef, Trace
+from btverify.trace.replay import replay
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
@@ -39,7 +40,7 @@ from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
 from btverify.properties.parser import parse_formula
 from btverify.properties.translate import Translation, query_for
-from btverify.report.model import PropertyResult, Report
+from btverify.report.model import PropertyResult, Report, ReportNote
 from btverify.spec.discover import find_spec
 from btverify.spec.load import load as load_spec
 from btverify.spec.model import Environment, PropertySpec
@@ -74,7 +75,7 @@ class _Plan:
     assumptions: list[tuple[str, ast.Formula]]
     atoms: dict[ast.Atom, object]
     nodes: list
-    notes: list[str]
+    notes: list[ReportNote]
 
 
 def verify(tree_path: str, spec_path: str | None = None,
@@ -98,7 +99,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     with budget.stage("compiling the tree"):
         compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
-    notes = [f"{note.location}: {note.message}" for note in document.notes
+    notes = [ReportNote(note.message, note.location) for note in document.notes
              if note.severity == "warning"]
     with budget.stage("compiling the properties"):
         plans = [_plan(compilation, env, spec) for spec in selected]
@@ -211,7 +212,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     """Parse a property and its assumptions and compile their atoms."""
     formula = parse_formula(spec.formula.text, spec.formula.location)
     compiler = AtomCompiler(compilation, spec.formula)
-    notes = [note for name in spec.nodes
+    notes = [ReportNote(note) for name in spec.nodes
              if (note := compiler.node_named(name, spec.location)) is not None]
     atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
     assumptions = []
