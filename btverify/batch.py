@@ -23,6 +23,7 @@ from __future__ import annotations
 import concurrent.futures
 import glob
 import hashlib
+import dataclasses
 import json
 import os
 import time
@@ -148,9 +149,8 @@ class ResultCache:
             "btverify": __version__, "tree": os.path.abspath(job.tree),
             "tree_sha256": _digest(job.tree), "spec": os.path.abspath(spec),
             "spec_sha256": _digest(spec), "properties": list(job.properties),
-            "engine": options.engine, "max_states": options.max_states,
-            "timeout_s": options.timeout_s, "main_tree": options.main_tree,
-            "trace_dir": options.trace_dir and os.path.abspath(options.trace_dir),
+            "options": {**dataclasses.asdict(options), "trace_dir":
+                        options.trace_dir and os.path.abspath(options.trace_dir)},
         }, sort_keys=True)
         return hashlib.sha256(material.encode("utf-8")).hexdigest()
 

@@ -55,13 +55,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the application's tick loop: tickExactlyOnce() (verified), "
                              "tickOnce() or tickWhileRunning() (refused: they re-tick "
                              "within one call)")
-    parser.add_argument("--no-builtin-checks", action="store_false", dest="builtin_checks",
-                        help="leave out the built-in checks never_throws and "
-                             "stays_in_range")
-    parser.add_argument("--tick-mode", choices=TICK_MODES, default="exactly-once",
-                        help="the application's tick loop: tickExactlyOnce() (verified), "
-                             "tickOnce() or tickWhileRunning() (refused: they re-tick "
-                             "within one call)")
     parser.add_argument("--main-tree", metavar="ID",
                         help="the BehaviorTree ID to check (default: the spec's "
                              "main_tree, else the file's main tree)")

@@ -82,7 +82,19 @@ def _location(data: dict) -> Location | None:
 
 def tree_report(data: dict) -> Report:
     """The `Report` of a tree entry `_tree` wrote (what the cache stores)."""
-    results = tuple(PropertyResult(
+    return Report(
+        tree=data["tree"], spec=data["spec"], main_tree=data["main_tree"],
+        results=tuple(_property_result(p) for p in data["properties"]),
+        builtin=tuple(_property_result(p) for p in data.get("builtin_checks", ())),
+        tick_mode=data.get("tick_mode", "tickExactlyOnce"),
+        havoc=tuple(NodeRef(n["path"], n["id"], _location(n), n["xml"]) for n in data["havoc"]),
+        notes=tuple(ReportNote(n["message"], _location(n)) for n in data["notes"]),
+        state_variables=data["state_variables"], inputs=data["inputs"],
+        seconds=data["seconds"])
+
+
+def _property_result(p: dict) -> PropertyResult:
+    return PropertyResult(
         name=p["name"], sentence=p["sentence"], formula=p["formula"],
         location=_location(p), kind=p["kind"], verdict=Verdict(p["verdict"]),
         engine=p["engine"], states=p["states"], transitions=p["transitions"],
@@ -90,13 +102,7 @@ def tree_report(data: dict) -> Report:
         assumptions=tuple(p["assumptions"]),
         nodes=tuple(NodeRef(n["path"], n["id"], _location(n), n["xml"]) for n in p["nodes"]),
         trace=None if p["trace"] is None else trace_from_json(p["trace"], ""),
-        trace_file=p["trace_file"]) for p in data["properties"])
-    return Report(
-        tree=data["tree"], spec=data["spec"], main_tree=data["main_tree"], results=results,
-        havoc=tuple(NodeRef(n["path"], n["id"], _location(n), n["xml"]) for n in data["havoc"]),
-        notes=tuple(ReportNote(n["message"], _location(n)) for n in data["notes"]),
-        state_variables=data["state_variables"], inputs=data["inputs"],
-        seconds=data["seconds"])
+        trace_file=p["trace_file"])
 
 
 def tree_json(report: Report) -> dict:
