@@ -15,8 +15,9 @@ Follows BT.CPP 4.8 `XMLParser::PImpl::recursivelyCreateSubtree` and `createNodeF
   parent keys as written, `__shared_blackboard`; `<SubTreePlus>` like v4 with
   `__autoremap`).
 
-Kinds: a SubTree element is a SUBTREE; else the builtin catalogue of the file's version;
-else the node's `<TreeNodesModel>` entry; else the explicit tag (`<Condition ID=..>`).
+Kinds: a SubTree element is a SUBTREE; else the registry's node of the file's version
+(`btverify.nodes.resolve`: BT.CPP builtins, then pack nodes such as Nav2's); else the
+node's `<TreeNodesModel>` entry; else the explicit tag (`<Condition ID=..>`).
 A compact custom node with no model (`<IsDoorOpen/>`) has no stated kind: it becomes an
 ACTION, the kind that over-approximates it (an action may do what a condition does and
 more), and lint reports the missing model.
@@ -26,7 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from btverify import catalogue
+from btverify import nodes
 from btverify.document import Document, Location, Node, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree, Remapping
@@ -132,9 +133,7 @@ class _Expansion:
     def kind(self, node: Node) -> NodeKind:
         if node.tag in SUBTREE_TAGS and node.kind is NodeKind.SUBTREE:
             return NodeKind.SUBTREE
-        spec = catalogue.builtin(node.id, self.version)
-        if spec is None and self.version == 3 and catalogue.replacement(node.id):
-            spec = catalogue.builtin(catalogue.replacement(node.id), 4)
+        spec = nodes.resolve(node.id, self.version, self.document.models)
         if spec is not None:
             return spec.kind
         model = self.document.models.get(node.id)

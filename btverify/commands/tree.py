@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from btverify import catalogue
+from btverify import catalogue, nodes
 from btverify.document import Document, NodeKind
 from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree
@@ -63,7 +63,7 @@ def _kind(instance: Instance, document: Document) -> str:
     kind = instance.kind.value.lower()
     node = instance.node
     declared = (instance.kind is NodeKind.SUBTREE or node.kind is not None
-                or catalogue.builtin(node.id, document.format_version) is not None
+                or nodes.resolve(node.id, document.format_version, document.models) is not None
                 or catalogue.replacement(node.id) is not None
                 or node.id in document.models)
     return kind if declared else f"{kind} (assumed)"

@@ -4,7 +4,8 @@
 (`btverify.compiler.context`): first the timer boundary (every pending Delay, Timeout,
 Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
 when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
-models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each.
+models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each; the
+registry (`btverify.nodes`) says which model a node ID has.
 
 State: the status of every instance (`status.<uid>`), node memories (`index.<uid>`,
 `count.<uid>`, ...), blackboard entries (`bb.<key>`, with `presence.<key>` when the entry
@@ -27,38 +28,11 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from btverify.compiler.actions.always import ALWAYS_FAILURE, ALWAYS_SUCCESS
+from btverify import nodes
 from btverify.compiler.actions.models import ModelLeaf, havoc_model
-from btverify.compiler.actions.script import SCRIPT
-from btverify.compiler.actions.script_condition import SCRIPT_CONDITION
-from btverify.compiler.actions.set_blackboard import SET_BLACKBOARD
-from btverify.compiler.actions.sleep import SleepLeaf
-from btverify.compiler.actions.unset_blackboard import UNSET_BLACKBOARD
-from btverify.compiler.actions.was_entry_updated import WAS_ENTRY_UPDATED
 from btverify.compiler.compared import with_compared_domains
 from btverify.compiler.context import RETURNED, STATUS, NodeCompiler, TickContext
-from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
-from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
-from btverify.compiler.controls.parallel import PARALLEL
-from btverify.compiler.controls.parallel_all import PARALLEL_ALL
-from btverify.compiler.controls.reactive_fallback import REACTIVE_FALLBACK
-from btverify.compiler.controls.reactive_sequence import REACTIVE_SEQUENCE
-from btverify.compiler.controls.sequence import ASYNC_SEQUENCE, SEQUENCE
-from btverify.compiler.controls.sequence_with_memory import SEQUENCE_WITH_MEMORY
-from btverify.compiler.controls.switch import SWITCHES
-from btverify.compiler.controls.while_do_else import WHILE_DO_ELSE
-from btverify.compiler.decorators.delay import DelayCompiler
-from btverify.compiler.decorators.entry_updated import SKIP_UNLESS_UPDATED, WAIT_VALUE_UPDATE
-from btverify.compiler.decorators.loop import LOOPS
-from btverify.compiler.decorators.precondition import PRECONDITION
-from btverify.compiler.decorators.force_result import FORCE_FAILURE, FORCE_SUCCESS
-from btverify.compiler.decorators.inverter import INVERTER
-from btverify.compiler.decorators.keep_running_until_failure import KEEP_RUNNING_UNTIL_FAILURE
-from btverify.compiler.decorators.repeat import REPEAT
-from btverify.compiler.decorators.retry import RETRY
-from btverify.compiler.decorators.run_once import RUN_ONCE
 from btverify.compiler.decorators.subtree import SUBTREE
-from btverify.compiler.decorators.timeout import TimeoutCompiler
 from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.scripts import ScriptCompiler
 from btverify.document import Location, NodeKind
@@ -68,23 +42,6 @@ from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.spec.model import Environment
 
-_BUILTINS: dict[str, NodeCompiler] = {
-    "Sequence": SEQUENCE, "AsyncSequence": ASYNC_SEQUENCE,
-    "SequenceWithMemory": SEQUENCE_WITH_MEMORY, "SequenceStar": SEQUENCE_WITH_MEMORY,
-    "Fallback": FALLBACK, "AsyncFallback": ASYNC_FALLBACK,
-    "ReactiveSequence": REACTIVE_SEQUENCE, "ReactiveFallback": REACTIVE_FALLBACK,
-    "Parallel": PARALLEL, "ParallelAll": PARALLEL_ALL,
-    "IfThenElse": IF_THEN_ELSE, "WhileDoElse": WHILE_DO_ELSE, **SWITCHES,
-    "Inverter": INVERTER, "ForceSuccess": FORCE_SUCCESS, "ForceFailure": FORCE_FAILURE,
-    "KeepRunningUntilFailure": KEEP_RUNNING_UNTIL_FAILURE,
-    "Repeat": REPEAT, "RetryUntilSuccessful": RETRY, "RunOnce": RUN_ONCE,
-    "Precondition": PRECONDITION, **LOOPS,
-    "SkipUnlessUpdated": SKIP_UNLESS_UPDATED, "WaitValueUpdate": WAIT_VALUE_UPDATE,
-    "AlwaysSuccess": ALWAYS_SUCCESS, "AlwaysFailure": ALWAYS_FAILURE,
-    "Script": SCRIPT, "ScriptCondition": SCRIPT_CONDITION, "SetBlackboard": SET_BLACKBOARD,
-    "UnsetBlackboard": UNSET_BLACKBOARD, "WasEntryUpdated": WAS_ENTRY_UPDATED,
-}
-_TIMED = {"Delay": DelayCompiler, "Timeout": TimeoutCompiler, "Sleep": SleepLeaf}
 
 EVENT_KINDS = ("ticked", "started", "halted")
 
@@ -104,7 +61,7 @@ class Compilation:
         self.manager = ExprManager()
         self.havoc_nodes: list[Instance] = []
         self._models: dict[int, NodeCompiler] = {}
-        self._timed = {k: cls(env.tick_period_ms) for k, cls in _TIMED.items()}
+        self._kinds: dict[str, NodeCompiler] = {}
         c = TickContext(self.manager, self._model)
         self.context = c
         self.scripts = ScriptCompiler(c, tree, env)
@@ -122,12 +79,14 @@ class Compilation:
         if model is not None:
             return model
         node_id = inst.id
+        node_type = None
+        if inst.kind is not NodeKind.SUBTREE:
+            document = self.tree.document
+            node_type = nodes.resolve(node_id, document.format_version, document.models)
         if inst.kind is NodeKind.SUBTREE:
             model = SUBTREE
-        elif node_id in _BUILTINS:
-            model = _BUILTINS[node_id]
-        elif node_id in self._timed:
-            model = self._timed[node_id]
+        elif node_type is not None and node_type.compiler is not None:
+            model = self._kind_model(node_type)
         elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
             leaf = self.env.leaves.get(node_id)
             if leaf is None:
@@ -138,6 +97,14 @@ class Compilation:
             raise InputError(f"{node_id} ({inst.kind.value}) has no model in the compiler",
                              inst.node.location)
         self._models[inst.uid] = model
+        return model
+
+    def _kind_model(self, node_type: nodes.NodeType) -> NodeCompiler:
+        """The compiler model of a registry kind, one per kind (timed ones take the tick
+        period)."""
+        model = self._kinds.get(node_type.id)
+        if model is None:
+            model = self._kinds[node_type.id] = node_type.node_compiler(self.env.tick_period_ms)
         return model
 
     def _outputs(self, inst: Instance, leaf) -> dict[str, tuple[str, object]]:

@@ -2,20 +2,21 @@
 
 Nodes track "all children skipped" only when some child may skip, which keeps that
 memory out of the state of most trees. A node may skip when it has a `_skipIf` or
-`_while` attribute, when its kind returns SKIPPED by itself (RunOnce, SkipUnlessUpdated,
-a Loop or Precondition configured to), or when it passes on a child's SKIPPED.
+`_while` attribute, when its kind returns SKIPPED by itself or is configured to (the
+registry's `Skipping` of the kind: RunOnce, SkipUnlessUpdated, a Loop or Precondition
+set to SKIPPED), or when it passes on a child's SKIPPED (every kind with children that
+does not absorb it, and every node the registry does not know).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
 
+from btverify import nodes
 from btverify.instance import Instance
+from btverify.nodes.types import Skipping
 
-_SKIPPING_KINDS = {"RunOnce", "SkipUnlessUpdated"}
-_CONFIGURABLE = {"Precondition": "else", "LoopInt": "if_empty", "LoopBool": "if_empty",
-                 "LoopDouble": "if_empty", "LoopString": "if_empty"}
-_ABSORBING = {"KeepRunningUntilFailure", "WaitValueUpdate"}
+_UNKNOWN = Skipping()
 
 
 @lru_cache(maxsize=None)
@@ -23,11 +24,20 @@ def may_skip(inst: Instance) -> bool:
     node = inst.node
     if node.condition("_skipIf") is not None or node.condition("_while") is not None:
         return True
-    if inst.id in _SKIPPING_KINDS:
+    skipping = _skipping(inst)
+    if skipping.always:
         return True
-    port = _CONFIGURABLE.get(inst.id)
-    if port is not None and (node.port(port) or "").strip() == "SKIPPED":
+    if skipping.port is not None and (node.port(skipping.port) or "").strip() == "SKIPPED":
         return True
-    if inst.id in _ABSORBING or not inst.children:
+    if skipping.absorbs or not inst.children:
         return False
     return any(may_skip(child) for child in inst.children)
+
+
+def _skipping(inst: Instance) -> Skipping:
+    """The kind's skipping, from the entry the compiler resolves for this node (any
+    format: the BT.CPP 4 entries and their v3 aliases skip alike)."""
+    node_type = nodes.resolve(inst.id, 4) or nodes.resolve(inst.id, 3)
+    if node_type is None or node_type.kind is not inst.kind:
+        return _UNKNOWN
+    return node_type.skipping

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from btverify import catalogue
+from btverify import nodes
 from btverify.document import Document, NodeKind
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import CreationError, EngineError
@@ -24,13 +24,10 @@ from btverify.executor.runtime import Runtime
 from btverify.executor.types import STRING_TYPE, is_strongly_typed
 from btverify.instance import Instance, InstanceTree
 
-ENGINE_VERSION = 4
-"""The executor is BT.CPP 4.8.2: every file runs with the 4.8 node table."""
-
 
 def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo] | None:
     """The ports BT.CPP knows for this node, or None (custom node without a model)."""
-    spec = catalogue.builtin(instance.id, ENGINE_VERSION)
+    spec = _node_type(document, instance)
     if spec is not None and instance.kind is not NodeKind.SUBTREE:
         return {port.name: PortInfo(port.direction, port.type, port.default)
                 for port in spec.ports}
@@ -39,6 +36,15 @@ def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo
         return {port.name: PortInfo(port.direction, port.type, port.default)
                 for port in model.ports}
     return None
+
+
+def _node_type(document: Document, instance: Instance) -> nodes.NodeType | None:
+    return nodes.engine_type(instance.id, document.format_version, document.models)
+
+
+def _constructor(document: Document, instance: Instance):
+    spec = _node_type(document, instance)
+    return spec.executor_class() if spec is not None and spec.executor is not None else None
 
 
 class TreeBuilder:
@@ -77,7 +83,8 @@ class TreeBuilder:
             self.check_ports(instance, manifest)
         self.declare_entries(ports, manifest or {}, blackboard)
         context = NodeContext(self.runtime, blackboard, ports, manifest)
-        constructor = BUILTIN_NODES.get(instance.id) or self.leaves.get(instance.id)
+        constructor = (_constructor(self.tree.document, instance)
+                       or self.leaves.get(instance.id))
         if constructor is None:
             raise CreationError(
                 f"Error at line {instance.node.location.line}: -> Node not recognized: "
@@ -99,7 +106,8 @@ class TreeBuilder:
         XML, which is the same for a file written one element per line)."""
         node = instance.node
         count = len(node.children)
-        known = BUILTIN_NODES.get(instance.id) is not None or instance.id in self.leaves
+        known = (_constructor(self.tree.document, instance) is not None
+                 or instance.id in self.leaves)
         if not known:
             return
         if instance.kind is NodeKind.DECORATOR and count != 1:

@@ -1,9 +1,11 @@
 """What lint knows about a document: every node with its tree, and each node's declaration.
 
 A node's *declaration* is what says which ports and how many children it may have. It
-comes, first match wins, from the builtin catalogue of the document's format version, a
-`<TreeNodesModel>` entry, or a leaf model of the spec. A node none of these declares is
-an unknown custom node: rules that need its declaration say nothing about it.
+comes, first match wins, from the node registry (`btverify.nodes.resolve`: a BT.CPP
+builtin of the document's format version, or a pack node such as Nav2's that the file's
+`<TreeNodesModel>` does not redeclare with another kind), a `<TreeNodesModel>` entry, or
+a leaf model of the spec. A node none of these declares is an unknown custom node: rules
+that need its declaration say nothing about it.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterator
 
-from btverify import catalogue
+from btverify import nodes
 from btverify.document import Document, Node, NodeKind, TreeDef
 from btverify.spec.model import Environment
 
@@ -33,9 +35,10 @@ class DeclaredPort:
 
 @dataclass(frozen=True, slots=True)
 class Declaration:
-    """A node type as lint sees it. `origin` is "builtin", "TreeNodesModel" or
-    "leaf model"; `ports` is None when the origin does not list ports (a leaf model),
-    so that no port is called unknown on its account."""
+    """A node type as lint sees it. `origin` is "builtin", "pack" (a registry pack
+    beyond BT.CPP's), "TreeNodesModel" or "leaf model"; `ports` is None when the origin
+    does not list ports (a leaf model), so that no port is called unknown on its
+    account. `builtin` is the registry's entry for builtins and pack nodes."""
 
     id: str
     kind: NodeKind
@@ -43,7 +46,7 @@ class Declaration:
     ports: tuple[DeclaredPort, ...] | None
     min_children: int
     max_children: int | None
-    builtin: catalogue.BuiltinSpec | None = None
+    builtin: nodes.NodeType | None = None
 
     def port(self, name: str) -> DeclaredPort | None:
         for candidate in self.ports or ():
@@ -113,11 +116,23 @@ class LintContext:
                 ports=tuple(DeclaredPort(p.name, p.direction, p.type, p.default)
                             for p in model.ports),
                 min_children=low, max_children=high)
-        for spec in catalogue.builtins(self.version).values():
+        for spec in self._registry_types():
             table[spec.id] = Declaration(
-                id=spec.id, kind=spec.kind, origin="builtin",
+                id=spec.id, kind=spec.kind,
+                origin="builtin" if spec.id in nodes.builtins(self.version) else "pack",
                 ports=tuple(DeclaredPort(p.name, p.direction, p.type, p.default)
                             for p in spec.ports),
                 min_children=spec.min_children, max_children=spec.max_children,
                 builtin=spec)
         return table
+
+    def _registry_types(self) -> Iterator[nodes.NodeType]:
+        """The builtins of the version and the pack nodes the document uses (entries
+        without BT.CPP `versions`; not the legacy v3 IDs, which BT.CPP 3.8 no longer
+        registers: lint names their successor)."""
+        builtins = nodes.builtins(self.version)
+        yield from builtins.values()
+        for node_id in sorted({node.id for _, node in self.nodes()} - set(builtins)):
+            spec = nodes.resolve(node_id, self.version, self.document.models)
+            if spec is not None and not spec.versions:
+                yield spec

@@ -3,42 +3,26 @@
 Used to find children that can never be ticked. The sets are over SUCCESS, FAILURE,
 RUNNING and SKIPPED. Anything lint is not sure of can return every status: unknown and
 custom nodes without a leaf model, nodes with pre/post-condition attributes (a `_skipIf`
-or `_successIf` changes what the node returns), and every node type not listed below.
-The analysis walks each tree once, bottom-up, without recursion; a SubTree returns what
-its tree's root returns.
+or `_successIf` changes what the node returns), and every kind whose registry entry has
+no outcome rule (`NodeType.outcomes`, rules in `btverify.nodes.outcomes`). The analysis
+walks each tree once, bottom-up, without recursion; a SubTree returns what its tree's
+root returns.
 """
 
 from __future__ import annotations
 
-from typing import Callable, Mapping
-
-from btverify import catalogue
+from btverify import catalogue, nodes
 from btverify.document import Node
 from btverify.lint.context import LintContext, is_subtree, registration_id
+from btverify.nodes.outcomes import ANY, FAILURE, RUNNING, SKIPPED, SUCCESS, blocks
 
-SUCCESS, FAILURE, RUNNING, SKIPPED = "SUCCESS", "FAILURE", "RUNNING", "SKIPPED"
-ANY = frozenset({SUCCESS, FAILURE, RUNNING, SKIPPED})
+__all__ = ["ANY", "FAILURE", "FALLBACKS", "RUNNING", "SEQUENCES", "SKIPPED", "SUCCESS",
+           "Outcomes", "blocks", "canonical_id"]
 
-SEQUENCES = frozenset({"Sequence", "ReactiveSequence", "AsyncSequence", "SequenceWithMemory"})
+SEQUENCES = frozenset(t.id for t in nodes.builtins(4).values() if t.advances == SUCCESS)
 """Controls that tick the next child only after a SUCCESS (or SKIPPED) of the previous."""
-FALLBACKS = frozenset({"Fallback", "ReactiveFallback", "AsyncFallback"})
+FALLBACKS = frozenset(t.id for t in nodes.builtins(4).values() if t.advances == FAILURE)
 """Controls that tick the next child only after a FAILURE (or SKIPPED) of the previous."""
-
-_LEAVES = {
-    "AlwaysSuccess": {SUCCESS}, "AlwaysFailure": {FAILURE}, "Script": {SUCCESS},
-    "SetBlackboard": {SUCCESS}, "UnsetBlackboard": {SUCCESS}, "Sleep": {SUCCESS, RUNNING},
-    "ScriptCondition": {SUCCESS, FAILURE}, "WasEntryUpdated": {SUCCESS, FAILURE},
-}
-
-_SWAP = {SUCCESS: FAILURE, FAILURE: SUCCESS}
-_DECORATORS: Mapping[str, Callable[[frozenset], set]] = {
-    "Inverter": lambda child: {_SWAP.get(s, s) for s in child},
-    "ForceSuccess": lambda child: {SUCCESS if s == FAILURE else s for s in child},
-    "ForceFailure": lambda child: {FAILURE if s == SUCCESS else s for s in child},
-    "KeepRunningUntilFailure": lambda child: {RUNNING if s == SUCCESS else s for s in child},
-    "Delay": lambda child: set(child) | {RUNNING},
-    "Timeout": lambda child: set(child) | {FAILURE},
-}
 
 
 def canonical_id(node: Node, version: int) -> str:
@@ -91,49 +75,25 @@ class Outcomes:
             return ANY
         if is_subtree(node):
             return children[0] if children else ANY
-        node_id = canonical_id(node, self.version)
-        if not node.children:
-            return self._leaf(node, node_id)
-        if node_id in SEQUENCES:
-            return _chain(children, advance=SUCCESS)
-        if node_id in FALLBACKS:
-            return _chain(children, advance=FAILURE)
-        rule = _DECORATORS.get(node_id)
-        if rule is not None and len(children) == 1:
-            return frozenset(rule(children[0]))
-        return ANY
-
-    def _leaf(self, node: Node, node_id: str) -> frozenset:
         declaration = self.context.declaration(node)
-        if node_id in _LEAVES and declaration is not None and declaration.origin == "builtin":
-            return frozenset(_LEAVES[node_id])
+        node_type = declaration.builtin if declaration is not None else None
+        if not node.children:
+            return self._leaf(node, node_type)
+        if node_type is None or node_type.outcomes is None:
+            return ANY
+        if node_type.max_children == 1 and len(children) != 1:
+            return ANY
+        return frozenset(node_type.outcomes(children))
+
+    def _leaf(self, node: Node, node_type: nodes.NodeType | None) -> frozenset:
+        if node_type is not None and node_type.max_children == 0 \
+                and node_type.outcomes is not None:
+            return frozenset(node_type.outcomes([]))
         environment = self.context.environment
-        leaf = environment.leaves.get(node_id) if environment is not None else None
+        leaf = environment.leaves.get(node.id) if environment is not None else None
         if leaf is not None and leaf.outcomes:
             statuses = {outcome.status for outcome in leaf.outcomes}
             if leaf.kind == "async_action":
                 statuses.add(RUNNING)
             return frozenset(statuses)
         return ANY
-
-
-def blocks(outcomes: frozenset, advance: str) -> bool:
-    """A child with these outcomes never lets its Sequence (advance=SUCCESS) or Fallback
-    (advance=FAILURE) go on to the next child."""
-    return advance not in outcomes and SKIPPED not in outcomes
-
-
-def _chain(children: list[frozenset], advance: str) -> frozenset:
-    """A Sequence (advance=SUCCESS) or Fallback (advance=FAILURE) over these children."""
-    stop = FAILURE if advance == SUCCESS else SUCCESS
-    result: set[str] = set()
-    for child in children:
-        result |= child & {stop, RUNNING}
-        if blocks(child, advance):
-            return frozenset(result)
-    if all(advance in child or SKIPPED in child for child in children):
-        if any(advance in child for child in children):
-            result.add(advance)
-        if all(SKIPPED in child for child in children):
-            result.add(SKIPPED)
-    return frozenset(result)

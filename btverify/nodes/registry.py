@@ -1,0 +1,84 @@
+"""Which `NodeType` declares a node: the one resolver every consumer uses.
+
+A node of a file of BT.CPP format `version` is declared, first match wins, by
+
+1. a BehaviorTree.CPP builtin of that version (`btcpp48` / `btcpp38`, with the legacy
+   v3 IDs), which no `<TreeNodesModel>` can redefine (BT.CPP refuses to register a
+   builtin ID twice);
+2. a node of an extension pack of that version (`nav2` for format 4, `nav2_humble` for
+   format 3), unless the file's `<TreeNodesModel>` declares that ID with another kind:
+   then it is the team's own node of the same name, not the pack's.
+
+Anything else is a custom node, declared (if at all) by its `<TreeNodesModel>` entry.
+The executor is BT.CPP 4.8.2 (`engine_type`): its builtins are those of 4.8 whatever the
+file's format, while extension packs follow the file's format (a v3 file is a Humble
+tree).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from btverify.document import NodeKind, NodeModel
+from btverify.nodes import btcpp, nav2
+from btverify.nodes.types import NodeType
+
+FORMAT_VERSIONS = btcpp.FORMAT_VERSIONS
+
+
+def builtins(version: int) -> Mapping[str, NodeType]:
+    """The BT.CPP builtins of format `version` (3 or 4), by ID."""
+    if version not in FORMAT_VERSIONS:
+        raise ValueError(f"unknown BT.CPP format version {version!r}; expected 3 or 4")
+    return btcpp.pack(version)
+
+
+def builtin(node_id: str, version: int) -> NodeType | None:
+    """The BT.CPP builtin `node_id` of format `version`, or None."""
+    return builtins(version).get(node_id)
+
+
+def extension_packs(version: int) -> tuple[Mapping[str, NodeType], ...]:
+    """The non-BT.CPP packs that apply to files of format `version`."""
+    return (nav2.pack(version),)
+
+
+PACKS: Mapping[str, "callable"] = {
+    "btcpp48": lambda: btcpp.pack(4), "btcpp38": lambda: btcpp.pack(3),
+    "nav2": lambda: nav2.pack(4), "nav2_humble": lambda: nav2.pack(3),
+}
+"""Every pack by name (a function returning its table, built on first use)."""
+
+
+def pack(name: str) -> Mapping[str, NodeType]:
+    """The pack called `name` (one of `PACKS`), by ID."""
+    return PACKS[name]()
+
+
+def resolve(node_id: str, version: int,
+            models: Mapping[str, NodeModel] | None = None) -> NodeType | None:
+    """The `NodeType` that declares `node_id` in a file of format `version` whose
+    `<TreeNodesModel>` entries are `models`; None for a custom node."""
+    found = builtin(node_id, version)
+    if found is None and version == 3:
+        found = btcpp.legacy_aliases().get(node_id)
+    return found if found is not None else _extension(node_id, version, models)
+
+
+def engine_type(node_id: str, version: int,
+                models: Mapping[str, NodeModel] | None = None) -> NodeType | None:
+    """What the reference executor (BT.CPP 4.8.2) builds for `node_id` in a file of
+    format `version`: a 4.8 builtin, else an extension pack node of that format."""
+    found = builtin(node_id, 4)
+    return found if found is not None else _extension(node_id, version, models)
+
+
+def _extension(node_id: str, version: int,
+               models: Mapping[str, NodeModel] | None) -> NodeType | None:
+    model = (models or {}).get(node_id)
+    for table in extension_packs(version):
+        found = table.get(node_id)
+        if found is not None and (model is None or model.kind is found.kind
+                                  or model.kind is NodeKind.SUBTREE):
+            return found
+    return None
