@@ -326,6 +326,16 @@ def test_random_trees_agree(case, picks, tmp_path):
     event(run_case(tree, case.env, picks, case.custom_ids))
 
 
+@settings(max_examples=120, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
+                                 HealthCheck.data_too_large])
+@given(case=cases(nav2=True), picks=st.lists(st.integers(0, 10_000), min_size=1,
+                                              max_size=TICKS))
+def test_random_trees_with_nav2_nodes_agree(case, picks, tmp_path):
+    tree = build(case, tmp_path)
+    event(run_case(tree, case.env, picks, case.custom_ids))
+
+
 @pytest.mark.xfail(strict=True, reason="known gap: entry value type (KNOWN_GAPS)")
 def test_copying_a_long_into_an_int_entry_is_a_type_error(tmp_path):
     """i0 holds an int from outside; the script writes u0 as a long; SetBlackboard copies

@@ -16,7 +16,10 @@ environment, and the custom node IDs. The trees use
   custom IDs (condition, sync action, async action) with random models: guarded
   outcomes over sensors, the blackboard and the world, durations, effects on world
   variables, writes to an output port (an expression, or any value);
-* pre/post-condition attributes on any node.
+* pre/post-condition attributes on any node;
+* with `cases(nav2=True)`, also the Nav2 pack (`btverify.nodes.nav2`): PipelineSequence,
+  RecoveryNode, RoundRobin, NonblockingSequence, RateController, SingleTrigger, drawn
+  as often as all builtins together.
 
 The scripts stay in the fragment where the verifier's typed abstraction and BT.CPP's
 dynamic types agree (DESIGN.md): integer entries hold integers, booleans come from
@@ -213,6 +216,14 @@ DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailu
               "Repeat", "RetryUntilSuccessful", "RunOnce", "Precondition", "Delay",
               "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
               "SkipUnlessUpdated", "WaitValueUpdate")
+NAV2_CONTROLS = ("PipelineSequence", "RecoveryNode", "RoundRobin", "NonblockingSequence")
+NAV2_DECORATORS = ("RateController", "SingleTrigger")
+
+
+def _kind(draw, builtins: tuple[str, ...], nav2: tuple[str, ...], with_nav2: bool) -> str:
+    if with_nav2 and draw(st.booleans()):
+        return draw(st.sampled_from(nav2))
+    return draw(st.sampled_from(builtins))
 
 
 @st.composite
@@ -246,7 +257,8 @@ def _leaf(draw, names: _Names, indent: str) -> str:
 
 
 @st.composite
-def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...]) -> str:
+def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...],
+          nav2: bool = False) -> str:
     choices = ["leaf"]
     if depth > 0:
         choices += ["control"] * 3 + ["decorator"] * 2
@@ -261,16 +273,21 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
 
     def children(low: int, high: int) -> str:
         count = draw(st.integers(low, high))
-        return "".join(draw(_node(names, depth - 1, inner, subtrees)) for _ in range(count))
+        return "".join(draw(_node(names, depth - 1, inner, subtrees, nav2))
+                       for _ in range(count))
 
     pairs = [("name", names.next())]
     if what == "decorator":
-        kind = draw(st.sampled_from(DECORATORS))
+        kind = _kind(draw, DECORATORS, NAV2_DECORATORS, nav2)
         pairs += draw(_decorator_ports(kind))
         body = children(1, 1)
     else:
-        kind = draw(st.sampled_from(CONTROLS))
-        if kind == "Switch":
+        kind = _kind(draw, CONTROLS, NAV2_CONTROLS, nav2)
+        if kind == "RecoveryNode":
+            if draw(st.booleans()):
+                pairs.append(("number_of_retries", str(draw(st.integers(0, 3)))))
+            body = children(2, 2)
+        elif kind == "Switch":
             cases = draw(st.integers(2, 6))
             kind = f"Switch{cases}"
             pairs.append(("variable", "{" + draw(st.sampled_from(("s0", "s1", "mode"))) + "}"))
@@ -287,6 +304,8 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
                         pairs.append((port, str(draw(st.integers(-3, 3)))))
             elif kind == "ParallelAll" and draw(st.booleans()):
                 pairs.append(("max_failures", str(draw(st.integers(-2, 3)))))
+            elif kind == "RoundRobin" and draw(st.booleans()):
+                pairs.append(("wrap_around", draw(st.sampled_from(["true", "false"]))))
             body = children(1, 3)
     pairs += draw(_condition_attributes())
     return f"{indent}<{kind}{_attributes(pairs)}>\n{body}{indent}</{kind}>\n"
@@ -323,6 +342,9 @@ def _decorator_ports(draw, kind: str):
             pairs.append(("if_empty", draw(st.sampled_from(["SUCCESS", "FAILURE",
                                                             "SKIPPED"]))))
         return pairs
+    if kind == "RateController" and draw(st.booleans()):
+        hz = draw(st.sampled_from(["20", "10", "5", "3.3", "2.5"]))
+        return [("hz", hz)]
     if kind in ("SkipUnlessUpdated", "WaitValueUpdate"):
         key = draw(st.sampled_from(WATCHED_KEYS))
         return [("entry", draw(st.sampled_from([key, f"{{{key}}}"])))]
@@ -363,7 +385,7 @@ MODELS = """  <TreeNodesModel>
 
 
 @st.composite
-def documents(draw, max_depth: int = 3) -> str:
+def documents(draw, max_depth: int = 3, nav2: bool = False) -> str:
     """The XML of a document: `Main`, and subtrees `Sub0` (leaves and Sub-free nodes)
     and `Sub1` (which may instantiate `Sub0`)."""
     names = _Names()
@@ -371,17 +393,17 @@ def documents(draw, max_depth: int = 3) -> str:
     trees = []
     available: tuple[str, ...] = ()
     for k in range(count):
-        body = draw(_node(names, draw(st.integers(0, 2)), "    ", available))
+        body = draw(_node(names, draw(st.integers(0, 2)), "    ", available, nav2))
         trees.append(f'  <BehaviorTree ID="Sub{k}">\n{body}  </BehaviorTree>\n')
         available += (f"Sub{k}",)
-    main = draw(_node(names, max_depth, "    ", available))
+    main = draw(_node(names, max_depth, "    ", available, nav2))
     return (f'<root BTCPP_format="4" main_tree_to_execute="Main">\n'
             f'  <BehaviorTree ID="Main">\n{main}  </BehaviorTree>\n'
             + "".join(trees) + MODELS + "</root>\n")
 
 
 @st.composite
-def cases(draw, max_depth: int = 3) -> Case:
+def cases(draw, max_depth: int = 3, nav2: bool = False) -> Case:
     env = draw(environments())
-    xml = draw(documents(max_depth))
+    xml = draw(documents(max_depth, nav2))
     return Case(xml, env, tuple(CUSTOM))
