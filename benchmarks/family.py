@@ -16,8 +16,9 @@ nondeterministic duration (1 or more ticks, unbounded) and outcome; GoTo sets
 navigation; a failed or completed navigation ends it with FAILURE and the robot docks.
 
 Properties:
-  safety    the robot is not navigating at the tick after a face was seen while it was
-            navigating: G((navigating & face) -> X !navigating), as a monitor;
+  safety    the robot is no longer navigating in a tick in which it sees a face after a
+            tick in which it was navigating:
+            G ((Y world.navigating) && sensor.face -> !world.navigating), as a monitor;
   liveness  eventually a face is found or the robot is docked again:
             F(face_found | docked), under the fairness "no action runs forever"
             (for each action a: G F !running(a)).

@@ -39,13 +39,13 @@ ACTIONS = ("undock", "dock")
 
 
 def safety_query(comp) -> SafetyQuery:
-    """G((navigating & face) -> X !navigating): a monitor remembers the premise."""
+    """G ((Y navigating) && face -> !navigating): a monitor remembers Y navigating."""
     m = comp.manager
     nav, face = comp.world("navigating"), comp.sensor("face")
-    seen = m.var("monitor.premise", BOOL)
-    monitor = (StateVar("monitor.premise", BOOL, "navigating while a face was seen"),)
-    return SafetyQuery(comp.system, m.and_(seen, nav), monitor,
-                       {"monitor.premise": m.FALSE}, {"monitor.premise": m.and_(nav, face)})
+    was = m.var("monitor.premise", BOOL)
+    monitor = (StateVar("monitor.premise", BOOL, "navigating in the previous tick"),)
+    return SafetyQuery(comp.system, m.and_(was, face, nav), monitor,
+                       {"monitor.premise": m.FALSE}, {"monitor.premise": nav})
 
 
 def liveness_query(comp, n: int) -> BuchiQuery:

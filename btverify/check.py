@@ -21,7 +21,7 @@ import os
 import time
 from dataclasses import dataclass
 
-from btverify import engines
+from btverify import engines, vacuity
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
@@ -53,6 +53,7 @@ class Options:
     timeout_s: float | None = None
     main_tree: str | None = None
     trace_dir: str | None = None
+    fail_on: tuple[str, ...] = ()
 
 
 @dataclass
@@ -84,20 +85,23 @@ def verify(tree_path: str, spec_path: str | None = None,
         notes += plan.notes
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, selected)
+    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula) for plan in plans]
     translations = [query_for(compilation.system, plan.formula,
                               [f for _, f in plan.assumptions], plan.atoms.__getitem__)
                     for plan in plans]
-    session = engines.Session([translation.query for translation in translations])
-    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
-                      session)
-               for plan, translation in zip(plans, translations)]
+    session = engines.Session([translation.query for translation in translations]
+                              + [q for probe in probes for q in probe.queries()])
+    limits = engines.Limits(options.max_states, options.timeout_s)
+    results = [probe.judge(_check(compilation, env, plan, translation, options, tree_path,
+                                  spec_file, session), translation.query, session, limits)
+               for plan, translation, probe in zip(plans, translations, probes)]
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
-        seconds=time.perf_counter() - started)
+        seconds=time.perf_counter() - started, fail_on=options.fail_on)
 
 
 def _prepare_trace_dir(directory: str, selected: list[PropertySpec]) -> None:

@@ -1,9 +1,11 @@
 """`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
 [--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
-[--main-tree ID]`: prove or refute the properties of a spec (`btverify.check.verify`).
+[--main-tree ID] [--fail-on vacuous]`: prove or refute the properties of a spec
+(`btverify.check.verify`); a property that holds vacuously is `HOLDS (vacuous)`.
 
 Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
-undecided (a limit was reached), 2 bad input, 4 internal error. The checker is imported
+undecided (a limit was reached) (with `--fail-on vacuous`, 1 also when one is vacuous),
+2 bad input, 4 internal error. The checker is imported
 when the command runs, so that building the command line stays cheap.
 """
 
@@ -37,6 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--main-tree", metavar="ID",
                         help="the BehaviorTree ID to check (default: the spec's "
                              "main_tree, else the file's main tree)")
+    parser.add_argument("--fail-on", action="append", choices=("vacuous",), default=[],
+                        help="exit 1 also when a property holds vacuously")
 
 
 def _positive_int(text: str) -> int:
@@ -59,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
 
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
-                      main_tree=args.main_tree, trace_dir=args.trace_dir)
+                      main_tree=args.main_tree, trace_dir=args.trace_dir,
+                      fail_on=tuple(args.fail_on))
     report = verify(args.tree, args.spec, options)
     content = reports.RENDERERS[args.format](report)
     if args.output:

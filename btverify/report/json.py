@@ -28,6 +28,7 @@ def _result(result: PropertyResult) -> dict:
         "nodes": [_node(n) for n in result.nodes],
         "trace": result.trace.to_json() if result.trace else None,
         "trace_file": result.trace_file,
+        "vacuous": list(result.vacuous),
     }
 
 

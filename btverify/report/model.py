@@ -26,7 +26,8 @@ class PropertyResult:
     (an accepting-cycle search under `assumptions`). `states`/`transitions` count what the
     engine explored; `sliced` says what the cone of influence removed; `reason` why a
     verdict is UNKNOWN. `trace` is the replayed counterexample of a violation, and
-    `trace_file` where it was written, if anywhere.
+    `trace_file` where it was written, if anywhere. `vacuous` gives the reasons a
+    property that HOLDS holds for no reason (`btverify.vacuity`), empty if none.
     """
 
     name: str
@@ -46,13 +47,14 @@ class PropertyResult:
     nodes: tuple[NodeRef, ...] = ()
     trace: Trace | None = None
     trace_file: str | None = None
+    vacuous: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
 class Report:
     """Every property checked on one tree. `havoc` lists the custom nodes without a leaf
     model (over-approximated: any outcome), `notes` what the loader and compiler
-    assumed."""
+    assumed. `fail_on` ("vacuous") lists what else makes the exit code 1."""
 
     tree: str
     spec: str
@@ -64,12 +66,16 @@ class Report:
     inputs: int = 0
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    fail_on: tuple[str, ...] = ()
 
     @property
     def exit_code(self) -> int:
-        """1 if a property is violated, else 3 if one is undecided, else 0."""
+        """1 if a property is violated (or vacuous, with `fail_on` "vacuous"), else 3
+        if one is undecided, else 0."""
         verdicts = {r.verdict for r in self.results}
         if Verdict.VIOLATED in verdicts:
+            return EXIT_VIOLATED
+        if "vacuous" in self.fail_on and any(r.vacuous for r in self.results):
             return EXIT_VIOLATED
         if Verdict.UNKNOWN in verdicts:
             return EXIT_INCONCLUSIVE

@@ -30,7 +30,9 @@ def render(report: Report) -> str:
                 lines.append(f"trace written to {result.trace_file}")
     summary = {v: sum(r.verdict is v for r in report.results) for v in Verdict}
     lines.append("")
-    lines.append(f"{summary[Verdict.HOLDS]} hold, {summary[Verdict.VIOLATED]} violated, "
+    vacuous = sum(bool(r.vacuous) for r in report.results)
+    lines.append(f"{summary[Verdict.HOLDS]} hold{f' ({vacuous} vacuous)' if vacuous else ''}, "
+                 f"{summary[Verdict.VIOLATED]} violated, "
                  f"{summary[Verdict.UNKNOWN]} unknown ({report.seconds:.2f}s)")
     return "\n".join(lines) + "\n"
 
@@ -38,7 +40,10 @@ def render(report: Report) -> str:
 def _headline(result: PropertyResult) -> str:
     stats = (f"{result.kind}, {result.engine}, {result.states} states, "
              f"{result.seconds:.2f}s")
-    line = f"{result.verdict.value:<9} {result.name}  ({stats})"
+    verdict = "HOLDS (vacuous)" if result.vacuous else result.verdict.value
+    line = f"{verdict:<9} {result.name}  ({stats})"
+    for reason in result.vacuous:
+        line += f"\n          vacuous: {reason}"
     if result.assumptions:
         line += f"\n          under: {', '.join(result.assumptions)}"
     if result.verdict is Verdict.UNKNOWN and result.reason:
