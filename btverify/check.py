@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass
 
 from btverify import engines, vacuity
+from btverify.coverage import coverage
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
@@ -54,6 +55,7 @@ class Options:
     main_tree: str | None = None
     trace_dir: str | None = None
     fail_on: tuple[str, ...] = ()
+    coverage: bool = False
 
 
 @dataclass
@@ -101,6 +103,7 @@ def verify(tree_path: str, spec_path: str | None = None,
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
+        coverage=coverage(compilation, limits) if options.coverage else None,
         seconds=time.perf_counter() - started, fail_on=options.fail_on)
 
 

@@ -1,6 +1,6 @@
 """`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
 [--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
-[--main-tree ID] [--fail-on vacuous]`: prove or refute the properties of a spec
+[--main-tree ID] [--fail-on vacuous] [--coverage]`: prove or refute the properties of a spec
 (`btverify.check.verify`); a property that holds vacuously is `HOLDS (vacuous)`.
 
 Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
@@ -41,6 +41,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "main_tree, else the file's main tree)")
     parser.add_argument("--fail-on", action="append", choices=("vacuous",), default=[],
                         help="exit 1 also when a property holds vacuously")
+    parser.add_argument("--coverage", action="store_true",
+                        help="also report what no run reaches: nodes never ticked, never "
+                             "RUNNING/SUCCESS/FAILURE, branches a Parallel never ticks "
+                             "again, entries never written")
 
 
 def _positive_int(text: str) -> int:
@@ -64,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir,
-                      fail_on=tuple(args.fail_on))
+                      fail_on=tuple(args.fail_on), coverage=args.coverage)
     report = verify(args.tree, args.spec, options)
     content = reports.RENDERERS[args.format](report)
     if args.output:

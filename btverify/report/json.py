@@ -40,7 +40,18 @@ def to_json(report: Report) -> dict:
         "state_variables": report.state_variables, "inputs": report.inputs,
         "havoc": [_node(n) for n in report.havoc], "notes": list(report.notes),
         "properties": [_result(r) for r in report.results],
+        "coverage": _coverage(report.coverage),
     }
+
+
+def _coverage(coverage) -> dict | None:
+    if coverage is None:
+        return None
+    return {"goals": coverage.goals, "undecided": list(coverage.undecided),
+            "findings": [{"file": f.location.file, "line": f.location.line,
+                          "column": f.location.column, "severity": f.severity,
+                          "rule": f.rule, "message": f.message}
+                         for f in coverage.findings]}
 
 
 def render(report: Report) -> str:

@@ -67,6 +67,8 @@ class Report:
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
     fail_on: tuple[str, ...] = ()
+    coverage: object = None
+    """`btverify.coverage.Coverage` when asked for (`--coverage`), else None."""
 
     @property
     def exit_code(self) -> int:

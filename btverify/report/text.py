@@ -28,6 +28,8 @@ def render(report: Report) -> str:
             lines.append(describe(result.trace))
             if result.trace_file:
                 lines.append(f"trace written to {result.trace_file}")
+    if report.coverage is not None:
+        lines.extend(_coverage(report.coverage))
     summary = {v: sum(r.verdict is v for r in report.results) for v in Verdict}
     lines.append("")
     vacuous = sum(bool(r.vacuous) for r in report.results)
@@ -35,6 +37,13 @@ def render(report: Report) -> str:
                  f"{summary[Verdict.VIOLATED]} violated, "
                  f"{summary[Verdict.UNKNOWN]} unknown ({report.seconds:.2f}s)")
     return "\n".join(lines) + "\n"
+
+
+def _coverage(coverage) -> list[str]:
+    lines = ["", f"coverage: {coverage.goals} goals, {len(coverage.findings)} never reached"]
+    lines += [f"{f.location}: {f.severity}: {f.message} [{f.rule}]" for f in coverage.findings]
+    lines += [f"undecided (a limit was reached): {goal}" for goal in coverage.undecided]
+    return lines
 
 
 def _headline(result: PropertyResult) -> str:
