@@ -46,7 +46,9 @@ ENGINES = ("auto", "explicit")
 @dataclass(frozen=True)
 class Options:
     """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
+    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples.
+    `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
+    `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`)."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -56,6 +58,7 @@ class Options:
     trace_dir: str | None = None
     fail_on: tuple[str, ...] = ()
     coverage: bool = False
+    vacuity: bool = True
 
 
 @dataclass
@@ -87,16 +90,19 @@ def verify(tree_path: str, spec_path: str | None = None,
         notes += plan.notes
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, selected)
-    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula) for plan in plans]
+    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
+              for plan in plans if options.vacuity]
     translations = [query_for(compilation.system, plan.formula,
                               [f for _, f in plan.assumptions], plan.atoms.__getitem__)
                     for plan in plans]
     session = engines.Session([translation.query for translation in translations]
                               + [q for probe in probes for q in probe.queries()])
     limits = engines.Limits(options.max_states, options.timeout_s)
-    results = [probe.judge(_check(compilation, env, plan, translation, options, tree_path,
-                                  spec_file, session), translation.query, session, limits)
-               for plan, translation, probe in zip(plans, translations, probes)]
+    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
+                      session) for plan, translation in zip(plans, translations)]
+    if options.vacuity:
+        results = [probe.judge(result, translation.query, session, limits)
+                   for result, translation, probe in zip(results, translations, probes)]
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),

@@ -1,0 +1,91 @@
+"""`btverify mutate TREE.xml... [--spec FILE] [--operator NAME]... [--limit N]
+[--workers N | --scheduler tcp://HOST:PORT] [--format text|json|sarif] [--output FILE]
+[--max-states N] [--timeout S] [--no-equivalence]`: how much of a plausible mistake
+the spec's properties catch (`btverify.mutate`).
+
+Exit codes: 0 every scored mutant is killed, 1 one survives, 3 none survives but a
+limit left one undecided, 2 bad input, 4 internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "mutation testing: which mistakes in the tree would the spec's properties catch"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from btverify.mutate.operators import OPERATORS
+
+    parser.add_argument("trees", nargs="+", metavar="TREE.xml", help="the trees to mutate")
+    parser.add_argument("--spec", metavar="FILE",
+                        help="the spec for every tree (default: each tree's own, found as "
+                             "btverify check finds it)")
+    parser.add_argument("--operator", action="append", dest="operators", default=[],
+                        choices=OPERATORS, metavar="NAME",
+                        help="use only this operator (repeatable; default: all of "
+                             + ", ".join(OPERATORS) + ")")
+    parser.add_argument("--limit", type=_positive_int, metavar="N",
+                        help="at most N mutants per tree, evenly spread")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_positive_int, metavar="N",
+                       help="local worker processes (default: the machine's cores)")
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="run the mutants on this Dask cluster (extra btverify[dask])")
+    parser.add_argument("--format", choices=("text", "json", "sarif"), default="text")
+    parser.add_argument("--output", metavar="FILE",
+                        help="write the report here (only replacing a previous report)")
+    parser.add_argument("--max-states", type=_positive_int, metavar="N",
+                        help="per property and mutant (then UNKNOWN)")
+    parser.add_argument("--timeout", type=float, metavar="S",
+                        help="seconds per property and mutant (then UNKNOWN)")
+    parser.add_argument("--no-equivalence", action="store_true",
+                        help="do not look for equivalent mutants among the survivors")
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError("must be a positive integer")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    from btverify.mutate import OPERATORS, campaign
+    from btverify.mutate.report import MARKER, RENDERERS, exit_code
+
+    campaigns = campaign(list(args.trees), args.spec,
+                         operators=tuple(args.operators) or OPERATORS, limit=args.limit,
+                         workers=args.workers, scheduler=args.scheduler,
+                         max_states=args.max_states, timeout_s=args.timeout,
+                         equivalence=not args.no_equivalence)
+    content = RENDERERS[args.format](campaigns)
+    if args.output:
+        _write(content, args.output, MARKER)
+    else:
+        sys.stdout.write(content)
+    return exit_code(campaigns)
+
+
+def _write(content: str, path: str, marker: str) -> None:
+    import os
+
+    from btverify.errors import InputError
+
+    if os.path.exists(path):
+        try:
+            with open(path, encoding="utf-8") as handle:
+                head = handle.read(1 << 20)
+        except (OSError, UnicodeDecodeError):
+            head = ""
+        ours = head.startswith(marker) or '"btverify-mutate"' in head or \
+            '"name": "btverify"' in head
+        if not ours:
+            raise InputError(f"{path} exists and is not a btverify mutate report; not "
+                             "overwriting it", hint="choose another --output file")
+    try:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(content)
+    except OSError as error:
+        raise InputError(f"cannot write the report to {path}: {error.strerror}") from None

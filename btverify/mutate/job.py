@@ -1,0 +1,167 @@
+"""Checking one mutant against the spec: the unit of work of a mutation campaign.
+
+`check_mutant(job) -> Outcome` is a plain function of picklable frozen values, so that
+it runs the same in this process, in a local worker process, or on a Dask worker. It
+copies the tree's files into a fresh temporary directory (keeping their relative
+layout, so includes resolve), writes the mutated file there, runs `btverify.check.verify`
+on the copy with every property of the spec, and removes the copy. The user's files are
+only read. The spec is read where it is: a worker must see the same paths (one machine,
+or a shared file system).
+
+Outcome status:
+
+* `killed`: some property is VIOLATED (`killed_by` lists them);
+* `survived`: every property HOLDS, and the mutant is not shown equivalent;
+* `equivalent`: every property HOLDS and the mutant is bisimilar to the original
+  (`btverify.mutate.equivalence`);
+* `unknown`: none violated, but a limit left some property UNKNOWN;
+* `invalid`: the mutant is not a tree btverify accepts (an `InputError`, e.g. a control
+  left without children, or a property naming a node the mutant removed), reported with
+  its message and not scored;
+* `error`: btverify failed on the mutant (an internal error: a bug of ours), reported
+  with its message and not scored.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+
+from btverify.check import Options, verify
+from btverify.engines import Verdict
+from btverify.errors import InputError
+from btverify.mutate.operators import Mutant
+
+STATUSES = ("killed", "survived", "equivalent", "unknown", "invalid", "error")
+
+
+@dataclass(frozen=True)
+class Job:
+    tree: str
+    spec: str
+    files: tuple[str, ...]
+    mutant: Mutant
+    main_tree: str | None = None
+    max_states: int | None = None
+    timeout_s: float | None = None
+    equivalence: bool = True
+
+
+@dataclass(frozen=True)
+class Outcome:
+    mutant: str
+    status: str
+    killed_by: tuple[str, ...] = ()
+    unknown: tuple[str, ...] = ()
+    message: str = ""
+    seconds: float = 0.0
+
+
+def check_mutant(job: Job) -> Outcome:
+    """Check `job.mutant` (see the module docstring); runs on a large stack, as the
+    command line does, so that deep trees compile."""
+    from btverify.cli import RECURSION_LIMIT, STACK_BYTES
+
+    outcome: list[Outcome] = []
+    errors: list[BaseException] = []
+
+    def work():
+        try:
+            outcome.append(_check(job))
+        except BaseException as error:  # re-raised in the caller's thread
+            errors.append(error)
+
+    previous_stack = threading.stack_size(STACK_BYTES)
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), RECURSION_LIMIT))
+    try:
+        worker = threading.Thread(target=work, name="btverify-mutant")
+        worker.start()
+        worker.join()
+    finally:
+        threading.stack_size(previous_stack)
+    if errors:
+        raise errors[0]
+    return outcome[0]
+
+
+def _check(job: Job) -> Outcome:
+    started = time.perf_counter()
+    try:
+        return _verdict(job, started)
+    except InputError:
+        raise
+    except Exception as error:  # a bug of ours: one mutant's, reported with it
+        return Outcome(job.mutant.id, "error", message=f"{type(error).__name__}: {error}",
+                       seconds=time.perf_counter() - started)
+
+
+def _verdict(job: Job, started: float) -> Outcome:
+    directory = tempfile.mkdtemp(prefix="btverify-mutant-")
+    try:
+        tree = _copy(job, directory)
+        try:
+            report = verify(tree, job.spec, Options(main_tree=job.main_tree,
+                                                    max_states=job.max_states,
+                                                    timeout_s=job.timeout_s, vacuity=False))
+        except InputError as error:
+            return Outcome(job.mutant.id, "invalid", message=error.message,
+                           seconds=time.perf_counter() - started)
+        killed = tuple(r.name for r in report.results if r.verdict is Verdict.VIOLATED)
+        unknown = tuple(r.name for r in report.results if r.verdict is Verdict.UNKNOWN)
+        if killed:
+            status = "killed"
+        elif unknown:
+            status = "unknown"
+        elif job.equivalence and _equivalent(job, tree):
+            status = "equivalent"
+        else:
+            status = "survived"
+        return Outcome(job.mutant.id, status, killed, unknown,
+                       seconds=time.perf_counter() - started)
+    finally:
+        shutil.rmtree(directory, ignore_errors=True)
+
+
+def _copy(job: Job, directory: str) -> str:
+    """Copy the tree's files into `directory`, the mutated one changed; returns the
+    path of the copied main file."""
+    base = os.path.commonpath([os.path.dirname(os.path.abspath(f)) for f in job.files])
+    for path in job.files:
+        target = os.path.join(directory, os.path.relpath(os.path.abspath(path), base))
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        if os.path.abspath(path) == os.path.abspath(job.mutant.file):
+            with open(target, "w", encoding="utf-8") as handle:
+                handle.write(job.mutant.text)
+        else:
+            shutil.copyfile(path, target)
+    return os.path.join(directory, os.path.relpath(os.path.abspath(job.tree), base))
+
+
+_ORIGINALS: dict = {}
+"""(tree, spec, main tree) -> the original's observed graph, once per process."""
+
+
+def _equivalent(job: Job, mutant_tree: str) -> bool:
+    from btverify.mutate.equivalence import bisimilar, graph
+
+    key = (os.path.abspath(job.tree), os.path.abspath(job.spec), job.main_tree)
+    if key not in _ORIGINALS:
+        _ORIGINALS[key] = graph(_compiled(job.tree, job))
+    original = _ORIGINALS[key]
+    mutant = graph(_compiled(mutant_tree, job))
+    return original is not None and mutant is not None and bisimilar(original, mutant)
+
+
+def _compiled(tree: str, job: Job):
+    from btverify.compiler import compile_tree
+    from btverify.expand import expand
+    from btverify.loader import load
+    from btverify.spec.load import load as load_spec
+
+    env = load_spec(job.spec)
+    return compile_tree(expand(load(tree), job.main_tree or env.main_tree), env)

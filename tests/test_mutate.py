@@ -1,0 +1,180 @@
+"""Mutation testing (`btverify mutate`, `btverify.mutate`): the operators, the scores,
+survivors as findings, equivalent mutants apart, local and Dask runs."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+from lxml import etree
+
+from benchmarks.family import spec_toml, tree_xml
+from btverify.cli import main
+from btverify.loader import load
+from btverify.mutate import campaign
+from btverify.mutate.operators import mutants
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+PROPERTIES = {
+    "stops_for_face": "G ((Y world.navigating) && sensor.face -> !world.navigating)",
+    "undocks_first": "G (started(goto_1) -> !world.docked)",
+}
+
+
+def family(tmp_path, properties=PROPERTIES) -> tuple[str, str]:
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    tree, spec = tmp_path / "patrol.xml", tmp_path / "patrol.toml"
+    tree.write_text(tree_xml(2, 0))
+    spec.write_text(spec_toml(0) + "".join(
+        f"\n[property.{name}]\nformula = {formula!r}\n" for name, formula in properties.items()))
+    return str(tree), str(spec)
+
+
+def by_description(found) -> dict:
+    return {m.description: m for m in found}
+
+
+# --------------------------------------------------------------------------- operators
+
+OPERATOR_TREE = """<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence name="Top">
+      <Script name="Init" code="n := 3; ok := n &gt; 2"/>
+      <Parallel name="Both" success_count="1" failure_count="2">
+        <RetryUntilSuccessful name="Again" num_attempts="3">
+          <ScriptCondition name="Check" code="ok == true" _skipIf="n == 0"/>
+        </RetryUntilSuccessful>
+        <Delay name="Wait" delay_msec="400"><AlwaysSuccess name="Go"/></Delay>
+      </Parallel>
+      <SubTree ID="Sub" value="{n}"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Sub">
+    <ScriptCondition name="Positive" code="value &gt; 0"/>
+  </BehaviorTree>
+</root>
+"""
+
+
+def test_each_operator_makes_its_one_change(tmp_path):
+    tree = tmp_path / "ops.xml"
+    tree.write_text(OPERATOR_TREE)
+    found = by_description(mutants(str(tree)))
+    expected = {
+        'Sequence "Top" -> Fallback': ("swap-control", '<Fallback name="Top">'),
+        'Sequence "Top" -> ReactiveSequence': ("swap-control", '<ReactiveSequence name="Top">'),
+        'Parallel "Both": success_count 1 -> 2': ("parallel-threshold", 'success_count="2"'),
+        'Parallel "Both": failure_count 2 -> 1': ("parallel-threshold", 'failure_count="1"'),
+        'RetryUntilSuccessful "Again": num_attempts 3 -> 4': ("retry-count", 'num_attempts="4"'),
+        'Delay "Wait": delay_msec 400 -> 200': ("duration", 'delay_msec="200"'),
+        'Delay "Wait" removed (its child kept)': ("drop-decorator", None),
+        'ScriptCondition "Check" wrapped in an Inverter': ("negate-condition", "<Inverter>"),
+        'ScriptCondition "Check": _skipIf negated': ("guard", '_skipIf="!(n == 0)"'),
+        'ScriptCondition "Check": _skipIf removed': ("guard", None),
+        "SubTree: port value='{n}' removed": ("subtree-remap", None),
+        'Script "Init": code operator > -> >=': ("script", 'code="n := 3; ok := n &gt;= 2"'),
+        'Script "Init": code constant 3 -> 4': ("script", 'code="n := 4; ok := n &gt; 2"'),
+        'ScriptCondition "Check": code constant true -> false': ("script", 'ok == false'),
+        'Sequence "Top": child 2 (Parallel "Both") removed': ("drop-child", None),
+    }
+    for description, (operator, text) in expected.items():
+        mutant = found[description]
+        assert mutant.operator == operator
+        assert mutant.location.file == str(tree)
+        changed = [line[1:] for line in mutant.diff.splitlines()
+                   if line.startswith("+") and not line.startswith("+++")]
+        if text is not None:
+            assert any(text in line for line in changed), (description, mutant.diff)
+        etree.fromstring(mutant.text.encode())
+    swap = found['Parallel "Both": children 1 (RetryUntilSuccessful "Again") and 2 '
+                 '(Delay "Wait") swapped']
+    order = [e.get("name") for e in etree.fromstring(swap.text.encode()).iter("Delay",
+                                                                             "RetryUntilSuccessful")]
+    assert order == ["Wait", "Again"]
+    assert all('Sub"' not in m.description or m.operator != "swap-control" for m in found.values())
+
+
+def test_mutants_of_an_included_file_point_at_that_file():
+    found = mutants(str(ROOT / "trees" / "look_for_user.xml"))
+    shared = [m for m in found if m.location.file.endswith("shapes_common.xml")]
+    assert shared and all(m.file.endswith("shapes_common.xml") for m in shared)
+
+
+# --------------------------------------------------------------------------- scores
+
+def test_a_suite_missing_a_property_lets_its_mutants_survive(tmp_path):
+    tree, spec = family(tmp_path)
+    (full,) = campaign([tree], spec, workers=1)
+    only_undock = {o.mutant for o in full.outcomes if o.killed_by == ("undocks_first",)}
+    assert only_undock
+    assert full.score("undocks_first")[0] >= len(only_undock)
+    reduced = {"stops_for_face": PROPERTIES["stops_for_face"]}
+    (weaker,) = campaign([tree], family(tmp_path / "weaker", reduced)[1], workers=1)
+    status = {o.mutant: o.status for o in weaker.outcomes}
+    assert {status[m] for m in only_undock} == {"survived"}
+    killed, scored = weaker.suite_score()
+    assert killed < full.suite_score()[0] and scored >= full.suite_score()[1]
+
+
+EQUIVALENCE_TREE = """<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence name="Top">
+      <GoTo name="go"/>
+      <FaceSeen name="face"/>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel><Action ID="GoTo"/><Condition ID="FaceSeen"/></TreeNodesModel>
+</root>
+"""
+
+
+def test_a_mutant_without_observable_difference_is_set_apart(tmp_path):
+    tree, spec = tmp_path / "eq.xml", tmp_path / "eq.toml"
+    tree.write_text(EQUIVALENCE_TREE)
+    spec.write_text(spec_toml(0) + '\n[property.trivial]\nformula = "G (world.docked || !world.docked)"\n')
+    (result,) = campaign([str(tree)], str(spec), operators=("swap-control",), workers=1)
+    status = {m.description: o.status for m, o in zip(result.mutants, result.outcomes)}
+    assert status['Sequence "Top" -> ReactiveSequence'] == "equivalent"
+    assert status['Sequence "Top" -> Fallback'] == "survived"
+
+
+def test_the_command_reports_survivors_as_findings(tmp_path, capsys):
+    tree, spec = family(tmp_path, {"stops_for_face": PROPERTIES["stops_for_face"]})
+    args = ["mutate", tree, "--spec", spec, "--workers", "1", "--operator", "reorder-children"]
+    assert main(args) == 1
+    text = capsys.readouterr().out
+    assert "surviving mutants" in text and "[mutant-survives]" in text
+    assert main(args + ["--format", "json"]) == 1
+    (report,) = json.loads(capsys.readouterr().out)["trees"]
+    survivors = [m for m in report["mutants"] if m["status"] == "survived"]
+    assert survivors and all(m["diff"].startswith("--- a/") for m in survivors)
+    assert main(args + ["--format", "sarif"]) == 1
+    results = json.loads(capsys.readouterr().out)["runs"][0]["results"]
+    assert {(r["ruleId"], r["locations"][0]["physicalLocation"]["region"]["startLine"])
+            for r in results} == {("mutant-survives", m["line"]) for m in survivors}
+
+
+def test_local_processes_give_the_same_outcomes_as_one_process(tmp_path):
+    tree, spec = family(tmp_path)
+    (serial,) = campaign([tree], spec, operators=("drop-child",), workers=1)
+    (parallel,) = campaign([tree], spec, operators=("drop-child",), workers=2)
+    assert serial.outcomes and [(o.mutant, o.status, o.killed_by) for o in serial.outcomes] == \
+        [(o.mutant, o.status, o.killed_by) for o in parallel.outcomes]
+
+
+def test_a_campaign_over_every_tree_of_the_repository_on_a_dask_cluster():
+    import distributed
+
+    trees = sorted(str(p) for p in [*ROOT.glob("trees/*.xml"), *ROOT.glob("trees/paper/*.xml")])
+    assert len(trees) == 4
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        on_dask = campaign(trees, operators=("swap-control",), limit=1,
+                           scheduler=cluster.scheduler_address, equivalence=False)
+    local = campaign(trees, operators=("swap-control",), limit=1, workers=1,
+                     equivalence=False)
+    assert [c.tree for c in on_dask] == trees
+    assert [[(o.mutant, o.status, o.killed_by) for o in c.outcomes] for c in on_dask] == \
+        [[(o.mutant, o.status, o.killed_by) for o in c.outcomes] for c in local]
+    assert all(len(c.outcomes) == 1 for c in on_dask)
