@@ -22,11 +22,12 @@ import os
 import time
 from dataclasses import dataclass
 
-from btverify import builtin_checks, engines
+from btverify import builtin_checks, engines, vacuity
 from btverify.builtin_checks import (
     CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
 )
 from btverify.compiler import compile_tree
+from btverify.coverage import coverage
 from btverify.trace.build import build_trace, source_line
 from btverify.trace.files import check_writable, write_trace
 from btverify.trace.model import NodeRef, Trace
@@ -55,8 +56,10 @@ class Options:
     """`properties`: names to check (empty: all). `max_states`: a limit per property,
     `timeout_s`: one for the whole run, unless `verify` is given a `Budget` (reaching one
     gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide
-    the built-in checks too (`btverify.builtin_checks`). `tick_mode`: the loop the application runs
-    (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are refused."""
+    the built-in checks too (`btverify.builtin_checks`). `tick_mode`: the loop the
+    application runs (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are
+    refused. `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
+    `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`)."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -66,6 +69,9 @@ class Options:
     trace_dir: str | None = None
     builtin_checks: bool = True
     tick_mode: str = "exactly-once"
+    fail_on: tuple[str, ...] = ()
+    coverage: bool = False
+    vacuity: bool = True
 
 
 @dataclass
@@ -117,12 +123,25 @@ def verify(tree_path: str, spec_path: str | None = None,
                                   alive)
                         for plan in plans]
         checked = [builtin_checks.translation(compilation, check) for check in builtins]
-    session = engines.Session([t.query for t in translations + checked])
+    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
+              for plan in plans if options.vacuity]
+    session = engines.Session([t.query for t in translations + checked]
+                              + [q for probe in probes for q in probe.queries()])
     run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
     results = [run.decide(_Subject.of(plan), t) for plan, t in zip(plans, translations)]
     builtin = [run.decide(_Subject.builtin(check, tree_path), t)
                for check, t in zip(builtins, checked)]
     results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
+    if options.vacuity:
+        try:
+            with budget.stage("deciding vacuity"):
+                limits = engines.Limits(options.max_states, budget.remaining())
+                results = [probe.judge(result, translation.query, session, limits)
+                           for result, translation, probe in zip(results, translations,
+                                                                  probes)]
+        except LimitReached as reached:
+            notes.append(ReportNote(f"vacuity not decided: {reached}"))
+    measured = _coverage(compilation, options, budget, notes)
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -130,7 +149,21 @@ def verify(tree_path: str, spec_path: str | None = None,
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
-        seconds=time.perf_counter() - started)
+        coverage=measured,
+        seconds=time.perf_counter() - started, fail_on=options.fail_on)
+
+
+def _coverage(compilation, options: Options, budget: Budget, notes: list[ReportNote]):
+    """`btverify.coverage` when asked for; None, with a note, when the budget runs out."""
+    if not options.coverage:
+        return None
+    try:
+        with budget.stage("measuring coverage"):
+            return coverage(compilation,
+                            engines.Limits(options.max_states, budget.remaining()))
+    except LimitReached as reached:
+        notes.append(ReportNote(f"coverage not measured: {reached}"))
+        return None
 
 
 def _refuse_tick_mode(mode: str) -> None:

@@ -6,7 +6,8 @@ the value beyond the range at the tick the counterexample ends with."""
 from __future__ import annotations
 
 from btverify.cli import main
-from btverify.counterexample import read_trace, replay
+from btverify.trace.jsonio import read_trace
+from btverify.trace.replay import replay
 from btverify.engines import Verdict
 from btverify.errors import InputError
 from btcpp_oracle import run_btcpp

@@ -1,13 +1,13 @@
 """`btverify check [TREE.xml|DIR]... [--spec FILE] [--property NAME]... [--engine
 auto|explicit] [--format FORMAT] [--output FILE] [--base-dir DIR] [--trace-dir DIR]
-[--max-states N] [--main-tree ID] [--no-builtin-checks] [--tick-mode MODE] [--jobs N] [--cache-dir DIR |
---no-cache]`: prove or refute the properties of specs on trees (`btverify.check.verify`,
+[--max-states N] [--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]
+[--fail-on vacuous] [--coverage] [--jobs N] [--cache-dir DIR | --no-cache]`: prove or refute the properties of specs on trees (`btverify.check.verify`,
 many trees through `btverify.batch`).
 
 No tree named: the `trees` of `[tool.btverify]` in pyproject.toml. Several trees are
 checked in parallel and reported together; the exit code is the worst of the trees':
 0 every property holds, 1 one is violated, 3 none violated but one is undecided (a limit
-was reached), 2 bad input, 4 internal error. `--format` choices come from the renderer
+was reached; with `--fail-on vacuous`, 1 also when one holds vacuously), 2 bad input, 4 internal error. `--format` choices come from the renderer
 registry (`btverify.report.formats`). The checker is imported when the command runs, so
 that building the command line stays cheap.
 """
@@ -65,6 +65,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              f"{DEFAULT_CACHE} when several trees are checked)")
     parser.add_argument("--no-cache", action="store_true", help="neither read nor write "
                                                                 "the cache")
+    parser.add_argument("--fail-on", action="append", choices=("vacuous",), default=[],
+                        help="exit 1 also when a property holds vacuously")
+    parser.add_argument("--coverage", action="store_true",
+                        help="also report what no run reaches: nodes never ticked, never "
+                             "RUNNING/SUCCESS/FAILURE, branches a Parallel never ticks "
+                             "again, entries never written")
 
 
 def _positive_int(text: str) -> int:
@@ -90,7 +96,8 @@ def run(args: argparse.Namespace) -> int:
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir,
-                      builtin_checks=args.builtin_checks, tick_mode=args.tick_mode)
+                      builtin_checks=args.builtin_checks, tick_mode=args.tick_mode,
+                      fail_on=tuple(args.fail_on), coverage=args.coverage)
     if args.trace_dir:
         check_output_dir(args.trace_dir, "--trace-dir", what="the trace directory")
     plan = targets(list(args.trees), args.spec, tuple(args.properties))

@@ -45,6 +45,7 @@ def _result(result: PropertyResult) -> dict:
         "nodes": [_node(n) for n in result.nodes],
         "trace": trace_json(result.trace) if result.trace else None,
         "trace_file": result.trace_file,
+        "vacuous": list(result.vacuous),
     }
 
 
@@ -58,7 +59,18 @@ def _tree(report: Report, cached: bool) -> dict:
         "properties": [_result(r) for r in report.results],
         "builtin_checks": [_result(r) for r in report.builtin],
         "tick_mode": report.tick_mode,
+        "coverage": _coverage(report.coverage),
     }
+
+
+def _coverage(coverage) -> dict | None:
+    if coverage is None:
+        return None
+    return {"goals": coverage.goals, "undecided": list(coverage.undecided),
+            "findings": [{"file": f.location.file, "line": f.location.line,
+                          "column": f.location.column, "severity": f.severity,
+                          "rule": f.rule, "message": f.message}
+                         for f in coverage.findings]}
 
 
 def _failure(failure: TreeFailure) -> dict:
@@ -102,7 +114,7 @@ def _property_result(p: dict) -> PropertyResult:
         assumptions=tuple(p["assumptions"]),
         nodes=tuple(NodeRef(n["path"], n["id"], _location(n), n["xml"]) for n in p["nodes"]),
         trace=None if p["trace"] is None else trace_from_json(p["trace"], ""),
-        trace_file=p["trace_file"])
+        trace_file=p["trace_file"], vacuous=tuple(p.get("vacuous", ())))
 
 
 def tree_json(report: Report) -> dict:

@@ -48,7 +48,8 @@ class PropertyResult:
     (an accepting-cycle search under `assumptions`). `states`/`transitions` count what the
     engine explored; `sliced` says what the cone of influence removed; `reason` why a
     verdict is UNKNOWN. `trace` is the replayed counterexample of a violation, and
-    `trace_file` where it was written, if anywhere.
+    `trace_file` where it was written, if anywhere. `vacuous` gives the reasons a
+    property that HOLDS holds for no reason (`btverify.vacuity`), empty if none.
     """
 
     name: str
@@ -68,6 +69,7 @@ class PropertyResult:
     nodes: tuple[NodeRef, ...] = ()
     trace: Trace | None = None
     trace_file: str | None = None
+    vacuous: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,8 @@ class Report:
     """Every property checked on one tree. `builtin` holds the verdicts of the built-in
     checks (`btverify.builtin_checks`), reported like properties. `havoc` lists the nodes
     without a model (over-approximated: any outcome), `notes` what the loader and compiler
-    assumed, `tick_mode` the tree's tick loop that was verified."""
+    assumed, `tick_mode` the tree's tick loop that was verified. `fail_on` ("vacuous")
+    lists what else makes the exit code 1."""
 
     tree: str
     spec: str
@@ -89,6 +92,9 @@ class Report:
     extra: dict = field(default_factory=dict)
     builtin: tuple[PropertyResult, ...] = ()
     tick_mode: str = "tickExactlyOnce"
+    fail_on: tuple[str, ...] = ()
+    coverage: object = None
+    """`btverify.coverage.Coverage` when asked for (`--coverage`), else None."""
 
     @property
     def verdicts(self) -> tuple[PropertyResult, ...]:
@@ -97,9 +103,12 @@ class Report:
 
     @property
     def exit_code(self) -> int:
-        """1 if a property is violated, else 3 if one is undecided, else 0."""
+        """1 if a property is violated (or vacuous, with `fail_on` "vacuous"), else 3
+        if one is undecided, else 0."""
         verdicts = {r.verdict for r in self.verdicts}
         if Verdict.VIOLATED in verdicts:
+            return EXIT_VIOLATED
+        if "vacuous" in self.fail_on and any(r.vacuous for r in self.results):
             return EXIT_VIOLATED
         if Verdict.UNKNOWN in verdicts:
             return EXIT_INCONCLUSIVE

@@ -38,6 +38,8 @@ def render_tree(report: Report, cached: bool = False) -> list[str]:
                              "for that tick are not checked)")
             if result.trace_file:
                 lines.append(f"trace written to {result.trace_file}")
+    if report.coverage is not None:
+        lines.extend(_coverage(report.coverage))
     lines.append("")
     lines.append(_summary(list(report.verdicts), report.seconds))
     return lines
@@ -65,14 +67,26 @@ def render(run: RunReport, options: RenderOptions = RenderOptions()) -> str:
 
 def _summary(results: list[PropertyResult], seconds: float) -> str:
     counts = {v: sum(r.verdict is v for r in results) for v in Verdict}
-    return (f"{counts[Verdict.HOLDS]} hold, {counts[Verdict.VIOLATED]} violated, "
+    vacuous = sum(bool(r.vacuous) for r in results)
+    return (f"{counts[Verdict.HOLDS]} hold{f' ({vacuous} vacuous)' if vacuous else ''}, "
+            f"{counts[Verdict.VIOLATED]} violated, "
             f"{counts[Verdict.UNKNOWN]} unknown ({seconds:.2f}s)")
+
+
+def _coverage(coverage) -> list[str]:
+    lines = ["", f"coverage: {coverage.goals} goals, {len(coverage.findings)} never reached"]
+    lines += [f"{f.location}: {f.severity}: {f.message} [{f.rule}]" for f in coverage.findings]
+    lines += [f"undecided (a limit was reached): {goal}" for goal in coverage.undecided]
+    return lines
 
 
 def _headline(result: PropertyResult) -> str:
     stats = (f"{result.kind}, {result.engine}, {result.states} states, "
              f"{result.seconds:.2f}s")
-    line = f"{result.verdict.value:<9} {result.name}  ({stats})"
+    verdict = "HOLDS (vacuous)" if result.vacuous else result.verdict.value
+    line = f"{verdict:<9} {result.name}  ({stats})"
+    for reason in result.vacuous:
+        line += f"\n          vacuous: {reason}"
     if result.assumptions:
         line += f"\n          under: {', '.join(result.assumptions)}"
     if result.verdict is Verdict.UNKNOWN and result.reason:
