@@ -38,8 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write the report here (only replacing a previous report)")
     parser.add_argument("--max-states", type=_positive_int, metavar="N",
                         help="per property and mutant (then UNKNOWN)")
-    parser.add_argument("--timeout", type=float, metavar="S",
-                        help="seconds per property and mutant (then UNKNOWN)")
+    parser.add_argument("--mutant-timeout", type=_positive_float, metavar="S",
+                        help="seconds per property and mutant (then UNKNOWN); --timeout "
+                             "bounds the whole command")
     parser.add_argument("--no-equivalence", action="store_true",
                         help="do not look for equivalent mutants among the survivors")
 
@@ -51,6 +52,14 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _positive_float(text: str) -> float:
+    from btverify.limits import UsageError, parse_timeout
+    try:
+        return parse_timeout(text)
+    except UsageError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
 def run(args: argparse.Namespace) -> int:
     from btverify.mutate import OPERATORS, campaign
     from btverify.mutate.report import MARKER, RENDERERS, exit_code
@@ -58,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     campaigns = campaign(list(args.trees), args.spec,
                          operators=tuple(args.operators) or OPERATORS, limit=args.limit,
                          workers=args.workers, scheduler=args.scheduler,
-                         max_states=args.max_states, timeout_s=args.timeout,
+                         max_states=args.max_states, timeout_s=args.mutant_timeout,
                          equivalence=not args.no_equivalence)
     content = RENDERERS[args.format](campaigns)
     if args.output:
