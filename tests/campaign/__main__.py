@@ -1,20 +1,27 @@
-"""`python -m tests.campaign --minutes M`: the differential tests with random seeds until
-the budget is spent.
+"""`python -m tests.campaign --minutes M`: the soundness campaign, until the budget is spent.
 
-Each round runs the differential test files under the `campaign` hypothesis profile with a
-fresh seed (printed, so a round can be re-run with `--seed`). A failing round's output,
-with its falsifying example, is kept under `--found` (default `tests/campaign/found/`);
-the example goes into the test as an `@example` so that the suite replays it for ever.
-Exit status 0 when every round passed, 1 otherwise.
+1. The check-level differential test (`differential.check_case`) on random cases, seeds
+   counting up from `--seed` (random by default), for `--check-share` of the budget. Each
+   case is four tree/property pairs; a case with a finding is written, with its findings,
+   to `--found`/case-SEED.json. Copied into `tests/campaign/regressions/`, the suite
+   replays it on every run (`tests/test_check_differential.py`).
+2. Rounds of the other differential test files under the `campaign` hypothesis profile,
+   each with a fresh seed (printed; `pytest --hypothesis-seed=S` with
+   `BTVERIFY_HYPOTHESIS_PROFILE=campaign` re-runs one). A failing round's output, with
+   its shrunk falsifying example, goes to `--found`/seed-SEED.log; the example goes into
+   the test as an `@example`, so that the suite replays it for ever.
+Exit status 0 when nothing failed, 1 otherwise.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import random
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -34,10 +41,12 @@ def arguments(argv: list[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="python -m tests.campaign", description=__doc__)
     parser.add_argument("--minutes", type=float, required=True, help="time budget")
     parser.add_argument("--seed", type=int, help="seed of the first round (default: random)")
-    parser.add_argument("--tests", nargs="+", default=list(DIFFERENTIAL_TESTS),
+    parser.add_argument("--tests", nargs="*", default=list(DIFFERENTIAL_TESTS),
                         help="test files under tests/ to run")
     parser.add_argument("--found", type=Path, default=TESTS / "campaign" / "found",
                         help="directory for the output of failing rounds")
+    parser.add_argument("--check-share", type=float, default=0.6,
+                        help="part of the budget for the check-level differential test")
     return parser.parse_args(argv)
 
 
@@ -54,12 +63,52 @@ def run_round(files: list[str], seed: int, seconds: float) -> subprocess.Complet
         return subprocess.CompletedProcess(command, None, output or "", "")
 
 
+def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
+    """Random check-level cases for `seconds`; returns the number of failing cases."""
+    sys.path.insert(0, str(TESTS))
+    from campaign.differential import check_case
+    from campaign.trees import case_to_json, random_case
+
+    deadline = time.monotonic() + seconds
+    counts: dict[str, int] = {}
+    cases = failed = refused = engine_runs = 0
+    seed = first_seed
+    with tempfile.TemporaryDirectory() as workdir:
+        while time.monotonic() < deadline:
+            case = random_case(seed)
+            outcome = check_case(case, workdir)
+            cases += 1
+            engine_runs += outcome.engine_runs
+            refused += outcome.refused is not None
+            for verdict in outcome.verdicts.values():
+                counts[verdict] = counts.get(verdict, 0) + 1
+            if outcome.findings:
+                failed += 1
+                found.mkdir(parents=True, exist_ok=True)
+                (found / f"case-{seed}.json").write_text(json.dumps(
+                    dict(case_to_json(case), findings=outcome.findings), indent=1))
+                print(f"case {seed}: {len(outcome.findings)} finding(s): "
+                      f"{outcome.findings[0][:300]}", flush=True)
+            if cases % 100 == 0:
+                print(f"{cases} cases, {sum(counts.values())} pairs so far", flush=True)
+            seed = (seed + 1) % 2**32
+    pairs = sum(counts.values())
+    print(f"check-level differential: seeds {first_seed}..{seed - 1}: {cases} cases, "
+          f"{pairs} tree/property pairs judged ({', '.join(f'{v} {k}' for k, v in sorted(counts.items()))}), "
+          f"{refused} cases refused by btverify, {engine_runs} runs replayed on BT.CPP, "
+          f"{failed} cases with findings", flush=True)
+    return failed
+
+
 def main(argv: list[str] | None = None) -> int:
     options = arguments(argv)
-    deadline = time.monotonic() + 60 * options.minutes
+    budget = 60 * options.minutes
+    started = time.monotonic()
     seed = options.seed if options.seed is not None else random.SystemRandom().randrange(2**32)
-    failed = rounds = 0
-    while time.monotonic() < deadline:
+    failed = check_campaign(seed, budget * options.check_share, options.found)
+    deadline = started + budget
+    rounds = 0
+    while time.monotonic() < deadline and options.tests:
         result = run_round(options.tests, seed, deadline - time.monotonic())
         if result.returncode is None:
             print(f"seed {seed}: budget spent during the round (not counted)")
@@ -72,7 +121,8 @@ def main(argv: list[str] | None = None) -> int:
             options.found.mkdir(parents=True, exist_ok=True)
             (options.found / f"seed-{seed}.log").write_text(result.stdout + result.stderr)
         seed = (seed + 1) % 2**32
-    print(f"{rounds} rounds, {failed} failed" + (f"; output in {options.found}" if failed else ""))
+    print(f"{rounds} hypothesis rounds; {failed} failures"
+          + (f"; output in {options.found}" if failed else ""))
     return 1 if failed else 0
 
 
