@@ -2,7 +2,7 @@
 
 Each case (`tests/campaign/trees.py`) is a random tree over every builtin node, custom
 leaves with free or guarded outcomes, a custom leaf without a model, pre/post
-conditions and a SubTree with remapping, with four random properties (safety over
+conditions and a SubTree with remapping, with eight random properties (safety over
 statuses, events and entries with past operators; a response, recurrence or
 eventuality under fairness assumptions). `btverify.check.verify` decides them, and
 `tests/campaign/differential.py` judges every verdict: a HOLDS of a safety property

@@ -36,6 +36,9 @@ from .trees import ENTRIES, Case
 
 DEPTH = 6
 ENGINE_RUNS = 12
+MAX_LAYER = 200
+"""Most distinct executor states kept per tick; beyond it the search stops there and
+the case counts as searched to that depth (never as searched to DEPTH)."""
 HAVOC_IDS = ("Free",)
 
 
@@ -96,7 +99,7 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     sensors = sorted(set().union(set(), *(sensors_of(formulas[name])
                                           for name, _, _ in searched)))
     search = explore(tree, env, [monitor for _, _, monitor in searched], depth, sensors,
-                     entries, HAVOC_IDS)
+                     entries, HAVOC_IDS, max_layer=MAX_LAYER)
     outcome.searched_depth = search.depth
     for k, (name, verdict, _) in enumerate(searched):
         path = search.violations.get(k)

@@ -5,7 +5,7 @@ ever, as long as this file does not change), a `Case`: a BT.CPP 4 document over 
 builtin node (controls, decorators, leaves, SubTrees with `{key}`/literal/`_autoremap`
 remapping, pre/post-condition attributes), custom leaves of the three kinds with models
 whose outcomes are free or guarded by sensors and entries, a custom leaf without a model
-(havoc), and the spec TOML with 4 properties (safety over statuses, events and entries
+(havoc), and the spec TOML with `PROPERTIES` properties (safety over statuses, events and entries
 with past operators; response/recurrence properties under fairness assumptions).
 
 The scripts stay inside what the spec's domains and BT.CPP's types agree on (integers in
@@ -23,6 +23,9 @@ from dataclasses import dataclass
 from .formulas import Formula, Vocabulary, random_liveness, random_safety, render
 
 TICK_MS = 100
+PROPERTIES = 8
+"""Properties per case (the last two liveness): they share one compilation and one
+executor search."""
 HAVOC_CONTROLS = False
 """Generate custom control nodes without a model (`Mystery`, with children). Off until
 btverify over-approximates them (issue 8, item 1) and the executor search can drive
@@ -325,8 +328,8 @@ def random_case(seed: int) -> Case:
         Formula("F", (Formula("!", (Formula("running", (name,)),)),)))),)))
         for k, name in enumerate(builder.async_names)]
     properties = []
-    for k in range(4):
-        if k < 3:
+    for k in range(PROPERTIES):
+        if k < PROPERTIES - 2:
             properties.append((f"p{k}", random_safety(rng, vocabulary), ()))
         else:
             properties.append((f"p{k}", random_liveness(rng, vocabulary),
