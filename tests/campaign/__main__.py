@@ -105,7 +105,9 @@ def main(argv: list[str] | None = None) -> int:
     budget = 60 * options.minutes
     started = time.monotonic()
     seed = options.seed if options.seed is not None else random.SystemRandom().randrange(2**32)
-    failed = check_campaign(seed, budget * options.check_share, options.found)
+    failed = 0
+    if options.check_share > 0:
+        failed = check_campaign(seed, budget * options.check_share, options.found)
     deadline = started + budget
     rounds = 0
     while time.monotonic() < deadline and options.tests:

@@ -4,7 +4,7 @@
 * every HOLDS of a safety property: the bounded exhaustive search on the reference
   executor (`explore`, all leaf outcomes and sensor values in every tick, `DEPTH` ticks)
   must find no run that falsifies it; where the case runs in the real engine, the
-  search's runs (every final run, up to `ENGINE_RUNS`) must show the same on
+  search's runs (`ENGINE_RUNS` of its final runs, evenly spread) must show the same on
   behaviortreepy as on the executor, so that no violation exists there either;
 * every VIOLATED: the counterexample, replayed on the executor from its choices, must
   run (no error) and, for a safety property, falsify the formula at its last tick, as
@@ -48,6 +48,8 @@ class Outcome:
 
     seed: int
     verdicts: dict[str, str] = field(default_factory=dict)
+    built_in: dict[str, str] = field(default_factory=dict)
+    """Verdicts of checks btverify adds by itself (never throws, ...): not judged here."""
     refused: str | None = None
     searched_depth: int = 0
     engine_runs: int = 0
@@ -88,6 +90,9 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     entries = tuple(ENTRIES)
     lengths = {}
     for result in report.results:
+        if result.name not in formulas:
+            outcome.built_in[result.name] = result.verdict.name
+            continue
         outcome.verdicts[result.name] = result.verdict.name
         if result.verdict is Verdict.VIOLATED:
             lengths[result.name] = len(result.trace.steps)
@@ -116,7 +121,8 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
                 f"counterexample, and the executor search to {search.depth} ticks finds "
                 "no run that falsifies it")
     if case.real_engine:
-        for path in search.finals[:engine_runs]:
+        stride = max(1, len(search.finals) // engine_runs)
+        for path in search.finals[::stride][:engine_runs]:
             outcome.engine_runs += 1
             difference = differences(case.xml, tree, env, path)
             if difference is not None:

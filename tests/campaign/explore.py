@@ -161,9 +161,26 @@ def _reachable_immutables(*roots) -> dict[int, object]:
     return seen
 
 
+_OPAQUE = object()
+
+
+def _canonical(value):
+    """A hashable form of a primitive or a container of primitives; `_OPAQUE` for the
+    rest (references to other nodes, blackboards, the runtime: fingerprinted apart)."""
+    if isinstance(value, _PRIMITIVE):
+        return value
+    if isinstance(value, (list, tuple)):
+        items = tuple(_canonical(item) for item in value)
+        return _OPAQUE if _OPAQUE in items else ("seq", items)
+    if isinstance(value, (set, frozenset)):
+        items = [_canonical(item) for item in value]
+        return _OPAQUE if _OPAQUE in items else ("set", tuple(sorted(items, key=repr)))
+    return _OPAQUE
+
+
 def _fingerprint(executor: Executor, scopes: list[int], world: dict) -> tuple:
-    nodes = tuple(tuple(sorted((key, value) for key, value in vars(node).items()
-                               if isinstance(value, _PRIMITIVE)))
+    nodes = tuple(tuple(sorted((key, form) for key, value in vars(node).items()
+                               if (form := _canonical(value)) is not _OPAQUE))
                   for node in executor.nodes)
     boards = tuple(tuple(sorted((key, entry.type, repr(entry.value), entry.value_type,
                                  entry.sequence_id)
