@@ -23,7 +23,7 @@ import pytest
 
 from campaign.differential import check_case
 from campaign.explore import explore
-from campaign.formulas import Formula, Observation, PastMonitor
+from campaign.formulas import Formula, Observation, PastMonitor, holds_on_lasso
 from campaign.trees import case_from_json, random_case
 
 SUITE_SEEDS = range(80)
@@ -74,6 +74,23 @@ def test_the_past_monitor_follows_the_table_of_the_property_language():
     assert values(Formula("S", (Formula("!", (ticked,)), ticked))) == [True, True, True, True]
     assert values(Formula("S", (ticked, Formula("!", (ticked,))))) == \
         [False, True, True, True]
+
+
+def test_lasso_values_follow_the_loop_forever():
+    ticked = Formula("ticked", ("a",))
+    idle, busy = _obs(), _obs(ticked=True)
+    eventually = Formula("G", (Formula("F", (ticked,)),))
+    assert holds_on_lasso(eventually, [busy], [idle]) is False
+    assert holds_on_lasso(eventually, [idle], [idle, busy]) is True
+    assert holds_on_lasso(Formula("F", (ticked,)), [busy], [idle]) is True
+    once_then_never = Formula("G", (Formula("->", (Formula("Y", (ticked,)),
+                                                   Formula("!", (ticked,)))),))
+    assert holds_on_lasso(once_then_never, [busy], [idle]) is True
+    assert holds_on_lasso(once_then_never, [], [busy]) is False
+    response = Formula("G", (Formula("->", (Formula("O", (ticked,)),
+                                            Formula("F", (Formula("!", (ticked,)),)))),))
+    assert holds_on_lasso(response, [idle, busy], [busy]) is False
+    assert holds_on_lasso(response, [busy], [busy, idle]) is True
 
 
 def test_the_executor_search_finds_a_violation_a_few_ticks_deep(tmp_path):

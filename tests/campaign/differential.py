@@ -13,9 +13,10 @@
 * an `InternalError` of btverify (an unreplayable counterexample, a crash) is a finding;
   an `InputError` (btverify refusing the case) is counted, not judged.
 
-A liveness HOLDS is not refuted by a bounded search (a counterexample is infinite); its
-run prefixes are still compared with the real engine through the safety properties'
-search of the same case.
+A lasso counterexample (liveness) must also satisfy its assumptions and falsify the
+formula on prefix·loop^ω (`formulas.holds_on_lasso`). A liveness HOLDS is not refuted
+by a bounded search (a counterexample is infinite); the runs of the tree are still
+compared with the real engine through the safety properties' search of the same case.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from btverify.loader import load
 from btverify.spec.load import load as load_spec
 from .engine_replay import differences, replay_trace
 from .explore import explore
-from .formulas import PastMonitor, is_past, render, sensors_of
+from .formulas import PastMonitor, holds_on_lasso, is_past, render, sensors_of
 from .trees import ENTRIES, Case
 
 DEPTH = 6
@@ -141,8 +142,10 @@ def _judge_violation(case, tree, env, result, formula, entries, outcome) -> None
         outcome.findings.append(f"{where}: the counterexample raises on the executor: "
                                 f"{steps[-1].error}")
         return
+    if trace.is_lasso:
+        _judge_lasso(case, result, formula, steps, trace, outcome, where)
     monitor = _monitor_of(formula)
-    if monitor is not None:
+    if monitor is not None and not trace.is_lasso:
         state, value = None, True
         for step in steps:
             state, value = monitor.step(state, step.observation)
@@ -155,3 +158,19 @@ def _judge_violation(case, tree, env, result, formula, entries, outcome) -> None
         if difference is not None:
             outcome.findings.append(f"{where}: the counterexample does not replay on "
                                     f"BT.CPP: {difference}")
+
+
+def _judge_lasso(case, result, formula, steps, trace, outcome, where) -> None:
+    """A lasso must satisfy the assumptions it was checked under and falsify the
+    formula, evaluated on prefix·loop^ω by `holds_on_lasso`."""
+    start, length = trace.loop_start, len(trace.steps)
+    prefix = [step.observation for step in steps[:start]]
+    loop = [step.observation for step in steps[start:length]]
+    assumptions = dict(case.assumptions)
+    for name in result.assumptions:
+        if holds_on_lasso(assumptions[name], prefix, loop) is False:
+            outcome.findings.append(f"{where}: the lasso violates assumption {name} = "
+                                    f"{render(assumptions[name])}")
+    if holds_on_lasso(formula, prefix, loop) is True:
+        outcome.findings.append(f"{where}: the formula holds on the lasso "
+                                f"(prefix {start} ticks, loop {length - start})")

@@ -219,3 +219,51 @@ def random_liveness(rng: random.Random, vocabulary: Vocabulary) -> Formula:
     if shape == "recurrence":
         return Formula("G", (Formula("F", (q,)),))
     return Formula("F", (q,))
+
+
+def holds_on_lasso(formula: Formula, prefix: list[Observation], loop: list[Observation],
+                   max_rounds: int = 16) -> bool | None:
+    """The value at position 0 of `formula` on the infinite run prefix·loop^ω, for the
+    shapes the campaign draws: past formulas under `G` and `F`, and `G (p -> F q)`.
+    Past subformulas are evaluated by unrolling the loop until their monitor state at
+    its start repeats (None if it has not after `max_rounds` rounds)."""
+    pasts = sorted({node for node in postorder(formula) if is_past(node)}, key=render)
+    monitors = {p: PastMonitor(p) for p in pasts}
+    states = {p: None for p in pasts}
+    values: list[dict] = []
+    for obs in prefix:
+        values.append(_step_all(monitors, states, obs))
+    seen: dict[tuple, int] = {}
+    for _ in range(max_rounds):
+        key = tuple(states[p] for p in pasts)
+        if key in seen:
+            start = seen[key]
+            return _future_value(formula, values, start)
+        seen[key] = len(values)
+        for obs in loop:
+            values.append(_step_all(monitors, states, obs))
+    return None
+
+
+def _step_all(monitors, states, obs) -> dict:
+    out = {}
+    for p, monitor in monitors.items():
+        states[p], out[p] = monitor.step(states[p], obs)
+    return out
+
+
+def _future_value(f: Formula, values: list[dict], loop_start: int) -> bool:
+    """`f` at position 0 of the lasso values[0..], looping back to `loop_start`."""
+    def at(g: Formula, i: int) -> bool:
+        if g in values[i]:
+            return values[i][g]
+        later = range(min(i, loop_start), len(values))   # in the loop: all of it
+        if g.op == "F":
+            return any(at(g.args[0], j) for j in later)
+        if g.op == "G":
+            return all(at(g.args[0], j) for j in later)
+        if g.op == "!":
+            return not at(g.args[0], i)
+        a, b = at(g.args[0], i), at(g.args[1], i)
+        return {"&&": a and b, "||": a or b, "->": (not a) or b}[g.op]
+    return at(f, 0)
