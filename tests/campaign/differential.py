@@ -85,6 +85,9 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     except InternalError as error:
         outcome.findings.append(f"btverify internal error: {error}")
         return outcome
+    except Exception as error:  # a crash of btverify on valid input: exit 4 for a user
+        outcome.findings.append(f"btverify crashed: {type(error).__name__}: {error}")
+        return outcome
     env = load_spec(spec_path)
     tree = expand(load(tree_path), env.main_tree)
     formulas = {name: formula for name, formula, _ in case.properties}
