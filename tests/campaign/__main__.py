@@ -2,7 +2,8 @@
 
 1. The check-level differential test (`differential.check_case`) on random cases, seeds
    counting up from `--seed` (random by default), for `--check-share` of the budget. Each
-   case is four tree/property pairs; a case with a finding is written, with its findings,
+   case is `trees.PROPERTIES` tree/property pairs; a case with a finding (or on which the
+   harness itself fails) is written, with its findings,
    to `--found`/case-SEED.json. Copied into `tests/campaign/regressions/`, the suite
    replays it on every run (`tests/test_check_differential.py`).
 2. Rounds of the other differential test files under the `campaign` hypothesis profile,
@@ -66,7 +67,7 @@ def run_round(files: list[str], seed: int, seconds: float) -> subprocess.Complet
 def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
     """Random check-level cases for `seconds`; returns the number of failing cases."""
     sys.path.insert(0, str(TESTS))
-    from campaign.differential import check_case
+    from campaign.differential import Outcome, check_case
     from campaign.trees import case_to_json, random_case
 
     deadline = time.monotonic() + seconds
@@ -76,7 +77,10 @@ def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
     with tempfile.TemporaryDirectory() as workdir:
         while time.monotonic() < deadline:
             case = random_case(seed)
-            outcome = check_case(case, workdir)
+            try:
+                outcome = check_case(case, workdir)
+            except Exception as error:  # the harness's own failure: kept like a finding
+                outcome = Outcome(seed, findings=[f"harness error: {error!r}"])
             cases += 1
             engine_runs += outcome.engine_runs
             refused += outcome.refused is not None
