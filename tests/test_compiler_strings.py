@@ -54,7 +54,7 @@ def narrow_strings(env):
 def test_other_compared_with_an_unlisted_constant_may_be_equal(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <SetBlackboard output_key="s0" value="c"/>
+      <Script code="s0 := 'c'"/>
       <ScriptCondition code="s0 == 'c'"/>
     </Sequence>""")
     assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS", "FAILURE"}
@@ -63,7 +63,7 @@ def test_other_compared_with_an_unlisted_constant_may_be_equal(tmp_path):
 def test_switch_on_other_may_take_an_unlisted_case(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <SetBlackboard output_key="s0" value="c"/>
+      <Script code="s0 := 'c'"/>
       <Switch2 variable="{s0}" case_1="c" case_2="a">
         <AlwaysSuccess/><AlwaysFailure/><AlwaysFailure/>
       </Switch2>
@@ -83,7 +83,7 @@ def test_two_others_may_be_different_strings(tmp_path):
 def test_a_listed_string_is_compared_exactly(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <SetBlackboard output_key="s0" value="d"/>
+      <Script code="s0 := 'd'"/>
       <ScriptCondition code="s0 == 'a' || s0 == 'b'"/>
     </Sequence>""")
     assert root_results(tree, environment({})) == {"FAILURE"}
@@ -222,8 +222,8 @@ def range_errors(tree, env) -> list[str]:
 
 COPY_B = """
     <Sequence>
-      <SetBlackboard output_key="s0" value="b"/>
-      <SetBlackboard output_key="s1" value="{s0}"/>
+      <Script code="s0 := 'b'"/>
+      <Script code="s1 := s0"/>
       <ScriptCondition code="s1 == 'b'"/>
     </Sequence>"""
 
@@ -239,8 +239,8 @@ def test_other_of_a_narrower_domain_may_be_a_string_the_wider_one_lists(tmp_path
 def test_other_of_a_narrower_domain_is_never_a_string_it_lists(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <SetBlackboard output_key="s0" value="b"/>
-      <SetBlackboard output_key="s1" value="{s0}"/>
+      <Script code="s0 := 'b'"/>
+      <Script code="s1 := s0"/>
       <ScriptCondition code="s1 != 'a'"/>
     </Sequence>""")
     env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
@@ -303,7 +303,7 @@ def test_a_closed_domain_compiles_and_holds_its_listed_strings(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
       <Script code="s0 := 'b'"/>
-      <SetBlackboard output_key="s1" value="{s0}"/>
+      <Script code="s1 := s0"/>
       <ScriptCondition code="s1 == 'b'"/>
     </Sequence>""")
     closed = EnumDomain(("a", "b", "c"), open=False)

@@ -15,11 +15,6 @@ string a closed domain does not list) is a limit of the abstraction, not of BT.C
 comparison ends in that tick, before anything else of it is compared. Otherwise a tick
 in which the system's error flag rises must be one in which the executor raises, and
 the other way round; the comparison ends there.
-
-`KNOWN_GAPS` lists the disagreements the compiler does not model yet, each by the
-executor's message: a tick in which the executor raises one of them and the system has
-no error ends the comparison as that gap (a hypothesis `event`, shown in the
-statistics), never as an agreement.
 """
 
 from __future__ import annotations
@@ -44,14 +39,6 @@ from ts_strategies import Case, cases, document, environment
 
 DATA = Path(__file__).parent / "data" / "engine"
 TICKS = 10
-
-KNOWN_GAPS = {
-    "entry value type": "once declared, the type of a port shall not change",
-}
-"""Gap -> the executor's message. "entry value type": the C++ type of an entry's value
-(an int from outside, a long written by a script) is not modelled, so copying a value
-through SubTree remapping into an entry of another type raises in BT.CPP, not in the
-system (`test_copying_a_long_into_an_int_entry_is_a_type_error`)."""
 
 _OPS = {
     Op.NOT: lambda a: not a, Op.AND: lambda *a: all(a), Op.OR: lambda *a: any(a),
@@ -225,7 +212,7 @@ def executor_entry(executor: Executor, name: str):
 
 def run_case(tree, env, picks, custom_ids=()) -> str:
     """Walk the system along `picks` and replay on the executor, comparing every tick.
-    Returns how the comparison ended ("end", "error", "range", "known gap: <name>")."""
+    Returns how the comparison ended ("end", "error", "range")."""
     comp = compile_tree(tree, env)
     for inst in tree.nodes:
         for kind in ("ticked", "started", "halted"):
@@ -270,11 +257,6 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
         record = executor.tick()
         if out_of_range:
             return "range"
-        if record.error is not None and not fired:
-            gap = next((name for name, message in KNOWN_GAPS.items()
-                        if message in record.error.message), None)
-            if gap is not None:
-                return f"known gap: {gap}"
         if record.error is not None or fired:
             assert record.error is not None, \
                 f"tick {tick}: the system says {fired[0].message}, the executor ran on"
@@ -326,7 +308,6 @@ def test_random_trees_agree(case, picks, tmp_path):
     event(run_case(tree, case.env, picks, case.custom_ids))
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: entry value type (KNOWN_GAPS)")
 def test_copying_a_long_into_an_int_entry_is_a_type_error(tmp_path):
     """i0 holds an int from outside; the script writes u0 as a long; SetBlackboard copies
     it through the SubTree's remapping into i0: BT.CPP raises, the system must too."""

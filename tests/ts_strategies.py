@@ -23,9 +23,10 @@ dynamic types agree (DESIGN.md): integer entries hold integers, booleans come fr
 comparisons and `true`/`false`, strings are compared and assigned as strings;
 SetBlackboard literals go to string entries. Entries that an UnsetBlackboard removes are
 never watched (the compiler refuses that combination, `btverify.compiler.entries`).
-Integer entries hold ints from outside (`INITIAL`) and longs written by scripts, and
-SubTrees copy between them: the type error BT.CPP raises there is not modelled yet, and
-is drawn anyway (the differential test's `KNOWN_GAPS`, "entry value type").
+Integer entries hold ints from outside (`INITIAL`) and longs or doubles written by
+scripts, and SetBlackboard and SubTrees copy between them: the compiler models the
+C++ type of every entry (`btverify.compiler.entries`), so the type errors BT.CPP raises
+there are drawn and compared like any other.
 """
 
 from __future__ import annotations

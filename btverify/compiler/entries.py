@@ -18,6 +18,15 @@ becomes set by every write and absent by `UnsetBlackboard`. The compiler keeps a
 than set; the value variable `bb.<entry>` of an entry that is not set holds its sort's
 first value, so that states do not differ by what cannot be read.
 
+Types (SEMANTICS.md §9, src/blackboard.cpp): BT.CPP keeps with each entry the type it
+was declared with (`declared.<entry>`: `BT::AnyTypeAllowed` for an entry created by a
+script or by a string written from outside, `BT::Any` after SetBlackboard wrote into such
+an entry, else the C++ type that fixed it) and the C++ type of the value it holds
+(`held.<entry>`, sort `HELD`: an `int` from outside, a script's `long` or `double`, ...,
+"none" without a value). Both are state, so that a copy of a `long` into an `int`
+entry is the error it is in BT.CPP, and a condition or a Switch reads the value as its
+type says.
+
 Watchers (WasEntryUpdated, SkipUnlessUpdated, WaitValueUpdate) compare the entry's
 sequence id, which every write increments, with the one they saw last. The compiler
 keeps one flag `updated.<watcher uid>` per watcher: "written since this node last
@@ -41,6 +50,29 @@ from btverify.ir.expr import EnumSort, Expr
 from btverify.spec.model import Environment
 
 PRESENCE = EnumSort("presence", ("absent", "empty", "set"))
+HELD = EnumSort("held type", ("none", "int", "long", "double", "bool", "std::string"))
+"""The C++ type of the value an entry holds ("none": no value)."""
+WEAK = "BT::AnyTypeAllowed"
+ANY = "BT::Any"
+FIXED_DECLARED = (WEAK, ANY, "int", "long", "double", "bool", "std::string")
+
+
+def declared_of(cpp_type: str | None) -> str:
+    """The declared type BT.CPP keeps for an entry created with `cpp_type`."""
+    return WEAK if cpp_type in (None, WEAK, "") else cpp_type
+
+
+def strongly_typed(declared: str) -> bool:
+    return declared not in (WEAK, ANY)
+
+
+def initial_held(value) -> str:
+    """The C++ type a spec's initial value is written with (`Blackboard::set<T>`)."""
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, int):
+        return "int"
+    return "std::string"
 
 EntryKey = tuple[int, str]
 """(scope, key): scope 0 is the root blackboard, else the uid of a SubTree instance."""
@@ -73,12 +105,15 @@ class Entries:
     the remapping (`ScriptCompiler.resolve`); `port_entries` and `removable` are the
     entries created by ports at build time and those an UnsetBlackboard can remove."""
 
-    def __init__(self, c: TickContext, env: Environment, port_entries: set[EntryKey],
-                 removable: set[EntryKey]):
+    def __init__(self, c: TickContext, env: Environment, port_entries: dict[EntryKey, str],
+                 removable: set[EntryKey], clearable: set[EntryKey] = frozenset()):
         self.c = c
         self.env = env
         self.port_entries = port_entries
         self.removable = removable
+        self.clearable = clearable
+        self.declared_sort = EnumSort("declared type", tuple(dict.fromkeys(
+            FIXED_DECLARED + tuple(declared_of(t) for t in port_entries.values()))))
         self.watchers: dict[EntryKey, list[Watcher]] = {}
         self.watcher_of: dict[int, Watcher] = {}  # by uid of the watching node
 
@@ -101,15 +136,61 @@ class Entries:
         sort = domain_sort(name, domain)
         label = f"blackboard entry {key}" + (f" (scope {scope})" if scope else "")
         if self.initially_set(entry):
-            initial, presence = value_of(sort, self.env.blackboard[key]), "set"
+            value = self.env.blackboard[key]
+            initial, presence = value_of(sort, value), "set"
+            held = initial_held(value)
+            declared = WEAK if held == "std::string" else held
         else:
             initial = sort.values()[0]
             presence = "empty" if entry in self.port_entries else "absent"
+            held, declared = "none", declared_of(self.port_entries.get(entry))
         var = c.state(name, sort, label, initial)
-        if presence != "set" or entry in self.removable:
+        if presence != "set" or entry in self.removable or entry in self.clearable:
             c.state(self.presence_name(entry), PRESENCE, f"whether {label} exists and "
                     "holds a value", presence)
+        suffix = variable_name(entry)[len("bb."):]
+        c.state(f"held.{suffix}", HELD, f"C++ type of the value of {label}", held)
+        c.state(f"declared.{suffix}", self.declared_sort, f"declared type of {label}",
+                declared)
         return var
+
+    def held(self, entry: EntryKey) -> Expr:
+        """The C++ type (sort `HELD`) of the value `entry` holds now."""
+        self.variable(entry, None)
+        return self.c.get("held." + variable_name(entry)[len("bb."):])
+
+    def declared(self, entry: EntryKey) -> Expr:
+        """The type `entry` is declared with now (sort `declared_sort`)."""
+        self.variable(entry, None)
+        return self.c.get("declared." + variable_name(entry)[len("bb."):])
+
+    def held_is(self, entry: EntryKey, *types: str) -> Expr:
+        m = self.c.m
+        return m.or_(*(m.eq(self.held(entry), m.const(t, HELD)) for t in types))
+
+    def declared_const(self, cpp_type: str) -> Expr:
+        """`cpp_type` as a value of `declared_sort` (a type the sort does not list is
+        never equal to an entry's declared type: the first value stands in, compared
+        only through `strongly_typed_now`)."""
+        if cpp_type not in self.declared_sort.values_:
+            raise InputError(f"the verifier does not know the C++ type {cpp_type}", None)
+        return self.c.m.const(cpp_type, self.declared_sort)
+
+    def strongly_typed_now(self, entry: EntryKey) -> Expr:
+        m = self.c.m
+        declared = self.declared(entry)
+        return m.not_(m.or_(m.eq(declared, self.declared_const(WEAK)),
+                            m.eq(declared, self.declared_const(ANY))))
+
+    def set_types(self, entry: EntryKey, held: Expr, g: Expr,
+                  declared: Expr | None = None) -> None:
+        """Under `g`: `entry` now holds a value of C++ type `held` (and is declared
+        `declared`, when given)."""
+        suffix = variable_name(entry)[len("bb."):]
+        self.variable(entry, None)
+        self.c.set(f"held.{suffix}", held, g)
+        if declared is not None:
+            self.c.set(f"declared.{suffix}", declared, g)
 
     @staticmethod
     def presence_name(entry: EntryKey) -> str:
@@ -151,12 +232,22 @@ class Entries:
         for watcher in self.watchers.get(entry, ()):
             c.set(watcher.flag, c.m.TRUE, g)
 
+    def clear(self, entry: EntryKey, g: Expr) -> None:
+        """Under `g`, `entry` exists without a value (a `clearable` entry)."""
+        var = self.variable(entry, None)
+        c = self.c
+        c.set(self.presence_name(entry), c.m.const("empty", PRESENCE), g)
+        c.set(var.value, c.m.const(var.sort.values()[0], var.sort), g)
+        for watcher in self.watchers.get(entry, ()):
+            c.set(watcher.flag, c.m.TRUE, g)
+
     def remove(self, entry: EntryKey, g: Expr, where: Location | None) -> None:
         """`Blackboard::unset` under `g`: absent, value back to the sort's first value."""
         var = self.variable(entry, where)
         c = self.c
         c.set(self.presence_name(entry), c.m.const("absent", PRESENCE), g)
         c.set(var.value, c.m.const(var.sort.values()[0], var.sort), g)
+        self.set_types(entry, c.m.const("none", HELD), g, self.declared_const(WEAK))
 
     # ---- watchers
     def watch(self, inst: Instance, entry: EntryKey) -> Watcher:
@@ -188,10 +279,12 @@ class Entries:
         return updated
 
 
-def entries_created_by_ports(tree_nodes, resolve) -> set[EntryKey]:
-    """The entries `createTree` creates empty: every port `{key}` / `{=}` of a node that
-    is not a SubTree, resolved through remapping (`btverify.executor.build`)."""
-    created: set[EntryKey] = set()
+def entries_created_by_ports(tree_nodes, resolve, port_type) -> dict[EntryKey, str]:
+    """The entries `createTree` creates empty, with the C++ type of the first port that
+    names each (`port_type(inst, port)`, None when untyped): every port `{key}` / `{=}`
+    of a node that is not a SubTree, resolved through remapping
+    (`btverify.executor.build`)."""
+    created: dict[EntryKey, str] = {}
     for inst in tree_nodes:
         if inst.kind is NodeKind.SUBTREE:
             continue
@@ -201,6 +294,6 @@ def entries_created_by_ports(tree_nodes, resolve) -> set[EntryKey]:
                 continue
             target = resolve(inst.scope, key.lstrip("@"), key.startswith("@"),
                              inst.node.location)
-            if isinstance(target, tuple):
-                created.add(target)
+            if isinstance(target, tuple) and target not in created:
+                created[target] = declared_of(port_type(inst, port))
     return created

@@ -38,14 +38,19 @@ import math
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+from btverify import catalogue
 from btverify.compiler.context import TickContext
 from btverify.convert import cases_match, stod, stoi
 from btverify.compiler.domains import OTHER, domain_sort, value_of
+from btverify.compiler.stores import Stores
 from btverify.compiler.strings import (
     OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
 )
+from btverify.compiler.dynamic import (
+    nonzero, real_compared, string_number_compared, strings_ordered, truth,
+)
 from btverify.compiler.entries import (
-    Entries, EntryKey, entries_created_by_ports, pointer_key,
+    HELD, Entries, EntryKey, entries_created_by_ports, pointer_key,
 )
 from btverify.document import Location
 from btverify.errors import InputError
@@ -102,12 +107,27 @@ class ScriptCompiler:
         self.sensor_reads: dict[str, Expr] = {}
         self.subtrees = {inst.uid: inst for inst in tree.nodes if inst.remapping is not None}
         self._parsed: dict[tuple[str, str], object] = {}
+        self._conditions: dict[int, Expr] = {}  # id of a Ternary node -> its condition
         self.previous = None  # sensor name -> Expr of its previous sample, in constraints
         self.ports_of: Instance | None = None  # the leaf whose `port.x` a model script reads
         removable = {target for inst in tree.nodes if inst.id == "UnsetBlackboard"
                      and (target := self.local_entry(inst, inst.node.port("key") or ""))}
-        self.entries = Entries(c, env, entries_created_by_ports(tree.nodes, self.resolve),
-                               removable)
+        clearable = {target for inst in tree.nodes if inst.id == "SetBlackboard"
+                     and isinstance(target := self.target(inst, inst.node.port("output_key")
+                                                          or ""), tuple)}
+        self.entries = Entries(
+            c, env, entries_created_by_ports(tree.nodes, self.resolve, self.port_type),
+            removable, clearable)
+        self.stores = Stores(self)
+
+    def port_type(self, inst: Instance, port: str) -> str | None:
+        """The C++ type BT.CPP gives port `port` of `inst` (builtin table, else the
+        document's model), None when untyped."""
+        spec = catalogue.builtin(inst.id, 4)
+        ports = spec.ports if spec is not None else \
+            (self.tree.document.models[inst.id].ports
+             if inst.id in self.tree.document.models else ())
+        return next((p.type for p in ports if p.name == port), None)
 
     # ---- names
     def scope_of(self, inst: Instance) -> int:
@@ -145,6 +165,22 @@ class ScriptCompiler:
                              "to a literal, is not supported by the verifier",
                              inst.node.location, hint="remap the key to an entry instead")
         return target if target == (inst.scope, key) else None
+
+    def is_local(self, inst: Instance, key_text: str, entry: EntryKey) -> bool:
+        """Whether the key a port of `inst` names is in the node's own scope (BT.CPP's
+        `set` finds it in its local storage) rather than reached through remapping."""
+        key = pointer_key(key_text) or key_text.strip()
+        return key.startswith("@") or entry == (inst.scope, key)
+
+    def cpp_type_of(self, value) -> str:
+        """The C++ type `set_output` writes a leaf model's value with (a Python bool,
+        int or str in the executor)."""
+        if self.is_string(value):
+            return "std::string"
+        return "bool" if isinstance(value.sort, BoolSort) else "int"
+
+    def is_string(self, value) -> bool:
+        return cases_of(self.c.m, value) is not None
 
     def target(self, inst: Instance, key_text: str):
         """The entry a key written in a port of `inst` names (`{key}`, `@key` or bare),
@@ -379,12 +415,50 @@ class ScriptCompiler:
         return value
 
     def run_condition(self, inst: Instance, text: str, g: Expr) -> Expr:
-        value = self.run(inst.scope, text, g, inst.node.location)
-        return self.as_bool(value, inst.node.location)
+        """A script as a condition: its last statement's value, `cast<bool>()`."""
+        where = inst.node.location
+        program = self.parse(text, where, statements=True)
+        value = self.run(inst.scope, text, g, where)
+        last = program.statements[-1] if program.statements else None
+        return self.truth(inst.scope, last, value, g, where)
 
     def condition(self, scope: int, text: str, g: Expr, where: Location | None) -> Expr:
         tree = self.parse(text, where, statements=False)
-        return self.as_bool(self.expr(scope, tree, g, text, where), where)
+        return self.truth(scope, tree, self.expr(scope, tree, g, text, where), g, where)
+
+    def truth(self, scope: int, node, value, g: Expr, where: Location | None) -> Expr:
+        """`cast<bool>()` of the value of `node` (`btverify.compiler.dynamic.truth`)."""
+        cases = cases_of(self.c.m, value)
+        held = None if cases is not None or node is None else self.held_type(scope, node)
+        return truth(self.c, value, held, g, where, cases)
+
+    def held_type(self, scope: int, node) -> Expr | None:
+        """The C++ type (sort `HELD`) of the value of `node` as BT.CPP types it: an
+        integer literal is a `long`, `true`/`false` an `int`, operator results are
+        doubles, a name has its entry's type; None where it is a double."""
+        m = self.c.m
+        if isinstance(node, ast.Literal):
+            if isinstance(node.value, str):
+                return m.const("std::string", HELD)
+            return m.const("int" if isinstance(node.value, bool) else "long", HELD)
+        if isinstance(node, ast.Name):
+            key = node.key
+            if key.split(".")[0] in ("sensor", "world", "port"):
+                return m.const("int", HELD)
+            target = self.resolve(scope, key, node.root, None)
+            return m.const("std::string", HELD) if isinstance(target, Text) \
+                else self.entries.held(target)
+        if isinstance(node, ast.Assign) and isinstance(node.target, ast.Name) \
+                and node.target.key.split(".")[0] not in ("sensor", "world"):
+            target = self.resolve(scope, node.target.key, node.target.root, None)
+            return None if isinstance(target, Text) else self.entries.held(target)
+        if isinstance(node, ast.Ternary) and id(node) in self._conditions:
+            then, other = self.held_type(scope, node.then), self.held_type(scope, node.otherwise)
+            if then is None and other is None:
+                return None
+            double = m.const("double", HELD)
+            return m.ite(self._conditions[id(node)], then or double, other or double)
+        return None
 
     def value(self, scope: int, text: str, g: Expr, where: Location | None):
         return self.expr(scope, self.parse(text, where, statements=False), g, text, where)
@@ -406,7 +480,10 @@ class ScriptCompiler:
         if isinstance(node, ast.Unary):
             operand = self.expr(scope, node.operand, g, text, where)
             if node.op == "!":
-                return m.not_(self.as_bool(operand, at))
+                if cases_of(m, operand) is not None:
+                    self.c.error("Invalid operator for std::string", g, at)
+                    return m.FALSE
+                return m.not_(nonzero(self.c, operand, g, at))
             if node.op == "-":
                 return m.neg(self.coerce(operand, IntSort(0, 0), at))
             raise InputError(f"operator {node.op} is not supported by the verifier", at)
@@ -414,7 +491,8 @@ class ScriptCompiler:
             left = self.expr(scope, node.left, g, text, where)
             if node.op in ("&&", "||"):
                 right = self.expr(scope, node.right, g, text, where)
-                pair = (self.as_bool(left, at), self.as_bool(right, at))
+                pair = (self.logic_operand(scope, node.left, left, g, at),
+                        self.logic_operand(scope, node.right, right, g, at))
                 return m.and_(*pair) if node.op == "&&" else m.or_(*pair)
             right = self.expr(scope, node.right, g, text, where)
             if node.op == "..":
@@ -429,7 +507,9 @@ class ScriptCompiler:
             return m.and_(*(self.compare(op, a, b, g, at)
                             for op, a, b in zip(node.ops, operands, operands[1:])))
         if isinstance(node, ast.Ternary):
-            cond = self.as_bool(self.expr(scope, node.condition, g, text, where), at)
+            tested = self.expr(scope, node.condition, g, text, where)
+            cond = nonzero(self.c, tested, g, at, cases_of(m, tested))
+            self._conditions[id(node)] = cond
             then = self.expr(scope, node.then, m.and_(g, cond), text, where)
             other = self.expr(scope, node.otherwise, m.and_(g, m.not_(cond)), text, where)
             strings = (cases_of(m, then), cases_of(m, other))
@@ -447,6 +527,17 @@ class ScriptCompiler:
                 return self.previous(node.args[0].key[len("sensor."):], at)
             raise InputError("prev() takes one sensor: prev(sensor.x)", at)
         raise InputError("this expression is not supported by the verifier here", at)
+
+    def logic_operand(self, scope: int, node, value, g: Expr, where: Location | None) -> Expr:
+        """An operand of `&&` / `||`: a string is "Operation not permitted", a number
+        must be castable to bool (`truth`, with the operators' own message)."""
+        m = self.c.m
+        if cases_of(m, value) is not None:
+            self.c.error("Operation not permitted", g, where)
+            return m.FALSE
+        return truth(self.c, value, self.held_type(scope, node), g, where,
+                     refused="Logic operators are not allowed if one of the operands is "
+                             "not castable to bool")
 
     def string_cases(self, value, where: Location | None):
         cases = cases_of(self.c.m, value)
@@ -474,16 +565,22 @@ class ScriptCompiler:
     def compare(self, op: str, a, b, g: Expr, where: Location | None) -> Expr:
         """`a op b` read under `g`. Two strings are equal when their abstract values are
         equal and listed; where `<other>` meets a string it may stand for (an unlisted
-        constant, or another `<other>`), equality is unknown: an input decides it."""
+        constant, or another `<other>`), equality is unknown: an input decides it. Two
+        strings are ordered as strings, a string and a number as doubles
+        (`btverify.compiler.dynamic`)."""
         m = self.c.m
+        a_cases, b_cases = cases_of(m, a), cases_of(m, b)
+        if (a_cases is None) != (b_cases is None):
+            return string_number_compared(self.c, op, a_cases or b_cases,
+                                          b if a_cases is not None else a,
+                                          a_cases is not None, g, where)
+        if a_cases is not None and op not in ("==", "!="):
+            return strings_ordered(self.c, op, a_cases, b_cases, g, where)
         if isinstance(a, Text) and isinstance(b, Text):
-            return m.const({"==": a.text == b.text, "!=": a.text != b.text}.get(op, False))
+            return m.const((a.text == b.text) == (op == "=="))
         two_domains = all(isinstance(v, Expr) and isinstance(v.sort, EnumSort)
                           for v in (a, b)) and a.sort != b.sort
         if isinstance(a, Strings) or isinstance(b, Strings) or two_domains:
-            if op not in ("==", "!="):
-                raise InputError(f"the verifier compares built strings with == and != only",
-                                 where)
             same = self.strings_equal(self.string_cases(a, where),
                                       self.string_cases(b, where), g, where)
             return same if op == "==" else m.not_(same)
@@ -565,10 +662,12 @@ class ScriptCompiler:
             self.c.error(f"The blackboard entry [{key}] doesn't exist, yet",
                          m.and_(g, self.entries.is_(target, "absent")), at)
         value = self.expr(scope, node.value, g, text, where)
+        held = self.held_type(scope, node.value)
         if node.op in ("+=", "-=", "*="):
             current = self.entries.read(target, g, at)
             value = self.expr_arith(node.op[0], current, value, at)
-        return self.assign(target, value, g, at)
+        self.stores.script_store(target, value, held, g, at, key)
+        return self.c.get(self.entries.variable(target, at).value)
 
     def assign_world(self, name: str, value, g: Expr, where: Location | None) -> Expr:
         """A leaf effect on a world variable (out of range: reported, left unchanged)."""

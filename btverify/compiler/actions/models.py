@@ -106,7 +106,9 @@ class ModelLeaf(NodeCompiler):
             else:
                 with c.scripts.leaf_ports(inst):
                     written = c.scripts.value(inst.scope, value.text, g, value.location)
-            c.scripts.assign(entry, written, g, inst.node.location)
+            c.scripts.stores.cpp_store(entry, written, c.scripts.cpp_type_of(written),
+                                       c.scripts.is_local(inst, text, entry), g,
+                                       inst.node.location)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         if self.asynchronous:

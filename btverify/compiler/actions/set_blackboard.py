@@ -2,16 +2,17 @@
 `output_key`, `value`).
 
 `output_key` names the destination entry (a literal key, `@key` for the root's).
-A literal `value` is written (typed by the destination's domain) and the result is
-SUCCESS. `value="{src}"` copies the source entry: a source that does not exist is a
-run-time error ("Can't find the port referred by [value]"); a source without a value
-gives FAILURE, after creating the destination (empty) if it did not exist.
+A literal `value` is a string; `value="{src}"` copies the source entry: a source that does
+not exist is a run-time error ("Can't find the port referred by [value]"); a missing
+destination is first created with the source's declared type; a source without a value
+gives FAILURE. The value is written with `set<BT::Any>` after the destination's
+`parseString` of a string (`btverify.compiler.stores`), and the result is SUCCESS.
 """
 
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
-from btverify.compiler.entries import PRESENCE, pointer_key
+from btverify.compiler.entries import HELD, pointer_key
 from btverify.compiler.scripts import Text
 from btverify.errors import InputError
 from btverify.instance import Instance
@@ -37,26 +38,43 @@ class SetBlackboardLeaf(NodeCompiler):
         if isinstance(destination, Text):
             raise InputError(f"SetBlackboard output_key=\"{key}\" is remapped to a literal",
                              inst.node.location)
-        e.variable(destination, inst.node.location)
-        source_key = pointer_key(value)
-        if source_key is None:
-            s.assign(destination, Text(value), g, inst.node.location)
-            return c.S("SUCCESS")
-        source = s.target(inst, value)
+        where = inst.node.location
+        e.variable(destination, where)
+        local = s.is_local(inst, key, destination)
+        source = s.target(inst, value) if pointer_key(value) is not None else Text(value)
         if isinstance(source, Text):
-            s.assign(destination, source, g, inst.node.location)
+            self.write_string(c, destination, source, None, local, g, where)
             return c.S("SUCCESS")
-        source_var = e.variable(source, inst.node.location)
+        e.variable(source, where)
         c.error("Can't find the port referred by [value]",
-                m.and_(g, e.is_(source, "absent")), inst.node.location)
-        empty = m.and_(g, e.is_(source, "empty"))
-        presence = e.presence_name(destination)
-        if presence in c.state_vars:
-            c.set(presence, m.const("empty", PRESENCE),
-                  m.and_(empty, e.is_(destination, "absent")))
-        copies = m.and_(g, e.is_(source, "set"))
-        s.assign(destination, c.get(source_var.value), copies, inst.node.location)
-        return m.ite(empty, c.S("FAILURE"), c.S("SUCCESS"))
+                m.and_(g, e.is_(source, "absent")), where)
+        found = m.and_(g, m.not_(e.is_(source, "absent")))
+        created = m.and_(found, e.is_(destination, "absent"))
+        if not created.is_false:
+            e.clear(destination, created)
+            e.set_types(destination, m.const("none", HELD), created, e.declared(source))
+        copies = m.and_(found, e.is_(source, "set"))
+        copied = c.get(e.variable(source, where).value)
+        if s.is_string(copied):
+            self.write_string(c, destination, copied, e.held(source), local, copies, where)
+        else:
+            s.stores.any_store(destination, copied, e.held(source), local, copies, where)
+        return m.ite(m.and_(g, e.is_(source, "empty")), c.S("FAILURE"), c.S("SUCCESS"))
+
+    @staticmethod
+    def write_string(c: TickContext, destination, text, held, local: bool, g: Expr,
+                     where) -> None:
+        """A string written into `destination`: through its `parseString` when it exists
+        and is not a string entry, then `set<BT::Any>`."""
+        m, s, e = c.m, c.scripts, c.scripts.entries
+        held = held if held is not None else m.const("std::string", HELD)
+        parsed = m.and_(g, m.not_(e.is_(destination, "absent")),
+                        m.not_(s.stores.declared_is(destination, "std::string")))
+        if not parsed.is_false:
+            for condition, value, value_held in s.stores.parse_into(destination, text,
+                                                                     parsed, where):
+                s.stores.any_store(destination, value, value_held, local, condition, where)
+        s.stores.any_store(destination, text, held, local, m.and_(g, m.not_(parsed)), where)
 
 
 SET_BLACKBOARD = SetBlackboardLeaf()

@@ -101,10 +101,12 @@ class LoopCompiler(NodeCompiler):
             raise InputError(f"{inst.id} needs its output port value=\"{{key}}\"",
                              inst.node.location)
         index = c.get(f"popped.{inst.uid}")
+        item_type = "std::string" if self.item_type == "string" else self.item_type
+        local = c.scripts.is_local(inst, text, entry)
         for k, item in enumerate(items):
             value = item if isinstance(item, Text) else m.const(item)
-            c.scripts.assign(entry, value, m.and_(g, m.eq(index, m.const(k))),
-                             inst.node.location)
+            c.scripts.stores.cpp_store(entry, value, item_type, local,
+                                       m.and_(g, m.eq(index, m.const(k))), inst.node.location)
 
 
 LOOPS = {f"Loop{name.capitalize()}": LoopCompiler(name)
