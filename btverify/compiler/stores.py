@@ -57,8 +57,11 @@ class Stores:
         a range error."""
         m = self.m
         sort = self.e.variable(entry, where).sort
-        if isinstance(sort, (IntSort, BoolSort)) and self.s.is_string(value):
-            self.c.error(f"{entry[1]} would hold a string, its domain is {sort}", g, where,
+        if g.is_false:
+            return
+        if isinstance(sort, (IntSort, BoolSort)) == self.s.is_string(value):
+            shown = "a string" if self.s.is_string(value) else "a number"
+            self.c.error(f"{entry[1]} would hold {shown}, its domain is {sort}", g, where,
                          kind="range")
             return
         self.s.assign(entry, value, g, where)
