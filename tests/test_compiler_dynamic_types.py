@@ -127,3 +127,13 @@ def test_a_string_stored_into_an_int_entry_is_read_as_from_chars(tmp_path, text,
     assert endings == {ending}
     if ending == "end":
         assert states[0]["bb.i0"] == int(text[0])
+
+
+def test_set_blackboard_copying_an_untyped_entry_onto_itself_succeeds_and_empties_it(tmp_path):
+    """The source held a value when SetBlackboard looked, so it returns SUCCESS; the
+    write then went through parseString of an AnyTypeAllowed entry: no value."""
+    comp, states, endings = run_env(tmp_path, '<SetBlackboard output_key="s0" value="{s0}"/>',
+                                    "a")
+    assert returned(comp, states[0]) == "SUCCESS"
+    assert states[0]["presence.s0"] == "empty"
+    assert endings == {"end"}

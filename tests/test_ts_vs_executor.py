@@ -27,7 +27,9 @@ from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
 from btverify.compiler.domains import OTHER, domain_sort
+from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
+from btverify.executor.errors import CreationError
 from btverify.expand import expand
 from btverify.ir.expr import BoolSort, EnumSort, Op, free_vars, postorder
 from btverify.ir.system import default_value
@@ -212,8 +214,17 @@ def executor_entry(executor: Executor, name: str):
 
 def run_case(tree, env, picks, custom_ids=()) -> str:
     """Walk the system along `picks` and replay on the executor, comparing every tick.
-    Returns how the comparison ended ("end", "error", "range")."""
-    comp = compile_tree(tree, env)
+    Returns how the comparison ended ("end", "error", "range", "create": both refuse
+    a port literal BT.CPP cannot convert, with its message)."""
+    try:
+        comp = compile_tree(tree, env)
+    except InputError as error:
+        if "can not be converted" not in error.message:
+            raise
+        with pytest.raises(CreationError) as refused:
+            Executor(tree, model_leaves(env, initial_world(env), None, custom_ids))
+        assert refused.value.message == error.message
+        return "create"
     for inst in tree.nodes:
         for kind in ("ticked", "started", "halted"):
             comp.event(kind, inst)

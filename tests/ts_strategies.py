@@ -20,8 +20,11 @@ environment, and the custom node IDs. The trees use
 
 The scripts stay in the fragment where the verifier's typed abstraction and BT.CPP's
 dynamic types agree (DESIGN.md): integer entries hold integers, booleans come from
-comparisons and `true`/`false`, strings are compared and assigned as strings;
-SetBlackboard literals go to string entries. Entries that an UnsetBlackboard removes are
+comparisons and `true`/`false`, strings are compared and assigned as strings; on top,
+`MIXED_CONDITIONS` mix types as the engine allows, SetBlackboard writes numeric text
+into integer entries, and port literals (`PORT_INTEGERS`, Parallel thresholds below
+-children, Switch cases such as " 1" and "1.0", Loop items such as "2x") are read as
+BT.CPP reads them. Entries that an UnsetBlackboard removes are
 never watched (the compiler refuses that combination, `btverify.compiler.entries`).
 Integer entries hold ints from outside (`INITIAL`) and longs or doubles written by
 scripts, and SetBlackboard and SubTrees copy between them: the compiler models the
@@ -51,6 +54,8 @@ REMOVABLE_KEYS = ("u0", "s1")      # UnsetBlackboard targets: never watched
 WATCHED_KEYS = ("i0", "i1", "b0", "s0")
 STRINGS = ("a", "b", "c")
 STORED_STRINGS = STRINGS + ("d",)
+CASES = ("1", " 1", "1.0", "01", "1e0", "-0", "0")
+"""Switch cases and literal `mode` remappings that match as numbers (CheckStringEquality)."""
 """Strings the trees compare with are listed in the domains; "d" is only stored (it is
 `<other>`): comparing `<other>` with a listed string is decided, with an unlisted one
 it is an input of the system, which the executor could not replay."""
@@ -75,13 +80,24 @@ class Case:
 
 # ---------------------------------------------------------------- expressions
 
+MIXED_CONDITIONS = ("mode == 1", "mode != 0", "mode < 'b'", "mode >= 'a'", "mode == true",
+                    "mode", "!mode", "i0", "i0 ? true : false", "i0 + 1")
+"""Conditions BT.CPP evaluates by dynamic type: a string compared with a number or a
+bool, strings ordered, a string or an integer as a condition (run-time errors).
+Only `mode` (never `<other>`: it is read, or remapped to a literal) is a string here,
+so that no comparison depends on a string the abstraction lost."""
+
+PORT_INTEGERS = ("-2", "-0", "1_0", "3abc", "0x3", "1e1", "2.0", " 3", "+3")
+"""Integer port literals as BT.CPP reads them (`std::from_chars`; the last two make it
+refuse the tree)."""
+
 int_atoms = st.one_of(st.sampled_from(INT_KEYS + ("u0",)), st.integers(0, 3).map(str))
 
 
 @st.composite
 def conditions(draw, depth: int = 0):
     """A boolean script expression (BT.CPP syntax)."""
-    kind = draw(st.sampled_from(["cmp", "cmp", "bool", "string", "const"]
+    kind = draw(st.sampled_from(["cmp", "cmp", "bool", "string", "const", "mixed"]
                                 + (["and", "or", "not"] if depth < 2 else [])))
     if kind == "cmp":
         op = draw(st.sampled_from(["<", ">", "==", "!=", "<=", ">="]))
@@ -93,6 +109,8 @@ def conditions(draw, depth: int = 0):
         return f"{key} {draw(st.sampled_from(['==', '!=']))} '{draw(st.sampled_from(STRINGS))}'"
     if kind == "const":
         return draw(st.sampled_from(["true", "false"]))
+    if kind == "mixed":
+        return draw(st.sampled_from(MIXED_CONDITIONS))
     if kind == "not":
         return f"!({draw(conditions(depth + 1))})"
     op = "&&" if kind == "and" else "||"
@@ -230,7 +248,9 @@ def _leaf(draw, names: _Names, indent: str) -> str:
             value = draw(st.one_of(st.sampled_from(STORED_STRINGS),
                                    st.sampled_from(STRING_KEYS).map(lambda k: f"{{{k}}}")))
         else:
-            value = "{" + draw(st.sampled_from(INT_KEYS + ("u0",))) + "}"
+            value = draw(st.one_of(
+                st.sampled_from(INT_KEYS + ("u0",)).map(lambda k: f"{{{k}}}"),
+                st.sampled_from(("5", "1e1", " 5", "+5", "5abc", "0x5", "-0"))))
         pairs += [("output_key", key), ("value", value)]
     elif kind == "UnsetBlackboard":
         pairs.append(("key", draw(st.sampled_from(REMOVABLE_KEYS))))
@@ -277,7 +297,7 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
             pairs.append(("variable", "{" + draw(st.sampled_from(("s0", "s1", "mode"))) + "}"))
             for k in range(cases):
                 if draw(st.integers(0, 5)):
-                    pairs.append((f"case_{k + 1}", draw(st.sampled_from(STRINGS))))
+                    pairs.append((f"case_{k + 1}", draw(st.sampled_from(STRINGS + CASES))))
             body = children(cases + 1, cases + 1)
         elif kind in ("IfThenElse", "WhileDoElse"):
             body = children(2, 3)
@@ -285,9 +305,9 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
             if kind == "Parallel":
                 for port in ("success_count", "failure_count"):
                     if draw(st.booleans()):
-                        pairs.append((port, str(draw(st.integers(-3, 3)))))
+                        pairs.append((port, str(draw(st.integers(-5, 3)))))
             elif kind == "ParallelAll" and draw(st.booleans()):
-                pairs.append(("max_failures", str(draw(st.integers(-2, 3)))))
+                pairs.append(("max_failures", str(draw(st.integers(-5, 3)))))
             body = children(1, 3)
     pairs += draw(_condition_attributes())
     return f"{indent}<{kind}{_attributes(pairs)}>\n{body}{indent}</{kind}>\n"
@@ -295,12 +315,13 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
 
 @st.composite
 def _decorator_ports(draw, kind: str):
+    counts = st.one_of(st.integers(-1, 3).map(str), st.sampled_from(PORT_INTEGERS))
     if kind == "Repeat":
-        return [("num_cycles", str(draw(st.integers(-1, 3))))]
+        return [("num_cycles", draw(counts))]
     if kind == "RetryUntilSuccessful":
-        return [("num_attempts", str(draw(st.integers(-1, 3))))]
+        return [("num_attempts", draw(counts))]
     if kind == "RunOnce":
-        return [("then_skip", draw(st.sampled_from(["true", "false"])))]
+        return [("then_skip", draw(st.sampled_from(["true", "false", "True", "0", "yes"])))]
     if kind == "Precondition":
         pairs = [("if", draw(conditions()))]
         if draw(st.booleans()):
@@ -313,7 +334,8 @@ def _decorator_ports(draw, kind: str):
         return [("msec", str(TICK_MS * draw(st.integers(0, 3))))]
     if kind.startswith("Loop"):
         items, key = {
-            "LoopInt": (st.sampled_from(["1", "2", "7"]), st.sampled_from(INT_KEYS)),
+            "LoopInt": (st.sampled_from(["1", "2", "7", "2x", "1e1", ""]),
+                        st.sampled_from(INT_KEYS)),
             "LoopBool": (st.sampled_from(["true", "false", "1", "0"]), st.just("b0")),
             "LoopDouble": (st.sampled_from(["-1", "2", "3"]), st.just("d0")),
             "LoopString": (st.sampled_from(STORED_STRINGS), st.sampled_from(STRING_KEYS)),
@@ -340,7 +362,7 @@ def _subtree_instance(draw, names: _Names, indent: str, subtrees: tuple[str, ...
         target = draw(st.sampled_from(same_domain))
         pairs.append((key, "{=}" if target == key and draw(st.booleans()) else f"{{{target}}}"))
     if draw(st.booleans()):
-        pairs.append(("mode", draw(st.sampled_from(STRINGS))))
+        pairs.append(("mode", draw(st.sampled_from(STRINGS + CASES))))
     if draw(st.booleans()):
         pairs.append(("_autoremap", "true"))
     return f"{indent}<SubTree{_attributes(pairs)}/>\n"

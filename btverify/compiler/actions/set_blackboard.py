@@ -49,6 +49,7 @@ class SetBlackboardLeaf(NodeCompiler):
         c.error("Can't find the port referred by [value]",
                 m.and_(g, e.is_(source, "absent")), where)
         found = m.and_(g, m.not_(e.is_(source, "absent")))
+        fails = m.and_(g, e.is_(source, "empty"))
         created = m.and_(found, e.is_(destination, "absent"))
         if not created.is_false:
             e.clear(destination, created)
@@ -59,7 +60,7 @@ class SetBlackboardLeaf(NodeCompiler):
             self.write_string(c, destination, copied, e.held(source), local, copies, where)
         else:
             s.stores.any_store(destination, copied, e.held(source), local, copies, where)
-        return m.ite(m.and_(g, e.is_(source, "empty")), c.S("FAILURE"), c.S("SUCCESS"))
+        return m.ite(fails, c.S("FAILURE"), c.S("SUCCESS"))
 
     @staticmethod
     def write_string(c: TickContext, destination, text, held, local: bool, g: Expr,
