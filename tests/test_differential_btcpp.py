@@ -2,7 +2,10 @@
 
 Hypothesis generates random trees over every builtin node the executor models (except
 the wall-clock ones with non-zero times, whose outcome depends on real time: `Sleep` and
-`Timeout` appear with msec=0, `Delay` not at all), with pre/post-condition scripts, a
+`Timeout` appear with msec=0, `Delay` not at all), with port literals BT.CPP reads in
+its own way (" 3", "+3", "1_0", "3abc", "0x3", "1e1", "-2", thresholds below -children,
+Switch cases " 1" / "1.0" / "01", Loop items "1;;2"), scripts mixing types, NaN, strings
+stored into int entries, with pre/post-condition scripts, a
 SubTree with remapping or `_autoremap`, scripted custom leaves of the three kinds, and a
 random number of steps in either tick mode, optionally followed by `halt_tree()`. Both
 engines run them (the real one through `tests/btcpp_oracle.py`); per step the root
@@ -34,8 +37,12 @@ STATUSES = st.sampled_from(["SUCCESS", "FAILURE"])
 INT_KEYS = ("x", "y", "z", "h", "v")
 SCRIPTS = ("x := x + 1", "y := x * 2", "x += 1; y := y - 1", "z := (x > 1) ? 5 : 7",
            "s := 'a' .. x", "y := x / 2", "x := 0", "q := q + 1", "x := 'text'",
-           "y := x .. 1")
-CONDITIONS = ("x < 3", "x >= 1", "y == 2", "x > 0 && y < 4", "x != 2", "true", "false")
+           "y := x .. 1", "x := '1e1'", "y := ' 5'", "u := 5", "u := x + 0.5",
+           "n := 0 / 0 < 1")
+CONDITIONS = ("x < 3", "x >= 1", "y == 2", "x > 0 && y < 4", "x != 2", "true", "false",
+              "0 < 0 / 0", "x >= 1 / 0", "mode == 1", "mode < '2'", "mode", "x")
+"""Some conditions compare a string with a number, use a string or an integer as a
+condition, or meet NaN and infinity: BT.CPP's dynamic rules and their errors."""
 POST = ("z := 5", "h := 1", "r := 'done'")
 """Post-condition scripts that cannot fail: BT.CPP halts the tree again when it is
 destroyed, and a throwing `_onHalted` there aborts the whole process."""
@@ -52,8 +59,11 @@ def leaf(draw):
     elif choice == "ScriptCondition":
         attrs["code"] = draw(st.sampled_from(CONDITIONS))
     elif choice == "SetBlackboard":
-        attrs.update(draw(st.sampled_from([{"output_key": "y", "value": "{x}"},
-                                           {"output_key": "w", "value": "5"}])))
+        attrs.update(draw(st.sampled_from([
+            {"output_key": "y", "value": "{x}"}, {"output_key": "w", "value": "5"},
+            {"output_key": "x", "value": "1e1"}, {"output_key": "x", "value": " 5"},
+            {"output_key": "x", "value": "5abc"}, {"output_key": "mode", "value": "2"},
+            {"output_key": "x", "value": "{u}"}, {"output_key": "y", "value": "{mode}"}])))
     elif choice == "UnsetBlackboard":
         attrs["key"] = draw(st.sampled_from(["y", "w"]))
     elif choice == "WasEntryUpdated":
@@ -66,17 +76,20 @@ def leaf(draw):
 DECORATORS = {
     "Inverter": [{}], "ForceSuccess": [{}], "ForceFailure": [{}],
     "KeepRunningUntilFailure": [{}],
-    "Repeat": [{"num_cycles": n} for n in ("0", "1", "2", "3")],
-    "RetryUntilSuccessful": [{"num_attempts": n} for n in ("1", "2", "3")],
-    "RunOnce": [{}, {"then_skip": "false"}],
+    "Repeat": [{"num_cycles": n} for n in ("0", "1", "2", "3", "-2", "1_0", "3abc", "0x3",
+                                           "1e1", "-0", " 3", "+3")],
+    "RetryUntilSuccessful": [{"num_attempts": n} for n in ("1", "2", "3", "-2", "-0", "2.0",
+                                                          "1e1", "+3")],
+    "RunOnce": [{}, {"then_skip": "false"}, {"then_skip": "True"}, {"then_skip": "yes"}],
     "Precondition": [{"if": c, "else": e} for c in ("x < 3", "y == 0")
                      for e in ("FAILURE", "SUCCESS", "SKIPPED")],
     "SkipUnlessUpdated": [{"entry": "x"}, {"entry": "{y}"}],
     "WaitValueUpdate": [{"entry": "x"}],
     "LoopInt": [{"queue": "1;2", "value": "{v}"}, {"queue": "3", "value": "{v}",
-                                                   "if_empty": "FAILURE"}],
+                                                   "if_empty": "FAILURE"},
+                {"queue": "1;;2", "value": "{v}"}, {"queue": "2x;1;", "value": "{v}"}],
     "LoopString": [{"queue": "a;b", "value": "{t}"}],
-    "LoopDouble": [{"queue": "0.5;1.5", "value": "{d}"}],
+    "LoopDouble": [{"queue": "0.5;1.5", "value": "{d}"}, {"queue": "1e1;0x1p1", "value": "{d}"}],
     "LoopBool": [{"queue": "true;false", "value": "{b}"}],
     "Timeout": [{"msec": "0"}],
 }
@@ -85,9 +98,13 @@ CONTROLS = {
     "Sequence": [{}], "Fallback": [{}], "AsyncSequence": [{}], "AsyncFallback": [{}],
     "ReactiveSequence": [{}], "ReactiveFallback": [{}], "SequenceWithMemory": [{}],
     "Parallel": [{}, {"success_count": "1"}, {"success_count": "2", "failure_count": "2"},
-                 {"failure_count": "-1"}],
-    "ParallelAll": [{}, {"max_failures": "2"}, {"max_failures": "-1"}],
+                 {"failure_count": "-1"}, {"failure_count": "-4"}, {"success_count": "-5"},
+                 {"failure_count": "0"}, {"success_count": " 1"}],
+    "ParallelAll": [{}, {"max_failures": "2"}, {"max_failures": "-1"}, {"max_failures": "-4"},
+                    {"max_failures": "0"}],
 }
+SWITCH_CASES = ("1", " 1", "1.0", "01", "1e0", "0x1", "-0")
+"""Case literals that match `mode` as strings, as `std::stoi` or as `std::stod` reads them."""
 FIXED_ARITY = {"IfThenElse": (2, 3), "WhileDoElse": (2, 3), "Switch2": (3, 3),
                "Switch3": (4, 4)}
 
@@ -112,7 +129,8 @@ def control(draw, depth):
         count = draw(st.integers(low, high))
         attrs = {}
         if tag.startswith("Switch"):
-            attrs = {"variable": "{mode}", "case_1": "1", "case_2": "2", "case_3": " 3"}
+            attrs = {"variable": "{mode}", "case_1": draw(st.sampled_from(SWITCH_CASES)),
+                     "case_2": "2", "case_3": " 3"}
             if tag == "Switch2":
                 del attrs["case_3"]
     else:
@@ -203,7 +221,7 @@ def scenarios(draw):
                 if isinstance(item, dict) and item["set"] is None:
                     del item["set"]
     blackboard = {"x": draw(st.integers(0, 3)), "y": 0, "z": 0, "h": 0, "v": 0,
-                  "mode": draw(st.sampled_from(["1", "2", "3"]))}
+                  "mode": draw(st.sampled_from(["1", "2", "3", "01", " 2", "3.0", "1e0", "x"]))}
     return {"xml": xml, "leaves": leaves, "blackboard": blackboard,
             "ticks": draw(st.integers(1, 8)),
             "mode": draw(st.sampled_from(["exactly_once", "once"])),
