@@ -16,7 +16,7 @@ from btverify.compiler import compile_tree
 from btverify.spec.model import EnumDomain
 from test_compiler_entries import returned, tree_of
 from test_ts_vs_executor import ConcreteSystem, run_case
-from ts_strategies import document, environment
+from ts_strategies import environment
 
 STRINGS = ("a", "42", " 7", "true", "1e1", "1.5", "")
 
@@ -137,3 +137,12 @@ def test_set_blackboard_copying_an_untyped_entry_onto_itself_succeeds_and_emptie
     assert returned(comp, states[0]) == "SUCCESS"
     assert states[0]["presence.s0"] == "empty"
     assert endings == {"end"}
+
+
+def test_an_integer_other_than_zero_or_one_stored_into_a_bool_entry_leaves_its_domain(tmp_path):
+    """BT.CPP keeps the integer 2 in a bool entry (SEMANTICS §9); the spec's Bool domain
+    cannot hold it: the abstraction's range error, never a silent `true`."""
+    comp, states, endings = run_env(tmp_path, '<Script code="b0 := 2"/>', "a")
+    assert endings == {"range"}
+    comp, states, endings = run_env(tmp_path, '<Script code="b0 := 1"/>', "a")
+    assert states[0]["bb.b0"] is True and endings == {"end"}

@@ -47,7 +47,7 @@ from btverify.compiler.strings import (
     OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
 )
 from btverify.compiler.dynamic import (
-    nonzero, real_compared, string_number_compared, strings_ordered, truth,
+    nonzero, string_number_compared, strings_ordered, truth,
 )
 from btverify.compiler.entries import (
     HELD, Entries, EntryKey, entries_created_by_ports, pointer_key,
@@ -327,8 +327,9 @@ class ScriptCompiler:
 
     def stored(self, value, sort: Sort, g: Expr, where: Location | None) -> tuple[Expr, Expr]:
         """`value` as a value of `sort` when stored under `g`, and the condition under
-        which it fits the domain: an integer in range, a string the domain holds (an
-        open domain holds every string, a closed one those it lists)."""
+        which it fits the domain: an integer in range (0 or 1 for a bool entry, which
+        BT.CPP lets hold any integer), a string the domain holds (an open domain holds
+        every string, a closed one those it lists)."""
         m = self.c.m
         if isinstance(sort, EnumSort):
             if isinstance(value, Expr) and value.sort == sort:
@@ -337,6 +338,10 @@ class ScriptCompiler:
             if cases is None:
                 raise InputError(f"a value of {value.sort} cannot be stored in {sort}", where)
             return self.stored_strings(cases, sort, g)
+        if isinstance(sort, BoolSort) and isinstance(value, Expr) \
+                and isinstance(value.sort, IntSort):
+            return m.eq(value, m.const(1)), m.or_(m.eq(value, m.const(0)),
+                                                  m.eq(value, m.const(1)))
         stored = self.coerce(value, sort, where)
         return stored, m.in_range(stored, sort) if isinstance(sort, IntSort) else m.TRUE
 
@@ -377,11 +382,10 @@ class ScriptCompiler:
         """The message of a value `name` (an integer or a string) cannot hold."""
         if isinstance(sort, IntSort):
             return f"{name} leaves its range {sort.low}..{sort.high}"
+        if isinstance(sort, BoolSort):
+            return f"{name} would hold an integer other than 0 or 1 (its domain is bool)"
         return (f"{name} would hold a string its closed domain does not list "
                 f"({', '.join(listed(sort))})")
-
-    def as_bool(self, value, where: Location | None) -> Expr:
-        return self.coerce(value, BOOL, where)
 
     def assign(self, entry: EntryKey, value, g: Expr, where: Location | None) -> Expr:
         """Store `value` into `entry` under `g`. A value outside the entry's domain (an

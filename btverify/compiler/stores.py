@@ -55,7 +55,6 @@ class Stores:
               declared: Expr | None = None) -> None:
         """Write `value` (held type `held`) under `g`; a value the domain cannot hold is
         a range error."""
-        m = self.m
         sort = self.e.variable(entry, where).sort
         if g.is_false:
             return
