@@ -129,3 +129,24 @@ def test_switch_on_an_int_entry_matches_its_decimal_text(tmp_path):
     </Sequence>""", ticks=1)
     assert returned(comp, states[0], "one") == "SUCCESS"
     assert endings == {"end"}
+
+
+@pytest.mark.parametrize("body", [
+    '<RunOnce then_skip="yes"><AlwaysSuccess/></RunOnce>',
+    '<LoopBool queue="true;yes" value="{b0}"><AlwaysSuccess/></LoopBool>',
+    '<Delay delay_msec="-1"><AlwaysSuccess/></Delay>',
+])
+def test_every_port_literal_the_engine_cannot_convert_is_refused(tmp_path, body):
+    """The same creation check as the executor's (`btverify.compiler.literals`)."""
+    tree = tree_of(tmp_path, body)
+    with pytest.raises(InputError, match="can not be converted") as raised:
+        compile_tree(tree, environment({}))
+    assert raised.value.location.line > 0
+
+
+@pytest.mark.parametrize("then_skip,second", [("True", "SKIPPED"), ("0", "SUCCESS")])
+def test_run_once_reads_then_skip_as_convert_from_string(tmp_path, then_skip, second):
+    comp, states, endings = run(tmp_path, f"""
+    <RunOnce then_skip="{then_skip}"><AlwaysSuccess/></RunOnce>""", ticks=2)
+    assert [returned(comp, s) for s in states] == ["SUCCESS", second]
+    assert endings == {"end"}

@@ -42,6 +42,7 @@ from btverify import catalogue
 from btverify.compiler.context import TickContext
 from btverify.convert import cases_match, stod, stoi
 from btverify.compiler.domains import OTHER, domain_sort, value_of
+from btverify.compiler.literals import check_port_literals
 from btverify.compiler.stores import Stores
 from btverify.compiler.strings import (
     OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
@@ -101,6 +102,7 @@ class ScriptCompiler:
     """Symbolic scripts for one compilation (one tree, one environment)."""
 
     def __init__(self, c: TickContext, tree: InstanceTree, env: Environment):
+        check_port_literals(tree)
         self.c = c
         self.tree = tree
         self.env = env

@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Mapping
 
 from btverify import catalogue
-from btverify.convert import checked_at_creation
+from btverify.convert import checked_at_creation, is_port_pointer
 from btverify.document import Document, NodeKind
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import CreationError, EngineError
@@ -42,11 +42,6 @@ def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo
         return {port.name: PortInfo(port.direction, port.type, port.default)
                 for port in model.ports}
     return None
-
-
-def is_literal(raw: str) -> bool:
-    """Not a blackboard pointer as `createNodeFromXML` tells them (`{...}`, 3+ chars)."""
-    return not (len(raw) >= 3 and raw[0] == "{" and raw[-1] == "}")
 
 
 class TreeBuilder:
@@ -134,7 +129,7 @@ class TreeBuilder:
                     f"line {instance.node.location.line}) but not in the providedPorts() "
                     "of its registered node type.",
                     path=instance.path, location=instance.node.location)
-            if not (is_literal(raw) and checked_at_creation(info.type)):
+            if is_port_pointer(raw) or not checked_at_creation(info.type):
                 continue
             try:
                 from_string(raw, info.type)
