@@ -1,6 +1,7 @@
 """`verify(tree, spec, options) -> Report`: the whole of `btverify check`, as an API.
 
-1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
+1. find and load the spec (`btverify.spec`), load and expand the tree, refuse it where
+   BT.CPP could not build it (`btverify.creation`), compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
 3. translate every property to a safety or Büchi query over the one compiled system
@@ -30,6 +31,7 @@ from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
 )
+from btverify.creation import refuse_uncreatable
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
@@ -86,6 +88,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     env = load_spec(spec_file)
     document = load_tree(tree_path)
     tree = expand(document, options.main_tree or env.main_tree)
+    refuse_uncreatable(tree, env)
     compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
     notes = [f"{note.location}: {note.message}" for note in document.notes
@@ -243,6 +246,8 @@ class _Subject:
 def _check(compilation, env: Environment, subject: _Subject, translation: Translation,
            options: Options, tree_path: str, spec_file: str,
            session: engines.Session) -> PropertyResult:
+    if subject.builtin and translation.query.bad.is_false:
+        return _no_site(subject, translation)
     limits = engines.Limits(options.max_states, options.timeout_s)
     result = engines.check(translation.query, limits, engine="explicit", session=session)
     used = subject.assumptions if translation.kind == "liveness" else ()
@@ -274,6 +279,14 @@ def _check(compilation, env: Environment, subject: _Subject, translation: Transl
         reason=result.reason, sliced=result.sliced, assumptions=used,
         nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
+
+
+def _no_site(subject: _Subject, translation: Translation) -> PropertyResult:
+    """A built-in check no node of the tree can violate: HOLDS without a search."""
+    return PropertyResult(
+        name=subject.name, sentence=subject.sentence, formula=subject.formula,
+        location=subject.location, kind=translation.kind, verdict=engines.Verdict.HOLDS,
+        engine="none", sliced="no node of the tree can raise such an error")
 
 
 def _ref(inst) -> NodeRef:

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from typing import Mapping, Protocol, Sequence
 
+from btverify.executor.controls.havoc import havoc_node
 from btverify.executor.errors import runtime_error
 from btverify.executor.leaves import (
     ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
@@ -207,12 +208,15 @@ def havoc(instance: Instance) -> LeafModel:
 
 def model_leaves(env: Environment, world: dict, oracle: Oracle,
                  ids: Sequence[str] = ()) -> LeafFactory:
-    """Executor leaves for every model of `env`, plus havoc leaves for `ids` (custom node
-    IDs without a model). `world` is updated in place by the effects."""
+    """Executor leaves for every model of `env`, plus havoc nodes for `ids` (custom node
+    IDs without a model: leaves, or havoc controls for instances with children,
+    `btverify.executor.controls.havoc`). `world` is updated in place by the effects."""
     factory = LeafFactory()
 
     def constructor(model: LeafModel | None):
         def build(instance: Instance, context: NodeContext):
+            if model is None and instance.children:
+                return havoc_node(instance, context, oracle)
             leaf_model = model or havoc(instance)
             cls = {"condition": ModelCondition, "sync_action": ModelSyncAction,
                    "async_action": ModelAsyncAction}[leaf_model.kind]

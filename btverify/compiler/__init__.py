@@ -4,7 +4,9 @@
 (`btverify.compiler.context`): first the timer boundary (every pending Delay, Timeout,
 Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
 when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
-models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each.
+models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each. A node
+none of them knows is havoc: a leaf with any outcome (`actions.models`), a node with
+children a havoc control (`controls.havoc`); `havoc_nodes` lists them.
 
 State: the status of every instance (`status.<uid>`), node memories (`index.<uid>`,
 `count.<uid>`, ...), blackboard entries (`bb.<key>`, with `presence.<key>` when the entry
@@ -43,6 +45,7 @@ from btverify.compiler.context import (
     ERROR_KINDS, RETURNED, STATUS, ErrorSite, NodeCompiler, TickContext,
 )
 from btverify.compiler.controls.fallback import ASYNC_FALLBACK, FALLBACK
+from btverify.compiler.controls.havoc import HAVOC_CONTROL
 from btverify.compiler.controls.if_then_else import IF_THEN_ELSE
 from btverify.compiler.controls.parallel import PARALLEL
 from btverify.compiler.controls.parallel_all import PARALLEL_ALL
@@ -135,6 +138,8 @@ class Compilation:
             model = _BUILTINS[node_id]
         elif node_id in self._timed:
             model = self._timed[node_id]
+        elif inst.children:
+            model = self._havoc_control(inst)
         elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
             leaf = self.env.leaves.get(node_id)
             if leaf is None:
@@ -146,6 +151,16 @@ class Compilation:
                              inst.node.location)
         self._models[inst.uid] = model
         return model
+
+    def _havoc_control(self, inst: Instance) -> NodeCompiler:
+        """A node with children and no known semantics (`controls.havoc`)."""
+        if inst.id in self.env.leaves:
+            raise InputError(f"{inst.id} has children, and the spec gives it a leaf model "
+                             "(which would never tick them)", inst.node.location,
+                             hint=f"remove [leaves.{inst.id}] from the spec: a node with "
+                                  "children is checked as a havoc control")
+        self.havoc_nodes.append(inst)
+        return HAVOC_CONTROL
 
     def _outputs(self, inst: Instance, leaf) -> dict[str, tuple[str, object]]:
         """Output ports of a custom leaf: port -> (port text, value source or None)."""
@@ -419,9 +434,12 @@ class Compilation:
 
     def choices(self, state: Mapping[str, object], inputs: Mapping[str, object]) -> dict:
         """The inputs of one tick, readable: sensor samples, the outcome chosen by each
-        leaf instance (uid -> list, one per tick of that leaf in the tick), havoc writes."""
+        leaf instance (uid -> list, one per tick of that leaf in the tick, and the choices
+        of a havoc control), havoc writes; each list in the order the inputs were
+        created, which is the order the executor asks for them."""
         view = {"sensors": {}, "outcomes": {}, "writes": {}}
-        for name, value in inputs.items():
+        order = {i.name: k for k, i in enumerate(self.system.inputs)}
+        for name, value in sorted(inputs.items(), key=lambda item: order.get(item[0], -1)):
             head, _, rest = name.partition(".")
             if head == "sensor":
                 view["sensors"][rest] = value

@@ -96,7 +96,8 @@ class TreeBuilder:
     def check_children(self, instance: Instance) -> None:
         """BT.CPP `VerifyXML`: decorators have one child, controls at least one, leaves
         none (the line is that of the element; BT.CPP counts lines of its re-printed
-        XML, which is the same for a file written one element per line)."""
+        XML, which is the same for a file written one element per line). A custom node
+        of no declared kind is not told it may not have children."""
         node = instance.node
         count = len(node.children)
         known = BUILTIN_NODES.get(instance.id) is not None or instance.id in self.leaves
@@ -106,13 +107,20 @@ class TreeBuilder:
             problem = "must have exactly 1 child"
         elif instance.kind is NodeKind.CONTROL and count == 0:
             problem = "must have 1 or more children"
-        elif instance.kind in (NodeKind.ACTION, NodeKind.CONDITION) and count:
+        elif instance.kind in (NodeKind.ACTION, NodeKind.CONDITION) and count \
+                and self.declared(instance):
             problem = "must not have any child"
         else:
             return
         raise CreationError(f"Error at line {node.location.line}: -> The node "
                             f"'{instance.id}' {problem}", path=instance.path,
                             location=node.location)
+
+    def declared(self, instance: Instance) -> bool:
+        """Whether the node's kind is known (builtin or in `<TreeNodesModel>`): BT.CPP
+        takes it from the registration, which for an undeclared custom node with
+        children must be a control or decorator (run as havoc)."""
+        return instance.id in BUILTIN_NODES or instance.id in self.tree.document.models
 
     @staticmethod
     def check_ports(instance: Instance, manifest: Mapping[str, PortInfo]) -> None:

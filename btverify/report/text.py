@@ -15,7 +15,8 @@ def render(report: Report) -> str:
              f"  model: {report.state_variables} state variables, {report.inputs} inputs",
              f"  tick mode: {report.tick_mode}"]
     if report.havoc:
-        lines.append("  havoc (no leaf model, any outcome): "
+        lines.append("  havoc (no model: a leaf has any outcome, a node with children ticks "
+                     "and halts any of them in any order and returns any status): "
                      + ", ".join(f"{n.path} [{n.id}] at {n.location}" for n in report.havoc))
     lines.extend(f"  note: {note}" for note in report.notes)
     lines.append("")
