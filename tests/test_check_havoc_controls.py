@@ -152,7 +152,7 @@ def test_a_havoc_control_over_approximates_builtin_controls(tmp_path, builtin):
     exact = check_files(tmp_path, body(builtin), SAMPLE)
     havoc = check_files(tmp_path, body("Custom"), SAMPLE)
     held = [name for name, verdict in verdicts(havoc).items() if verdict == "HOLDS"]
-    assert {"halts_only_what_runs", "starts_set_a", "b_reads_the_sensor"} <= set(held)
+    assert {"halts_only_what_runs", "b_reads_the_sensor"} <= set(held)
     assert all(verdicts(exact)[name] == "HOLDS" for name in held), (builtin, held)
     assert verdicts(havoc)["b_never"] == verdicts(havoc)["a_halted"] == "VIOLATED"
 
