@@ -12,6 +12,9 @@ from btverify.cli import main
 from btverify.counterexample import replay
 from btverify.engines import Verdict
 from btverify.errors import InputError
+from btverify.lint import lint
+from btverify.loader import load
+from btverify.spec.load import load as load_spec
 from check_helpers import check_files, result, tree_xml, verdicts
 
 DRIVE = """
@@ -172,3 +175,14 @@ def test_the_report_lists_havoc_nodes_with_their_place(tmp_path, capsys):
     assert main(["check", str(tree), "--spec", str(spec)]) == 1
     out = capsys.readouterr().out
     assert f"PipelineSequence::1 [PipelineSequence] at {tree}:3:1" in out
+
+
+def test_lint_says_what_check_does_with_a_node_it_has_no_semantics_for(tmp_path):
+    tree = tmp_path / "tree.xml"
+    tree.write_text(tree_xml("<PipelineSequence><Drive/><Drive/></PipelineSequence>"))
+    spec = tmp_path / "spec.toml"
+    spec.write_text(DRIVE.replace("[leaves.Drive]", "[leaves.Other]"))
+    notes = [f for f in lint(load(str(tree)), load_spec(str(spec))) if f.rule == "havoc-node"]
+    assert [(f.location.line, f.severity) for f in notes] == [(3, "note")] * 3
+    assert "havoc control" in notes[0].message and "2 children" in notes[0].message
+    assert "havoc leaf" in notes[1].message

@@ -99,6 +99,13 @@ ERROR = "error"
 ERROR_SITE = "error_site"
 
 
+def has_semantics(node_id: str) -> bool:
+    """Whether the compiler models the node kind `node_id` exactly (else a node of that
+    ID is havoc: a leaf with any outcome unless the spec models it, a node with
+    children a havoc control)."""
+    return node_id in _BUILTINS or node_id in _TIMED
+
+
 def compile_tree(tree: InstanceTree, env: Environment) -> "Compilation":
     """The transition system of `tree` in `env`; InputError for what cannot be compiled."""
     return Compilation(tree, env)
@@ -134,12 +141,12 @@ class Compilation:
         node_id = inst.id
         if inst.kind is NodeKind.SUBTREE:
             model = SUBTREE
+        elif not has_semantics(node_id) and inst.children:
+            model = self._havoc_control(inst)
         elif node_id in _BUILTINS:
             model = _BUILTINS[node_id]
         elif node_id in self._timed:
             model = self._timed[node_id]
-        elif inst.children:
-            model = self._havoc_control(inst)
         elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
             leaf = self.env.leaves.get(node_id)
             if leaf is None:

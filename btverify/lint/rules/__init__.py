@@ -1,8 +1,8 @@
 """The lint rules, one module per concern. Each module exposes `RULES` (the `Rule`s whose
 ids its findings carry) and `check(context) -> Iterator[Finding]`."""
 
-from btverify.lint.rules import (blackboard, children, loader_notes, node_ids, ports,
-                                 reachability, script_syntax, trees)
+from btverify.lint.rules import (blackboard, children, creation, havoc, loader_notes,
+                                 node_ids, ports, reachability, script_syntax, trees)
 
 MODULES = (loader_notes, node_ids, children, ports, script_syntax, trees, reachability,
-           blackboard)
+           blackboard, havoc, creation)
