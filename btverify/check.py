@@ -110,7 +110,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     results = [_check(compilation, env, _Subject.of(plan), t, options, tree_path, spec_file,
                       session)
                for plan, t in zip(plans, translations)]
-    builtin = [_check(compilation, env, _Subject.builtin(check, tree_path), t, options,
+    builtin = [_check(compilation, env, _Subject.of_check(check, tree_path), t, options,
                       tree_path, spec_file, session)
                for check, t in zip(builtins, checked)]
     results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
@@ -238,7 +238,7 @@ class _Subject:
                         tuple(plan.nodes), tuple(name for name, _ in plan.assumptions))
 
     @staticmethod
-    def builtin(check: BuiltinCheck, tree_path: str) -> "_Subject":
+    def of_check(check: BuiltinCheck, tree_path: str) -> "_Subject":
         return _Subject(check.name, check.sentence, "(built-in check)", Location(tree_path, 1),
                         (), (), check)
 
