@@ -106,14 +106,16 @@ def verify(tree_path: str, spec_path: str | None = None,
                               [f for _, f in plan.assumptions], plan.atoms.__getitem__, alive)
                     for plan in plans]
     checked = [builtin_checks.translation(compilation, check) for check in builtins]
-    session = engines.Session([t.query for t in translations + checked])
+    ranges = _range_query(compilation, builtins)
+    session = engines.Session([t.query for t in translations + checked] + ranges)
     results = [_check(compilation, env, _Subject.of(plan), t, options, tree_path, spec_file,
                       session)
                for plan, t in zip(plans, translations)]
     builtin = [_check(compilation, env, _Subject.of_check(check, tree_path), t, options,
                       tree_path, spec_file, session)
                for check, t in zip(builtins, checked)]
-    results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
+    results = _not_resting_on_cut_values(compilation, results, builtin, ranges, options,
+                                         session)
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -137,22 +139,31 @@ def _refuse_tick_mode(mode: str) -> None:
                  "application that calls tickExactlyOnce()")
 
 
+def _range_query(compilation, builtins: list[BuiltinCheck]) -> list[engines.Query]:
+    """The range check's query, when a value can leave its range and the built-in
+    checks, which include it, were left out."""
+    if STAYS_IN_RANGE in builtins or \
+            not any(site.kind == "range" for site in compilation.error_sites):
+        return []
+    return [builtin_checks.translation(compilation, STAYS_IN_RANGE).query]
+
+
 def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
-                               builtin: list[PropertyResult], options: Options,
+                               builtin: list[PropertyResult], ranges: list[engines.Query],
+                               options: Options,
                                session: engines.Session) -> list[PropertyResult]:
     """The spec's verdicts, where a HOLDS may rest on a run cut where a value leaves its
-    spec range made UNKNOWN: such a run goes on in BT.CPP, beyond what was explored. The
-    range check is decided here when the built-in checks were left out."""
+    spec range made UNKNOWN: such a run goes on in BT.CPP, beyond what was explored.
+    `ranges` is the range check's query when it is not among the built-in checks."""
     if not any(site.kind == "range" for site in compilation.error_sites):
         return results
-    ranges = next((r for r in builtin if r.name == STAYS_IN_RANGE.name), None)
-    if ranges is None:
-        query = builtin_checks.translation(compilation, STAYS_IN_RANGE).query
+    if ranges:
         limits = engines.Limits(options.max_states, options.timeout_s)
-        verdict = engines.check(query, limits, engine="explicit", session=session).verdict
+        verdict = engines.check(ranges[0], limits, engine="explicit", session=session).verdict
         where = "a value can leave its spec range"
     else:
-        verdict, where = ranges.verdict, f"{ranges.location}: {ranges.formula}"
+        (checked,) = [r for r in builtin if r.name == STAYS_IN_RANGE.name]
+        verdict, where = checked.verdict, f"{checked.location}: {checked.formula}"
     if verdict is engines.Verdict.HOLDS:
         return results
     reason = (f"the search stops where {where}" if verdict is engines.Verdict.VIOLATED

@@ -159,3 +159,15 @@ def test_the_report_says_which_tick_loop_was_verified(tmp_path, capsys):
     assert main(["check", str(tree), "--spec", str(tmp_path / "spec.toml"),
                  "--format", "json"]) == 1
     assert '"tick_mode": "tickExactlyOnce"' in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("mode,call", [("once", "tickOnce()"),
+                                       ("while-running", "tickWhileRunning()")])
+def test_a_tick_loop_other_than_tick_exactly_once_is_refused(tmp_path, capsys, mode, call):
+    tree = tmp_path / "tree.xml"
+    tree.write_text(tree_xml(COUNTER_TREE))
+    spec = tmp_path / "spec.toml"
+    spec.write_text(COUNTER)
+    assert main(["check", str(tree), "--spec", str(spec), "--tick-mode", mode]) == 2
+    err = capsys.readouterr().err
+    assert f"{call} is not verified" in err and "--tick-mode exactly-once" in err
