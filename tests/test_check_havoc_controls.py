@@ -6,9 +6,13 @@ the reference executor (`verify` replays each one, and raises if it does not).""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
+from btverify.check import Options, verify
 from btverify.cli import main
+from btverify.compiler import has_semantics
 from btverify.counterexample import replay
 from btverify.engines import Verdict
 from btverify.errors import InputError
@@ -186,3 +190,22 @@ def test_lint_says_what_check_does_with_a_node_it_has_no_semantics_for(tmp_path)
     assert [(f.location.line, f.severity) for f in notes] == [(3, "note")] * 3
     assert "havoc control" in notes[0].message and "2 children" in notes[0].message
     assert "havoc leaf" in notes[1].message
+
+
+NAV2 = (Path(__file__).resolve().parent / "corpus" / "ros-navigation__navigation2@humble"
+        / "nav2_bt_navigator" / "behavior_trees"
+        / "navigate_to_pose_w_replanning_and_recovery.xml")
+
+
+def test_what_runs_below_nav2_controls_is_not_taken_to_be_idle(tmp_path):
+    """RecoveryNode, PipelineSequence, RateController and RoundRobin: without exact
+    semantics they are havoc controls, and the recovery actions (Spin) are reachable."""
+    spec = tmp_path / "nav.toml"
+    spec.write_text('[blackboard]\ngoal = { type = "enum", values = ["g1"], initial = "g1" }\n'
+                    'path = { type = "enum", values = ["p1"] }\n'
+                    '[property.never_spins]\nformula = "G !ticked(Spin)"\n')
+    report = verify(str(NAV2), str(spec), Options(builtin_checks=False))
+    (spins,) = report.results
+    assert spins.verdict is Verdict.VIOLATED
+    nav2 = {"RecoveryNode", "PipelineSequence", "RateController", "RoundRobin"}
+    assert {i for i in nav2 if not has_semantics(i)} <= {n.id for n in report.havoc}
