@@ -208,4 +208,6 @@ def test_what_runs_below_nav2_controls_is_not_taken_to_be_idle(tmp_path):
     (spins,) = report.results
     assert spins.verdict is Verdict.VIOLATED
     nav2 = {"RecoveryNode", "PipelineSequence", "RateController", "RoundRobin"}
-    assert {i for i in nav2 if not has_semantics(i)} <= {n.id for n in report.havoc}
+    document = load(str(NAV2))
+    unknown = {i for i in nav2 if not has_semantics(i, document)}
+    assert unknown <= {n.id for n in report.havoc}

@@ -69,7 +69,7 @@ from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.decorators.timeout import TimeoutCompiler
 from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.scripts import ScriptCompiler
-from btverify.document import Location, NodeKind
+from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, Expr, ExprManager, IntSort, free_vars
@@ -99,10 +99,10 @@ ERROR = "error"
 ERROR_SITE = "error_site"
 
 
-def has_semantics(node_id: str) -> bool:
-    """Whether the compiler models the node kind `node_id` exactly (else a node of that
-    ID is havoc: a leaf with any outcome unless the spec models it, a node with
-    children a havoc control)."""
+def has_semantics(node_id: str, document: Document) -> bool:
+    """Whether the compiler models the node kind `node_id` of `document` exactly (else
+    a node of that ID is havoc: a leaf with any outcome unless the spec models it, a
+    node with children a havoc control)."""
     return node_id in _BUILTINS or node_id in _TIMED
 
 
@@ -141,7 +141,7 @@ class Compilation:
         node_id = inst.id
         if inst.kind is NodeKind.SUBTREE:
             model = SUBTREE
-        elif not has_semantics(node_id) and inst.children:
+        elif not has_semantics(node_id, self.tree.document) and inst.children:
             model = self._havoc_control(inst)
         elif node_id in _BUILTINS:
             model = _BUILTINS[node_id]

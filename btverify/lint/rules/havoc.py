@@ -26,7 +26,7 @@ def check(context: LintContext) -> Iterator[Finding]:
     leaf_models = context.environment.leaves if context.environment is not None else {}
     for _, node in context.nodes():
         node_id = registration_id(node)
-        if is_subtree(node) or has_semantics(node_id):
+        if is_subtree(node) or has_semantics(node_id, context.document):
             continue
         if node.children:
             count = len(node.children)
