@@ -7,9 +7,9 @@
   declares (sites of kind "range"). BT.CPP has no such limit: it is the abstraction's,
   and a run that would leave it cannot be followed further.
 
-Both are safety queries over the compiled system's `error` variable, reported like any
-property (`Compilation.error`). A counterexample ends with the tick that raises; its trace carries an
-`ends_with` record (the error, its XML location, and for a range the variable and what
+Both are safety queries over the compiled system's `error_site` variable, reported like
+any property (`Compilation.error`). A counterexample ends with the tick that raises; its
+trace carries an `ends_with` record (the error, its XML location, and for a range the variable and what
 it allows) that `check_ending` compares with the reference executor on replay: the
 executor must raise in that tick, or hold a value outside the range after it. The state
 the compiler shows after that tick is not compared, since the tick did not complete.

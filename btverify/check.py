@@ -53,9 +53,10 @@ TICK_MODES = {"exactly-once": "tickExactlyOnce", "once": "tickOnce",
 @dataclass(frozen=True)
 class Options:
     """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples. `builtin_checks`: decide the built-in
-    checks too (`btverify.builtin_checks`). `tick_mode`: the loop the application runs
-    (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are refused."""
+    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples.
+    `builtin_checks`: decide the built-in checks too (`btverify.builtin_checks`).
+    `tick_mode`: the loop the application runs (`TICK_MODES`); only `tickExactlyOnce()`
+    is verified, the others are refused."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"

@@ -414,7 +414,8 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     """Re-run `trace` on the reference executor, the spec's leaf models
     (`btverify.leafmodels`) answering from the trace's choices, and compare every tick's
     node statuses and world variables with the trace; a trace that ends with an error
-    (`ends_with`, `btverify.builtin_checks`) is compared on its last tick by that error. A lasso's loop is run twice, so
+    (`ends_with`, `btverify.builtin_checks`) is compared on its last tick by that error.
+    A lasso's loop is run twice, so
     that going round it again is checked too. `tree` and `env` default to loading the
     trace's files again (what `btverify replay` does)."""
     if tree is None or env is None:

@@ -1,6 +1,7 @@
 """`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
 [--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
-[--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]`: prove or refute the properties of a spec (`btverify.check.verify`).
+[--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]`: prove or refute the
+properties of a spec (`btverify.check.verify`).
 
 Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
 undecided (a limit was reached), 2 bad input, 4 internal error. The checker is imported

@@ -14,11 +14,11 @@ can be absent or empty, and `updated.<uid>` flags of the nodes watching it,
 `btverify.compiler.entries`), world variables (`world.<name>`),
 leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
 and, when some tick can raise a run-time error or leave a spec range, `error` (the last
-tick raised) and `error_site` (which error site it reached first, 0: none). A state with an error has no
-successor: the run ends where BT.CPP throws, and no run goes on from a value the
-abstraction had to cut. Inputs: one sample
-per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),
-havoc values written to output ports (`write.<uid>.<port>`).
+tick raised) and `error_site` (which error site it reached first, 0: none). A state with
+an error has no successor: the run ends where BT.CPP throws, and no run goes on from a
+value the abstraction had to cut. Inputs: one sample per sensor per tick
+(`sensor.<name>`), one choice per leaf tick (`choice.<uid>`), havoc values written to
+output ports (`write.<uid>.<port>`).
 
 The string domains of entries that the spec's properties compare with each other are
 first widened to share their listed strings (`btverify.compiler.compared`).
