@@ -1,6 +1,7 @@
 """`verify(tree, spec, options) -> Report`: the whole of `btverify check`, as an API.
 
-1. find and load the spec (`btverify.spec`), load and expand the tree, compile it;
+1. find and load the spec (`btverify.spec`), load and expand the tree, refuse it where
+   BT.CPP could not build it (`btverify.creation`), compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
    any search starts (so a typo in the last property fails at once);
 3. translate every property to a safety or Büchi query over the one compiled system
@@ -28,6 +29,7 @@ from btverify.builtin_checks import (
 )
 from btverify.compiler import compile_tree
 from btverify.coverage import coverage
+from btverify.creation import refuse_uncreatable
 from btverify.trace.build import build_trace, source_line
 from btverify.trace.files import check_writable, write_trace
 from btverify.trace.model import NodeRef, Trace
@@ -102,6 +104,7 @@ def verify(tree_path: str, spec_path: str | None = None,
         document = load_tree(tree_path)
     with budget.stage("expanding the tree"):
         tree = expand(document, options.main_tree or env.main_tree, budget)
+        refuse_uncreatable(tree, env)
     with budget.stage("compiling the tree"):
         compilation = compile_tree(tree, env)
     selected = _selected(env, options.properties)
@@ -123,15 +126,17 @@ def verify(tree_path: str, spec_path: str | None = None,
                                   alive)
                         for plan in plans]
         checked = [builtin_checks.translation(compilation, check) for check in builtins]
+        ranges = _range_query(compilation, builtins)
     probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
               for plan in plans if options.vacuity]
-    session = engines.Session([t.query for t in translations + checked]
+    session = engines.Session([t.query for t in translations + checked] + ranges
                               + [q for probe in probes for q in probe.queries()])
     run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
     results = [run.decide(_Subject.of(plan), t) for plan, t in zip(plans, translations)]
-    builtin = [run.decide(_Subject.builtin(check, tree_path), t)
+    builtin = [run.decide(_Subject.of_check(check, tree_path), t)
                for check, t in zip(builtins, checked)]
-    results = _not_resting_on_cut_values(compilation, results, builtin, options, session)
+    results = _not_resting_on_cut_values(compilation, results, builtin, ranges, options,
+                                         session)
     if options.vacuity:
         try:
             with budget.stage("deciding vacuity"):
@@ -179,22 +184,31 @@ def _refuse_tick_mode(mode: str) -> None:
                  "application that calls tickExactlyOnce()")
 
 
+def _range_query(compilation, builtins: list[BuiltinCheck]) -> list[engines.Query]:
+    """The range check's query, when a value can leave its range and the built-in
+    checks, which include it, were left out."""
+    if STAYS_IN_RANGE in builtins or \
+            not any(site.kind == "range" for site in compilation.error_sites):
+        return []
+    return [builtin_checks.translation(compilation, STAYS_IN_RANGE).query]
+
+
 def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
-                               builtin: list[PropertyResult], options: Options,
+                               builtin: list[PropertyResult], ranges: list[engines.Query],
+                               options: Options,
                                session: engines.Session) -> list[PropertyResult]:
     """The spec's verdicts, where a HOLDS may rest on a run cut where a value leaves its
-    spec range made UNKNOWN: such a run goes on in BT.CPP, beyond what was explored. The
-    range check is decided here when the built-in checks were left out."""
+    spec range made UNKNOWN: such a run goes on in BT.CPP, beyond what was explored.
+    `ranges` is the range check's query when it is not among the built-in checks."""
     if not any(site.kind == "range" for site in compilation.error_sites):
         return results
-    ranges = next((r for r in builtin if r.name == STAYS_IN_RANGE.name), None)
-    if ranges is None:
-        query = builtin_checks.translation(compilation, STAYS_IN_RANGE).query
+    if ranges:
         limits = engines.Limits(options.max_states, options.timeout_s)
-        verdict = engines.check(query, limits, engine="explicit", session=session).verdict
+        verdict = engines.check(ranges[0], limits, engine="explicit", session=session).verdict
         where = "a value can leave its spec range"
     else:
-        verdict, where = ranges.verdict, f"{ranges.location}: {ranges.formula}"
+        (checked,) = [r for r in builtin if r.name == STAYS_IN_RANGE.name]
+        verdict, where = checked.verdict, f"{checked.location}: {checked.formula}"
     if verdict is engines.Verdict.HOLDS:
         return results
     reason = (f"the search stops where {where}" if verdict is engines.Verdict.VIOLATED
@@ -280,7 +294,7 @@ class _Subject:
                         tuple(plan.nodes), tuple(name for name, _ in plan.assumptions))
 
     @staticmethod
-    def builtin(check: BuiltinCheck, tree_path: str) -> "_Subject":
+    def of_check(check: BuiltinCheck, tree_path: str) -> "_Subject":
         return _Subject(check.name, check.sentence, "(built-in check)", Location(tree_path, 1),
                         (), (), check)
 
@@ -321,6 +335,8 @@ def _undecided(subject: "_Subject", translation: Translation, reason: str) -> Pr
 
 
 def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyResult:
+    if subject.builtin and translation.query.bad.is_false:
+        return _no_site(subject, translation)
     compilation, env, options = run.compilation, run.env, run.options
     tree_path, spec_file = run.tree_path, run.spec_file
     limits = engines.Limits(options.max_states, run.budget.remaining())
@@ -355,6 +371,14 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         reason=result.reason, sliced=result.sliced, assumptions=used,
         nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
+
+
+def _no_site(subject: _Subject, translation: Translation) -> PropertyResult:
+    """A built-in check no node of the tree can violate: HOLDS without a search."""
+    return PropertyResult(
+        name=subject.name, sentence=subject.sentence, formula=subject.formula,
+        location=subject.location, kind=translation.kind, verdict=engines.Verdict.HOLDS,
+        engine="none", sliced="no node of the tree can raise such an error")
 
 
 def _ref(inst) -> NodeRef:

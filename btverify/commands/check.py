@@ -1,14 +1,15 @@
 """`btverify check [TREE.xml|DIR]... [--spec FILE] [--property NAME]... [--engine
 auto|explicit] [--format FORMAT] [--output FILE] [--base-dir DIR] [--trace-dir DIR]
 [--max-states N] [--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]
-[--fail-on vacuous] [--coverage] [--jobs N] [--cache-dir DIR | --no-cache]`: prove or refute the properties of specs on trees (`btverify.check.verify`,
-many trees through `btverify.batch`).
+[--fail-on vacuous] [--coverage] [--jobs N] [--cache-dir DIR | --no-cache]`: prove or
+refute the properties of specs on trees (`btverify.check.verify`, many trees through
+`btverify.batch`).
 
 No tree named: the `trees` of `[tool.btverify]` in pyproject.toml. Several trees are
 checked in parallel and reported together; the exit code is the worst of the trees':
 0 every property holds, 1 one is violated, 3 none violated but one is undecided (a limit
-was reached; with `--fail-on vacuous`, 1 also when one holds vacuously), 2 bad input, 4 internal error. `--format` choices come from the renderer
-registry (`btverify.report.formats`). The checker is imported when the command runs, so
+was reached; with `--fail-on vacuous`, 1 also when one holds vacuously), 2 bad input,
+4 internal error. `--format` choices come from the renderer registry (`btverify.report.formats`). The checker is imported when the command runs, so
 that building the command line stays cheap.
 """
 

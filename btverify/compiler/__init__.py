@@ -5,7 +5,9 @@
 Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
 when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
 models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each; the
-registry (`btverify.nodes`) says which model a node ID has.
+registry (`btverify.nodes`) says which model a node ID has. A node the registry does not
+model is havoc: a leaf with any outcome (`actions.models`), a node with children a havoc
+control (`controls.havoc`); `havoc_nodes` lists them.
 
 State: the status of every instance (`status.<uid>`), node memories (`index.<uid>`,
 `count.<uid>`, ...), blackboard entries (`bb.<key>`, with `presence.<key>` when the entry
@@ -13,11 +15,11 @@ can be absent or empty, and `updated.<uid>` flags of the nodes watching it,
 `btverify.compiler.entries`), world variables (`world.<name>`),
 leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
 and, when some tick can raise a run-time error or leave a spec range, `error` (the last
-tick raised) and `error_site` (which error site it reached first, 0: none). A state with an error has no
-successor: the run ends where BT.CPP throws, and no run goes on from a value the
-abstraction had to cut. Inputs: one sample
-per sensor per tick (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`),
-havoc values written to output ports (`write.<uid>.<port>`).
+tick raised) and `error_site` (which error site it reached first, 0: none). A state with
+an error has no successor: the run ends where BT.CPP throws, and no run goes on from a
+value the abstraction had to cut. Inputs: one sample per sensor per tick
+(`sensor.<name>`), one choice per leaf tick (`choice.<uid>`), havoc values written to
+output ports (`write.<uid>.<port>`).
 
 The string domains of entries that the spec's properties compare with each other are
 first widened to share their listed strings (`btverify.compiler.compared`).
@@ -37,10 +39,11 @@ from btverify.compiler.compared import with_compared_domains
 from btverify.compiler.context import (
     ERROR_KINDS, RETURNED, STATUS, ErrorSite, NodeCompiler, TickContext,
 )
+from btverify.compiler.controls.havoc import HAVOC_CONTROL
 from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.scripts import ScriptCompiler
-from btverify.document import Location, NodeKind
+from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, Expr, ExprManager, IntSort, free_vars
@@ -51,6 +54,14 @@ from btverify.spec.model import Environment
 EVENT_KINDS = ("ticked", "started", "halted")
 ERROR = "error"
 ERROR_SITE = "error_site"
+
+
+def has_semantics(node_id: str, document: Document) -> bool:
+    """Whether the compiler models the node kind `node_id` of `document` exactly (else
+    a node of that ID is havoc: a leaf with any outcome unless the spec models it, a
+    node with children a havoc control)."""
+    node_type = nodes.resolve(node_id, document.format_version, document.models)
+    return node_type is not None and node_type.compiler is not None
 
 
 def compile_tree(tree: InstanceTree, env: Environment) -> "Compilation":
@@ -94,6 +105,8 @@ class Compilation:
             model = SUBTREE
         elif node_type is not None and node_type.compiler is not None:
             model = self._kind_model(node_type)
+        elif inst.children:
+            model = self._havoc_control(inst)
         elif inst.kind in (NodeKind.ACTION, NodeKind.CONDITION):
             leaf = self.env.leaves.get(node_id)
             if leaf is None:
@@ -113,6 +126,16 @@ class Compilation:
         if model is None:
             model = self._kinds[node_type.id] = node_type.node_compiler(self.env.tick_period_ms)
         return model
+
+    def _havoc_control(self, inst: Instance) -> NodeCompiler:
+        """A node with children and no known semantics (`controls.havoc`)."""
+        if inst.id in self.env.leaves:
+            raise InputError(f"{inst.id} has children, and the spec gives it a leaf model "
+                             "(which would never tick them)", inst.node.location,
+                             hint=f"remove [leaves.{inst.id}] from the spec: a node with "
+                                  "children is checked as a havoc control")
+        self.havoc_nodes.append(inst)
+        return HAVOC_CONTROL
 
     def _outputs(self, inst: Instance, leaf) -> dict[str, tuple[str, object]]:
         """Output ports of a custom leaf: port -> (port text, value source or None)."""
@@ -386,9 +409,12 @@ class Compilation:
 
     def choices(self, state: Mapping[str, object], inputs: Mapping[str, object]) -> dict:
         """The inputs of one tick, readable: sensor samples, the outcome chosen by each
-        leaf instance (uid -> list, one per tick of that leaf in the tick), havoc writes."""
+        leaf instance (uid -> list, one per tick of that leaf in the tick, and the choices
+        of a havoc control), havoc writes; each list in the order the inputs were
+        created, which is the order the executor asks for them."""
         view = {"sensors": {}, "outcomes": {}, "writes": {}}
-        for name, value in inputs.items():
+        order = {i.name: k for k, i in enumerate(self.system.inputs)}
+        for name, value in sorted(inputs.items(), key=lambda item: order.get(item[0], -1)):
             head, _, rest = name.partition(".")
             if head == "sensor":
                 view["sensors"][rest] = value
