@@ -41,11 +41,29 @@ MAX_BYTES = 16 * 1024 * 1024
 MAX_DEPTH = 1000
 """Deepest element nesting accepted."""
 
+MAX_ELEMENTS = 100_000
+"""Most elements in one file (the largest real tree we know has about 3000)."""
+
+MAX_CHILDREN = 10_000
+"""Most child elements of one element."""
+
+MAX_ATTRIBUTES = 1_000
+"""Most attributes of one element."""
+
+MAX_TAG_CHARS = 1024 * 1024
+"""Longest start tag, attributes included (a script of `script.lexer.MAX_SCRIPT_LENGTH`
+characters fits many times)."""
+
+MAX_REPAIR_NOTES = 100
+"""Repairs noted one by one per file; beyond, one note counts the rest."""
+
 REPAIR_RULE = "xml-repaired"
 
-_ENTITY_REF = re.compile(r"&(?:[A-Za-z_][\w.\-]*|#[0-9]+|#x[0-9A-Fa-f]+);")
-_PREDEFINED = {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"}
-_START_TAG = re.compile(r"""<([^\s/>!?"'=<]+)((?:[^>"']|"[^"]*"|'[^']*')*?)(/?)>""")
+_REFERENCE = re.compile(r"(&(?:amp|lt|gt|quot|apos|#[0-9]+|#x[0-9A-Fa-f]+);)")
+_ATTRIBUTE_NAME = re.compile(r"[^\s=]+\s*=")
+_START_TAG = re.compile(r"""<([^\s/>!?"'=<]+)((?:[^>"']+|"[^"]*"|'[^']*')*+)>""")
+"""A start tag: its name, then everything up to the first `>` outside quotes (ending
+with `/` for an empty element). Possessive, so that a long tag costs linear time."""
 _QUOTED = re.compile(r""""[^"]*"|'[^']*'""")
 _DECLARED_ENCODING = re.compile(rb"""^\s*<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._\-]+)["']""")
 
@@ -178,6 +196,8 @@ class _Scanner:
         self.depth = 0
         self.root_seen = False
         self.root_closed = False
+        self.children = [0]
+        self.repairs_unnoted = 0
 
     def position(self, offset: int) -> tuple[int, int]:
         index = bisect.bisect_left(self.newlines, offset)
@@ -188,9 +208,13 @@ class _Scanner:
         return Location(self.path, *self.position(offset))
 
     def repaired(self, offset: int, message: str) -> None:
-        self.notes.append(Note(self.location(offset), "warning",
-                               f"{message} (tinyxml2, BehaviorTree.CPP's parser, accepts it)",
-                               REPAIR_RULE))
+        """Note a repair at `offset`; past `MAX_REPAIR_NOTES`, only count it."""
+        if len(self.notes) < MAX_REPAIR_NOTES:
+            self.notes.append(Note(self.location(offset), "warning",
+                                   f"{message} (tinyxml2, BehaviorTree.CPP's parser, "
+                                   "accepts it)", REPAIR_RULE))
+        else:
+            self.repairs_unnoted += 1
 
     def run(self) -> str:
         text = self.text
@@ -204,6 +228,10 @@ class _Scanner:
             if j < 0:
                 break
             i = self.markup(j)
+        if self.repairs_unnoted:
+            self.notes.append(Note(Location(self.path, 1, 1), "warning",
+                                   f"{self.repairs_unnoted} more repairs like those above "
+                                   "are not listed", REPAIR_RULE))
         return "".join(self.out)
 
     def character_data(self, start: int, end: int) -> None:
@@ -219,20 +247,27 @@ class _Scanner:
         self.out.append(self.escape_ampersands(chunk, start, "text"))
 
     def escape_ampersands(self, chunk: str, offset: int, where: str) -> str:
+        """`chunk` with every `&` that starts no predefined or character reference
+        escaped, as tinyxml2 reads it."""
         if "&" not in chunk:
             return chunk
-        pieces = []
-        last = 0
-        for k in (m.start() for m in re.finditer("&", chunk)):
-            ref = _ENTITY_REF.match(chunk, k)
-            if ref and (ref.group(0) in _PREDEFINED or ref.group(0).startswith("&#")):
-                continue
-            pieces.append(chunk[last:k])
-            pieces.append("&amp;")
-            last = k + 1
-            self.repaired(offset + k, f"unescaped '&' in {where} read as '&amp;'")
-        pieces.append(chunk[last:])
+        message = f"unescaped '&' in {where} read as '&amp;'"
+        pieces = _REFERENCE.split(chunk)  # references at the odd indices
+        position = offset
+        for index, piece in enumerate(pieces):
+            if index % 2 == 0 and "&" in piece:
+                self.note_ampersands(piece, position, message)
+                pieces[index] = piece.replace("&", "&amp;")
+            position += len(piece)
         return "".join(pieces)
+
+    def note_ampersands(self, piece: str, offset: int, message: str) -> None:
+        found = piece.find("&")
+        while found >= 0 and len(self.notes) < MAX_REPAIR_NOTES:
+            self.repaired(offset + found, message)
+            found = piece.find("&", found + 1)
+        if found >= 0:
+            self.repairs_unnoted += piece.count("&", found)
 
     def markup(self, j: int) -> int:
         """Handle the markup starting at `j` (a '<'); return the offset after it."""
@@ -264,6 +299,8 @@ class _Scanner:
             close = text.find(">", j)
             stop = len(text) if close < 0 else close + 1
             self.depth -= 1
+            if len(self.children) > 1:
+                self.children.pop()
             if self.depth == 0:
                 self.root_closed = True
             self.out.append(text[j:stop])
@@ -295,6 +332,9 @@ class _Scanner:
         self.root_seen = True
         self.start_tags.append((match.group(1), *self.position(j)))
         attributes = match.group(2)
+        closing = "/" if attributes.endswith("/") else ""
+        attributes = attributes[:len(attributes) - len(closing)]
+        self.within_bounds(j, attributes)
         offset = match.start(2)
 
         def repair_value(value: re.Match) -> str:
@@ -308,11 +348,35 @@ class _Scanner:
 
         fixed = _QUOTED.sub(repair_value, attributes) if ("<" in attributes or "&" in attributes) \
             else attributes
-        self.out.append(f"<{match.group(1)}{fixed}{match.group(3)}>")
-        if not match.group(3):
+        self.out.append(f"<{match.group(1)}{fixed}{closing}>")
+        if not closing:
             self.depth += 1
+            self.children.append(0)
             if self.depth > MAX_DEPTH:
                 raise InputError(f"elements nested more than {MAX_DEPTH} deep",
                                  self.location(j), hint="no behaviour tree is this deep; "
                                  "is the file generated by a runaway program?",
                                  rule="xml-too-deep")
+
+    def within_bounds(self, j: int, attributes: str) -> None:
+        """Refuse the start tag at `j` when the file, its parent or the tag itself holds
+        more than the bounds allow."""
+        if len(self.start_tags) > MAX_ELEMENTS:
+            raise InputError(f"more than {MAX_ELEMENTS} elements in one file",
+                             self.location(j), rule="xml-too-large",
+                             hint="is the file generated by a runaway program?")
+        self.children[-1] += 1
+        if self.children[-1] > MAX_CHILDREN:
+            raise InputError(f"more than {MAX_CHILDREN} child elements in one element",
+                             self.location(j), rule="xml-too-large",
+                             hint="split the children over several SubTrees")
+        if len(attributes) > MAX_TAG_CHARS:
+            raise InputError(f"start tag longer than {MAX_TAG_CHARS} characters",
+                             self.location(j), rule="xml-too-large",
+                             hint="is the file generated by a runaway program?")
+        if attributes.count("=") > MAX_ATTRIBUTES and \
+                len(_ATTRIBUTE_NAME.findall(_QUOTED.sub("", attributes))) > MAX_ATTRIBUTES:
+            raise InputError(f"more than {MAX_ATTRIBUTES} attributes in one element",
+                             self.location(j), rule="xml-too-large",
+                             hint="a node has a few ports; is the file generated by a "
+                             "runaway program?")

@@ -26,6 +26,10 @@ from btverify.script.errors import ScriptSyntaxError
 INT64_MIN = -(2**63)
 INT64_MAX = 2**63 - 1
 
+MAX_SCRIPT_LENGTH = 65_536
+"""Longest script or expression text accepted, in characters (real ones are a line or
+two); a longer one is a syntax error at the first character past the bound."""
+
 
 class Dialect(enum.Enum):
     """SCRIPT: BT.CPP scripts exactly. SPEC: also dotted names and calls `f(x, ...)`."""
@@ -224,4 +228,7 @@ def tokenize(text: str, dialect: Dialect = Dialect.SCRIPT, *,
     `[`, `]`); they are matched longest-first together with `OPERATORS`.
     Raises `ScriptSyntaxError` at the first character that starts no token.
     """
-    return _Lexer(text, dialect, OPERATORS + tuple(extra_operators), location).tokens()
+    lexer = _Lexer(text, dialect, OPERATORS + tuple(extra_operators), location)
+    if len(text) > MAX_SCRIPT_LENGTH:
+        raise lexer.error(f"longer than {MAX_SCRIPT_LENGTH} characters", MAX_SCRIPT_LENGTH)
+    return lexer.tokens()

@@ -33,6 +33,9 @@ from btverify.script.errors import ScriptSyntaxError
 from btverify.script.lexer import Dialect, Token, TokenKind, tokenize
 
 MAX_NESTING = 64
+
+MAX_STATEMENTS = 4_096
+"""Most statements in one script."""
 """Deepest nesting of parentheses (and `?` branches) accepted."""
 
 
@@ -157,6 +160,8 @@ class ExpressionParser:
                 raise stream.error("empty script (only whitespace)")
             return ast.Program((), start)
         while True:
+            if len(statements) == MAX_STATEMENTS:
+                raise stream.error(f"more than {MAX_STATEMENTS} statements in one script")
             statements.append(self.in_new_context(self.parse_assignment))
             if stream.at_end():
                 return ast.Program(tuple(statements), start)
