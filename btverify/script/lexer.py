@@ -181,7 +181,9 @@ class _Lexer:
         else:
             real_end = self.exponent(end)
         if real_end is None:
-            return self.integer(start, end, int(text[start:end]))
+            significant = text[start:end].lstrip("0") or "0"
+            value = int(significant) if len(significant) <= 19 else INT64_MAX + 1
+            return self.integer(start, end, value)
         if _is_suffix(self.char(real_end)):
             raise self.error("invalid suffix on double literal", real_end)
         self.pos = real_end
