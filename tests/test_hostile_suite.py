@@ -1,0 +1,200 @@
+"""Every command on every hostile input (`tests/hostile_cases.py`), as a CI gate runs it.
+
+Each command runs in its own process, as the `btverify` program, under a fixed address
+space and CPU cap and a wall-clock limit, with an audit hook that logs every file the
+process opens. For each run the suite asserts what issue 14 asks of a CI gate:
+
+* no traceback and no internal error (exit 4), no death by a signal;
+* every exit 2 names a `file:line:col` (or, for a bad option, the option);
+* the run ends within its limit (its `--timeout` plus start-up, else `WALL_S`);
+* nothing is read outside the case's directory and btverify's own installation, and
+  nothing is written but what the command names; the directory is unchanged otherwise.
+
+The runs are made by a module fixture, two at a time (the machine's cores), and each case
+is then a test of its own.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import resource
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from tests import hostile_cases
+from tests.hostile_cases import Case
+
+ROOT = Path(__file__).resolve().parent.parent
+ADDRESS_SPACE = 3 * 1024 ** 3
+CPU_S = 120
+WALL_S = 60
+STARTUP_S = 20
+"""Allowance over a run's own `--timeout` for starting Python on a loaded machine."""
+
+EXIT_INTERNAL = 4
+LOCATION = re.compile(r":\d+:\d+: (error|warning)")
+USAGE = re.compile(r"usage: btverify")
+
+BOOT = r"""
+import os, sys
+log = open(os.environ["BTVERIFY_AUDIT_LOG"], "w", buffering=1)
+WRITE = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_TRUNC | os.O_APPEND
+def name(path):
+    return None if isinstance(path, int) else os.path.abspath(os.fsdecode(path))
+def hook(event, args):
+    if event == "open":
+        path, mode, flags = (tuple(args) + (None, None))[:3]
+        written = (isinstance(mode, str) and any(c in mode for c in "wax+")) or \
+            (isinstance(flags, int) and flags & WRITE)
+        if name(path):
+            log.write(("W " if written else "R ") + name(path) + "\n")
+    elif event in ("os.rename", "os.remove", "os.mkdir", "os.rmdir", "os.symlink",
+                   "os.truncate", "os.chmod", "os.mkfifo"):
+        for path in args[:2] if event == "os.rename" else args[:1]:
+            if isinstance(path, (str, bytes, os.PathLike)):
+                log.write("W " + name(path) + "\n")
+sys.addaudithook(hook)
+from btverify.cli import main
+sys.argv[0] = "btverify"
+sys.exit(main())
+"""
+
+
+@dataclass(frozen=True)
+class Run:
+    command: tuple[str, ...]
+    code: int | None
+    out: str
+    err: str
+    seconds: float
+    opened: tuple[tuple[str, str], ...]
+    directory: str
+    before: frozenset[str]
+    after: frozenset[str]
+
+
+def _limits() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
+    resource.setrlimit(resource.RLIMIT_CPU, (CPU_S, CPU_S))
+
+
+def _listing(directory: Path) -> frozenset[str]:
+    found = set()
+    for base, dirs, files in os.walk(directory):
+        for entry in dirs + files:
+            found.add(os.path.relpath(os.path.join(base, entry), directory))
+    return frozenset(found)
+
+
+def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
+    log = directory.parent / f"{directory.name}.{len(list(directory.parent.iterdir()))}.log"
+    env = {"PATH": os.environ.get("PATH", ""), "HOME": str(directory),
+           "BTVERIFY_AUDIT_LOG": str(log), "PYTHONPATH": str(ROOT), "LANG": "C.UTF-8",
+           "PYTHONDONTWRITEBYTECODE": "1"}
+    before = _listing(directory)
+    started = time.monotonic()
+    try:
+        done = subprocess.run([sys.executable, "-c", BOOT, *command], cwd=directory, env=env,
+                              capture_output=True, timeout=WALL_S, preexec_fn=_limits)
+        code, out, err = done.returncode, done.stdout, done.stderr
+    except subprocess.TimeoutExpired as expired:
+        code, out, err = None, expired.stdout or b"", expired.stderr or b""
+    seconds = time.monotonic() - started
+    opened = tuple(tuple(line.split(" ", 1)) for line in
+                   log.read_text(encoding="utf-8", errors="replace").splitlines()
+                   if " " in line) if log.exists() else ()
+    return Run(command, code, out.decode("utf-8", "replace"), err.decode("utf-8", "replace"),
+               seconds, opened, str(directory), before, _listing(directory))
+
+
+def _prepare(case: Case, directory: Path) -> None:
+    directory.mkdir(parents=True)
+    hostile_cases.write(case, directory)
+    if case.name.startswith("long-trace-"):
+        _long_trace(directory, int(case.name.rsplit("-", 1)[1]))
+
+
+def _long_trace(directory: Path, steps: int) -> None:
+    """A trace written by check, its last step repeated up to `steps` ticks."""
+    from btverify.cli import main
+
+    traces = directory / "traces"
+    main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
+          "--property", "never_moves", "--trace-dir", str(traces)])
+    trace = json.loads((traces / "never_moves.json").read_text(encoding="utf-8"))
+    last = trace["steps"][-1]
+    trace["steps"] += [dict(last, tick=last["tick"] + k + 1)
+                       for k in range(steps - len(trace["steps"]))]
+    (directory / "trace.json").write_text(json.dumps(trace), encoding="utf-8")
+    for leftover in traces.iterdir():
+        leftover.unlink()
+    traces.rmdir()
+
+
+CASES = hostile_cases.cases()
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, list[Run]]:
+    root = tmp_path_factory.mktemp("hostile")
+    jobs = []
+    for index, case in enumerate(CASES):
+        directory = root / f"case{index}"
+        _prepare(case, directory)
+        jobs += [(case, directory, command) for command in case.commands]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        done = list(pool.map(lambda job: (job[0].ident, _execute(*job)), jobs))
+    results: dict[str, list[Run]] = {}
+    for ident, run in done:
+        results.setdefault(ident, []).append(run)
+    return results
+
+
+@pytest.mark.parametrize("case", CASES, ids=[case.ident for case in CASES])
+def test_every_command_answers_within_its_limits(case: Case, runs, tmp_path_factory):
+    for run in runs[case.ident]:
+        what = f"btverify {' '.join(run.command)}: exit {run.code}\n{run.err[-2000:]}"
+        assert run.code is not None, f"{what}: no answer within {WALL_S} s"
+        assert run.code >= 0, f"{what}: killed by signal {-run.code}"
+        assert run.code != EXIT_INTERNAL, what
+        assert "Traceback" not in run.err + run.out, what
+        assert "\x1b" not in run.err + run.out, f"{what}: a raw ESC was printed"
+        limit = (case.timeout_s or 0) + STARTUP_S if case.timeout_s else WALL_S
+        assert run.seconds <= limit, f"{what}: took {run.seconds:.1f} s"
+        if run.code == 2:
+            shown = run.err + run.out
+            if case.located:
+                assert LOCATION.search(shown) or USAGE.search(shown), f"{what}: no place"
+            else:
+                assert any(arg.startswith("--") and arg in shown for arg in run.command), \
+                    f"{what}: the option at fault is not named"
+        _assert_confined(case, run)
+
+
+def _assert_confined(case: Case, run: Run) -> None:
+    """Reads only in the case's directory and btverify's installation; writes only to
+    the outputs the command names; the directory otherwise as it was."""
+    command = "btverify " + " ".join(run.command)
+    inside = (run.directory + os.sep, os.path.realpath(run.directory) + os.sep)
+    outputs = {os.path.join(run.directory, name) for name in case.outputs}
+    for mode, path in run.opened:
+        if mode == "W":
+            assert path in outputs, f"{command} wrote {path}"
+        else:
+            assert path.startswith(inside + READ_PREFIXES), f"{command} read {path}"
+    assert run.after - run.before <= set(case.outputs), \
+        f"{command} left {sorted(run.after - run.before)}"
+    assert not run.before - run.after, f"{command} removed {sorted(run.before - run.after)}"
+
+
+READ_PREFIXES = (sys.prefix + os.sep, sys.base_prefix + os.sep, str(ROOT / "btverify") + os.sep,
+                 str(ROOT / "btverify.egg-info") + os.sep, "/proc/self/", "/dev/urandom")
+"""Where btverify's own code lives (the interpreter, its packages, btverify itself)."""
