@@ -1,0 +1,105 @@
+"""`btverify check` over several trees: folders, the [tool.btverify] trees list with
+the properties that gate each tree, one combined report with the worst exit code,
+parallel workers, and the content-keyed result cache."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from btverify.cli import main
+
+DATA = Path(__file__).resolve().parent / "data" / "robustness"
+
+
+@pytest.fixture
+def project(tmp_path, monkeypatch) -> Path:
+    """Two copies of the patrol tree with their specs, and an included-only file."""
+    for stem in ("alpha", "beta"):
+        (tmp_path / "trees").mkdir(exist_ok=True)
+        (tmp_path / "properties").mkdir(exist_ok=True)
+        shutil.copy(DATA / "patrol.xml", tmp_path / "trees" / f"{stem}.xml")
+        shutil.copy(DATA / "patrol.toml", tmp_path / "properties" / f"{stem}.toml")
+    (tmp_path / "trees" / "parts.xml").write_text('<root BTCPP_format="4"/>\n')
+    (tmp_path / "pyproject.toml").write_text(
+        '[tool.btverify]\ntrees = ["trees"]\n'
+        '[tool.btverify.properties]\n"trees/alpha.xml" = ["stops_when_blocked"]\n'
+        '"trees/beta.xml" = ["stops_when_blocked", "keeps_moving"]\n')
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def check_json(capsys, *argv: str) -> tuple[int, dict]:
+    code = main(["check", *argv, "--format", "json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def verdicts(data: dict) -> dict[str, dict[str, str]]:
+    return {Path(t["tree"]).stem: {p["name"]: p["verdict"] for p in t["properties"]}
+            for t in data["trees"]}
+
+
+def test_the_project_trees_are_checked_together_with_their_gating_properties(project,
+                                                                            capsys):
+    code, data = check_json(capsys)
+    assert code == 1 == data["exit_code"]
+    assert verdicts(data) == {"alpha": {"stops_when_blocked": "HOLDS"},
+                              "beta": {"stops_when_blocked": "HOLDS",
+                                       "keeps_moving": "VIOLATED"}}
+    assert [t["exit_code"] for t in data["trees"]] == [0, 1]
+
+
+def test_the_second_run_is_served_from_the_cache_until_a_file_changes(project, capsys):
+    _, first = check_json(capsys)
+    _, second = check_json(capsys)
+    assert [t["cached"] for t in first["trees"]] == [False, False]
+    assert [t["cached"] for t in second["trees"]] == [True, True]
+    assert verdicts(second) == verdicts(first)
+    spec = project / "properties" / "alpha.toml"
+    spec.write_text(spec.read_text() + "\n# changed\n")
+    _, third = check_json(capsys)
+    assert [t["cached"] for t in third["trees"]] == [False, True]
+    assert (project / ".btverify-cache" / ".gitignore").read_text() == "*\n"
+
+
+def test_a_folder_skips_xml_files_without_a_spec_but_a_named_one_is_an_error(project,
+                                                                             capsys):
+    code, data = check_json(capsys, "trees", "--property", "stops_when_blocked")
+    assert code == 0 and sorted(verdicts(data)) == ["alpha", "beta"]
+    assert main(["check", "trees/parts.xml"]) == 2
+    assert "no spec found" in capsys.readouterr().err
+
+
+def test_a_bad_tree_among_good_ones_is_reported_and_the_worst_code_wins(project, capsys):
+    (project / "trees" / "alpha.xml").write_text("<root BTCPP_format='4'><BehaviorTree")
+    code, data = check_json(capsys, "--no-cache")
+    assert code == 2 == data["exit_code"]
+    [failure] = data["failures"]
+    assert failure["tree"].endswith("alpha.xml") and failure["line"] == 1
+    assert verdicts(data) == {"beta": {"stops_when_blocked": "HOLDS",
+                                       "keeps_moving": "VIOLATED"}}
+
+
+def test_parallel_and_serial_runs_agree(project, capsys):
+    _, serial = check_json(capsys, "--no-cache", "--jobs", "1")
+    _, parallel = check_json(capsys, "--no-cache", "--jobs", "2")
+    assert verdicts(serial) == verdicts(parallel)
+
+
+def test_each_tree_writes_its_traces_in_its_own_folder(project, capsys):
+    code, _ = check_json(capsys, "--trace-dir", "traces", "--no-cache")
+    assert code == 1
+    assert sorted(p.relative_to(project / "traces").as_posix()
+                  for p in (project / "traces").rglob("*.json")) == \
+        ["trees__beta/keeps_moving.json"]
+    assert main(["replay", "traces/trees__beta/keeps_moving.json"]) == 0
+
+
+def test_a_trees_list_that_is_not_a_list_is_an_input_error(project, capsys):
+    (project / "pyproject.toml").write_text("[tool.btverify]\ntrees = 5\n")
+    assert main(["check"]) == 2
+    err = capsys.readouterr().err
+    assert "pyproject.toml:1:1: error:" in err and "`trees` list" in err
