@@ -37,6 +37,7 @@ from btverify.outputfile import write_output
 from btverify.report.json import tree_json, tree_report
 from btverify.report.model import Report, RunReport, TreeFailure
 from btverify.spec.discover import find_spec
+from btverify.trace.btlog import write_btlog
 from btverify.trace.files import write_trace
 from btverify.userfile import read_bytes
 
@@ -193,8 +194,10 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
         cached = cache.get(job, spec, tree_options) if cache else None
         if cached is not None:
             _rewrite_traces(cached)
+            _write_btlogs(cached)
             return cached, True
         report = verify(job.tree, spec, tree_options)
+        _write_btlogs(report)
         if cache:
             cache.put(job, spec, tree_options, report, _read_files(job.tree, spec))
         return report, False
@@ -215,6 +218,13 @@ def _trace_dir(root: str | None, tree: str, many: bool) -> str | None:
         return root
     name = os.path.splitext(os.path.normpath(os.path.relpath(tree)))[0]
     return os.path.join(root, name.replace(os.sep, "__").replace("..", "up"))
+
+
+def _write_btlogs(report: Report) -> None:
+    """A Groot2 log next to each trace file written (`<property>.btlog`)."""
+    for result in report.results:
+        if result.trace is not None and result.trace_file:
+            write_btlog(result.trace, os.path.splitext(result.trace_file)[0] + ".btlog")
 
 
 def _rewrite_traces(report: Report) -> None:

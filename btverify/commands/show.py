@@ -1,5 +1,7 @@
-"""`btverify show TRACE.json`: a counterexample written by `check --trace-dir`, as a
-timeline (the same table `check` prints)."""
+"""`btverify show TRACE.json [--btlog FILE.btlog]`: a counterexample written by
+`check --trace-dir`, as a timeline (the same table `check` prints); `--btlog` also
+writes it as a Groot2 log (BehaviorTree.CPP's FileLogger2 format,
+`btverify.trace.btlog`)."""
 
 from __future__ import annotations
 
@@ -10,6 +12,8 @@ HELP = "print a counterexample trace as a timeline"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("trace", metavar="TRACE.json", help="a trace written by check")
+    parser.add_argument("--btlog", metavar="FILE.btlog",
+                        help="also write the counterexample as a Groot2 log")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -20,4 +24,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"tree {trace.tree} (main tree {trace.main_tree}), spec {trace.spec}")
     print(f"property {trace.property}: {trace.formula}")
     print(describe(trace))
+    if args.btlog:
+        from btverify.trace.btlog import write_btlog
+        write_btlog(trace, args.btlog)
+        print(f"Groot2 log written to {args.btlog}")
     return 0

@@ -84,7 +84,8 @@ def instances_of(tree) -> tuple[InstanceRef, ...]:
             refs.append((child.uid, inst.uid))
     parent = dict(refs)
     return tuple(InstanceRef(inst.uid, parent.get(inst.uid, 0), inst.path, inst.id,
-                             inst.node.name or "", inst.kind.value, inst.node.location)
+                             inst.node.name or "", inst.kind.value, inst.node.location,
+                             tuple(inst.node.ports))
                  for inst in tree.nodes)
 
 

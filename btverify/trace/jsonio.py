@@ -82,7 +82,8 @@ def to_json(trace: Trace, relative_to: str | None = None) -> dict[str, Any]:
                   for n in trace.nodes],
         "instances": [{"uid": i.uid, "parent": i.parent, "path": i.path, "id": i.id,
                        "name": i.name, "kind": i.kind, "file": rel(i.location.file),
-                       "line": i.location.line, "column": i.location.column}
+                       "line": i.location.line, "column": i.location.column,
+                       "ports": dict(i.ports)}
                       for i in trace.instances],
         "initial": dict(trace.initial),
         "steps": [{"tick": s.tick, "inputs": dict(s.inputs), "state": dict(s.state)}
@@ -295,10 +296,14 @@ def _instances(top: _Field, base: str) -> tuple[InstanceRef, ...]:
             raise entry.error("uid", f"is {uid}; instances are listed by uid 1, 2, 3, ...")
         if not 0 <= parent < uid or (parent == 0) != (uid == 1):
             raise entry.error("parent", f"is {parent}, not the uid of an earlier instance")
+        ports = entry.get("ports", dict)
+        if not all(isinstance(value, str) for value in ports.values()):
+            raise entry.error("ports", "must map port names to strings")
         instances.append(InstanceRef(
             uid, parent, entry.get("path", str), entry.get("id", str), entry.get("name", str),
             entry.get("kind", str), Location(_resolved(entry.get("file", str), base),
-                                             entry.get("line", int), entry.get("column", int))))
+                                             entry.get("line", int), entry.get("column", int)),
+            tuple(ports.items())))
     return tuple(instances)
 
 

@@ -71,6 +71,7 @@ class InstanceRef:
     name: str
     kind: str
     location: Location
+    ports: tuple[tuple[str, str], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -53,9 +53,12 @@ class ReplayOutcome:
     from_copies: bool = False
 
 
-def replay_files(trace: Trace, recorded: bool = False) -> ReplayOutcome:
+def replay_files(trace: Trace, recorded: bool = False, engine: str = "executor"
+                 ) -> ReplayOutcome:
     """Replay `trace` on the files it names, or on its recorded copies when `recorded`
-    is set or the files are gone. A file that differs from its copy is `changed`."""
+    is set or the files are gone. A file that differs from its copy is `changed`.
+    `engine`: "executor" (the reference executor) or "btcpp": the executor first (the
+    trace must reproduce there), then BehaviorTree.CPP (`btverify.trace.btcpp`)."""
     states = {source.path: _disk_state(source) for source in trace.sources}
     changed = tuple(path for path, state in states.items() if state == "changed")
     if not trace.sources:
@@ -67,10 +70,20 @@ def replay_files(trace: Trace, recorded: bool = False) -> ReplayOutcome:
     if recorded or "missing" in states.values():
         with tempfile.TemporaryDirectory(prefix="btverify-replay-") as directory:
             paths = _materialise(trace.sources, directory)
-            outcome = _replay_loaded(trace, paths[trace.tree], paths[trace.spec])
+            outcome = _on(engine, trace, paths.get(trace.tree), paths.get(trace.spec))
         return ReplayOutcome(outcome.reproduced, outcome.tick, outcome.difference,
                              from_copies=True)
-    return _replay_loaded(trace, trace.tree, trace.spec)
+    return _on(engine, trace, trace.tree, trace.spec)
+
+
+def _on(engine: str, trace: Trace, tree_path: str | None, spec_path: str | None
+        ) -> ReplayOutcome:
+    tree, env = _loaded(trace, tree_path, spec_path)
+    outcome = replay(trace, tree, env)
+    if engine == "btcpp" and outcome.reproduced:
+        from btverify.trace.btcpp import replay_on_btcpp
+        return replay_on_btcpp(trace, tree, env)
+    return outcome
 
 
 def _disk_state(source: SourceFile) -> str:
@@ -96,21 +109,34 @@ def _materialise(sources: Sequence[SourceFile], directory: str) -> dict[str, str
     return paths
 
 
-def _replay_loaded(trace: Trace, tree_path: str, spec_path: str) -> ReplayOutcome:
+def _loaded(trace: Trace, tree_path: str | None, spec_path: str | None) -> tuple:
+    """(expanded tree, spec) of the files at these paths."""
     if tree_path is None or spec_path is None:
         raise InputError("the trace does not record its tree and spec among its sources",
                          Location(trace.tree, 1, 1), hint="write it again with btverify check")
     env = load_spec(spec_path)
-    tree = expand(load_tree(tree_path), trace.main_tree)
-    return replay(trace, tree, env)
+    return expand(load_tree(tree_path), trace.main_tree), env
 
 
-def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
-    """Re-run `trace` on `tree` with the spec `env` (both default to the trace's files,
-    as `replay_files`), comparing every tick with what the trace records."""
-    if tree is None or env is None:
-        return replay_files(trace)
-    names = _names(trace)
+def loaded_from_copies(trace: Trace, directory: str) -> tuple:
+    """(expanded tree, spec) of the trace's recorded copies, written under `directory`."""
+    paths = _materialise(trace.sources, directory)
+    return _loaded(trace, paths.get(trace.tree), paths.get(trace.spec))
+
+
+@dataclass
+class ExecutorRun:
+    """The executor set up to re-run a trace, and what it is compared through."""
+
+    executor: Executor
+    oracle: "_AuditedOracle"
+    world: dict
+    observer: "_Observer"
+    steps: list
+    period_ms: float
+
+
+def start_run(trace: Trace, tree, env) -> ExecutorRun:
     steps = list(trace.steps)
     choices = [_choices_from_json(c) for c in trace.replay.get("choices") or []]
     if len(choices) != len(steps):
@@ -133,17 +159,43 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         raise InputError(f"the trace does not match its tree: the executor cannot build "
                          f"it ({error})", Location(trace.tree, 1, 1),
                          hint="was the tree changed since the trace was written?") from None
-    _check_nodes(trace, names, {node.uid for node in executor.nodes})
-    observer = _Observer(executor)
-    for index, step in enumerate(steps):
-        if index:
-            executor.advance(env.tick_period_ms)
-        oracle.next_tick()
-        observer.clear()
-        record = executor.tick()
+    return ExecutorRun(executor, oracle, world, _Observer(executor), steps, env.tick_period_ms)
+
+
+def tick_run(run: ExecutorRun, index: int):
+    if index:
+        run.executor.advance(run.period_ms)
+    run.oracle.next_tick()
+    run.observer.clear()
+    return run.executor.tick()
+
+
+def records(trace: Trace, tree, env) -> list[tuple[float, Any]]:
+    """(virtual time in ms, `TickRecord`) of each tick of `trace` on the executor, the
+    loop of a lasso once (what the trace shows), up to the first tick that raises."""
+    run = start_run(trace, tree, env)
+    result = []
+    for index in range(len(trace.steps)):
+        record = tick_run(run, index)
+        result.append((run.executor.clock.now_ms, record))
+        if record.error is not None:
+            break
+    return result
+
+
+def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
+    """Re-run `trace` on `tree` with the spec `env` (both default to the trace's files,
+    as `replay_files`), comparing every tick with what the trace records."""
+    if tree is None or env is None:
+        return replay_files(trace)
+    names = _names(trace)
+    run = start_run(trace, tree, env)
+    _check_nodes(trace, names, {node.uid for node in run.executor.nodes})
+    for index, step in enumerate(run.steps):
+        record = tick_run(run, index)
         tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
-        if oracle.refused:
-            return ReplayOutcome(False, tick, oracle.refused)
+        if run.oracle.refused:
+            return ReplayOutcome(False, tick, run.oracle.refused)
         expected_error = step.state.get("error")
         if record.error is not None:
             if expected_error is True:
@@ -152,7 +204,7 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         if expected_error is True:
             return ReplayOutcome(False, tick, "the trace records a run-time error, the "
                                               "executor raised none")
-        view = _ExecutorView(executor, world, observer, oracle)
+        view = _ExecutorView(run.executor, run.world, run.observer, run.oracle)
         difference = _difference(step.state, names, view)
         if difference:
             return ReplayOutcome(False, tick, difference)
