@@ -39,6 +39,7 @@ from btverify.report.model import Report, RunReport, TreeFailure
 from btverify.spec.discover import find_spec
 from btverify.trace.btlog import write_btlog
 from btverify.trace.files import write_trace
+from btverify.trace.html import write_html
 from btverify.userfile import read_bytes
 
 
@@ -194,10 +195,10 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
         cached = cache.get(job, spec, tree_options) if cache else None
         if cached is not None:
             _rewrite_traces(cached)
-            _write_btlogs(cached)
+            _write_exports(cached)
             return cached, True
         report = verify(job.tree, spec, tree_options)
-        _write_btlogs(report)
+        _write_exports(report)
         if cache:
             cache.put(job, spec, tree_options, report, _read_files(job.tree, spec))
         return report, False
@@ -220,11 +221,14 @@ def _trace_dir(root: str | None, tree: str, many: bool) -> str | None:
     return os.path.join(root, name.replace(os.sep, "__").replace("..", "up"))
 
 
-def _write_btlogs(report: Report) -> None:
-    """A Groot2 log next to each trace file written (`<property>.btlog`)."""
+def _write_exports(report: Report) -> None:
+    """Next to each trace file written, its Groot2 log (`<property>.btlog`) and its HTML
+    timeline (`<property>.html`)."""
     for result in report.results:
         if result.trace is not None and result.trace_file:
-            write_btlog(result.trace, os.path.splitext(result.trace_file)[0] + ".btlog")
+            stem = os.path.splitext(result.trace_file)[0]
+            write_btlog(result.trace, stem + ".btlog")
+            write_html(result.trace, stem + ".html")
 
 
 def _rewrite_traces(report: Report) -> None:

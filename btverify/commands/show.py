@@ -1,7 +1,8 @@
-"""`btverify show TRACE.json [--btlog FILE.btlog]`: a counterexample written by
-`check --trace-dir`, as a timeline (the same table `check` prints); `--btlog` also
-writes it as a Groot2 log (BehaviorTree.CPP's FileLogger2 format,
-`btverify.trace.btlog`)."""
+"""`btverify show TRACE.json [--btlog FILE.btlog] [--html FILE.html]`: a counterexample
+written by `check --trace-dir`, as a timeline (the same table `check` prints); `--btlog`
+also writes it as a Groot2 log (BehaviorTree.CPP's FileLogger2 format,
+`btverify.trace.btlog`), `--html` as a self-contained HTML timeline
+(`btverify.trace.html`)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("trace", metavar="TRACE.json", help="a trace written by check")
     parser.add_argument("--btlog", metavar="FILE.btlog",
                         help="also write the counterexample as a Groot2 log")
+    parser.add_argument("--html", metavar="FILE.html",
+                        help="also write the counterexample as an HTML timeline")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -28,4 +31,8 @@ def run(args: argparse.Namespace) -> int:
         from btverify.trace.btlog import write_btlog
         write_btlog(trace, args.btlog)
         print(f"Groot2 log written to {args.btlog}")
+    if args.html:
+        from btverify.trace.html import write_html
+        write_html(trace, args.html)
+        print(f"HTML timeline written to {args.html}")
     return 0
