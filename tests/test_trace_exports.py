@@ -142,3 +142,27 @@ def test_replay_on_behaviortree_cpp_notices_a_tampered_outcome(traces, tmp_path,
     copy.write_text(json.dumps(data))
     assert main(["replay", "--engine", "btcpp", str(copy)]) == 1
     assert "NOT reproduced" in capsys.readouterr().out
+
+
+MUTANTS_DIR = ROOT / "trees" / "mutants"
+
+
+def mutants() -> list[tuple[str, dict]]:
+    import tomllib
+    listed = tomllib.loads((MUTANTS_DIR / "MUTANTS.toml").read_text(encoding="utf-8"))
+    return sorted(listed.items())
+
+
+@pytest.mark.parametrize("name,entry", mutants(), ids=[name for name, _ in mutants()])
+def test_every_mutant_counterexample_replays_on_behaviortree_cpp_from_another_folder(
+        name, entry, tmp_path, monkeypatch, capsys):
+    traces = tmp_path / "traces"
+    assert main(["check", str(MUTANTS_DIR / f"{name}.xml"), "--spec", str(ROOT / entry["spec"]),
+                 "--property", entry["property"], "--trace-dir", str(traces)]) == 1
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    trace = os.path.relpath(traces / f"{entry['property']}.json")
+    capsys.readouterr()
+    assert main(["replay", trace]) == 0, capsys.readouterr().out
+    assert main(["replay", "--engine", "btcpp", trace]) == 0, capsys.readouterr().out

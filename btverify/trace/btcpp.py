@@ -14,9 +14,9 @@ callback other than the recorded one, or more often, is a difference too.
 
 World variables and sensor samples exist only in the spec's models, not in BT.CPP; they
 are fixed by the recorded leaf behaviour. Delay, Timeout and Sleep run on BT.CPP's wall
-clock: for a tree with such nodes the ticks are spaced by the spec's tick period in real
-time, so a timer ending exactly on a tick may fall on either side (reported as a
-difference, never hidden).
+clock: when one of them runs in the trace, the ticks are spaced by the spec's tick period
+in real time (BT.CPP's time is then a little later than the executor's virtual time,
+never earlier; a difference would be reported, never hidden).
 """
 
 from __future__ import annotations
@@ -145,7 +145,8 @@ def replay_on_btcpp(trace: Trace, tree, env) -> ReplayOutcome:
     board = bt.Blackboard.create()
     for key, value in env.blackboard.items():
         _write(board, key, value)
-    timed = any(instance.id in TIMED for instance in trace.instances)
+    timed_uids = {i.uid for i in trace.instances if i.id in TIMED}
+    timed = any(uid in timed_uids for _, uid, _ in expected)
     with tempfile.TemporaryDirectory(prefix="btverify-btcpp-") as directory:
         log_path = os.path.join(directory, "run.btlog")
         copy = portless_copies(trace, os.path.join(directory, "files"),

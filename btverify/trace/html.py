@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import html
 import json
+import os
 
 from btverify.outputfile import write_output
 from btverify.trace.model import Trace
@@ -122,7 +123,8 @@ def _tree(trace: Trace) -> str:
                 f'<li class="{css}" data-path="{html.escape(instance.path, quote=True)}">'
                 f'<span class="status" data-uid="{instance.uid}"></span>'
                 f'<span class="label">{label}</span>'
-                f' <small>{html.escape(str(instance.location.line))}</small>'
+                f' <small>{html.escape(os.path.basename(instance.location.file))}:'
+                f'{instance.location.line}</small>'
                 + (f"<ul>{items(instance.uid)}</ul>" if instance.uid in children else "")
                 + "</li>")
         return "".join(parts)
