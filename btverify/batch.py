@@ -34,6 +34,7 @@ from btverify.check import Options, verify
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.outputfile import write_output
+from btverify.progress import Progress
 from btverify.report.json import tree_json, tree_report
 from btverify.report.model import Report, RunReport, TreeFailure
 from btverify.spec.discover import find_spec
@@ -238,18 +239,29 @@ def _rewrite_traces(report: Report) -> None:
 
 
 def check_all(plan: Plan, options: Options, workers: int | None = None,
-              cache_dir: str | None = None) -> RunReport:
-    """Check every job of `plan`, in parallel processes when there are several."""
+              cache_dir: str | None = None, progress: Progress | None = None) -> RunReport:
+    """Check every job of `plan`, in parallel processes when there are several.
+    `progress` (serial runs: per property; parallel runs: per tree finished)."""
     started = time.perf_counter()
     jobs = list(plan.jobs)
     many = len(jobs) > 1
+    progress = progress or Progress(None)
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     if workers == 1:
-        outcomes = [_check_one(job, options, cache_dir, many) for job in jobs]
+        outcomes = []
+        for index, job in enumerate(jobs):
+            progress.start_tree(index, len(jobs), job.tree)
+            tree_options = replace(options, progress=progress.property) \
+                if progress.active else options
+            outcomes.append(_check_one(job, tree_options, cache_dir, many))
     else:
         with concurrent.futures.ProcessPoolExecutor(workers) as pool:
-            outcomes = list(pool.map(_check_one, jobs, [options] * len(jobs),
-                                     [cache_dir] * len(jobs), [many] * len(jobs)))
+            futures = [pool.submit(_check_one, job, options, cache_dir, many)
+                       for job in jobs]
+            for done, _ in enumerate(concurrent.futures.as_completed(futures)):
+                progress.trees_done(done + 1, len(jobs))
+            outcomes = [future.result() for future in futures]
+    progress.clear()
     reports = tuple(o for o, _ in outcomes if isinstance(o, Report))
     failures = tuple(o for o, _ in outcomes if isinstance(o, TreeFailure))
     cached = tuple(o.tree for o, hit in outcomes if hit)

@@ -20,6 +20,7 @@ import difflib
 import os
 import time
 from dataclasses import dataclass
+from typing import Callable
 
 from btverify import engines
 from btverify.compiler import compile_tree
@@ -46,7 +47,9 @@ ENGINES = ("auto", "explicit")
 @dataclass(frozen=True)
 class Options:
     """`properties`: names to check (empty: all). `max_states`, `timeout_s`: limits per
-    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
+    property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples.
+    `progress(done, total, property, result)` is called before (result None) and after
+    each property."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -54,6 +57,7 @@ class Options:
     timeout_s: float | None = None
     main_tree: str | None = None
     trace_dir: str | None = None
+    progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
 
 
 @dataclass
@@ -89,9 +93,14 @@ def verify(tree_path: str, spec_path: str | None = None,
                               [f for _, f in plan.assumptions], plan.atoms.__getitem__)
                     for plan in plans]
     session = engines.Session([translation.query for translation in translations])
-    results = [_check(compilation, env, plan, translation, options, tree_path, spec_file,
-                      session)
-               for plan, translation in zip(plans, translations)]
+    results = []
+    for index, (plan, translation) in enumerate(zip(plans, translations)):
+        if options.progress:
+            options.progress(index, len(plans), plan.spec.name, None)
+        results.append(_check(compilation, env, plan, translation, options, tree_path,
+                              spec_file, session))
+        if options.progress:
+            options.progress(index + 1, len(plans), plan.spec.name, results[-1])
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),

@@ -4,6 +4,7 @@ parallel workers, and the content-keyed result cache."""
 
 from __future__ import annotations
 
+import io
 import json
 import shutil
 from pathlib import Path
@@ -103,3 +104,28 @@ def test_a_trees_list_that_is_not_a_list_is_an_input_error(project, capsys):
     assert main(["check"]) == 2
     err = capsys.readouterr().err
     assert "pyproject.toml:1:1: error:" in err and "`trees` list" in err
+
+
+class Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_progress_line_is_drawn_on_a_terminal_only(project, capsys):
+    from btverify.batch import check_all, targets
+    from btverify.check import Options
+    from btverify.progress import Progress
+
+    plan = targets([], None, ())
+    terminal = Terminal()
+    check_all(plan, Options(), workers=1, progress=Progress.for_stream(terminal))
+    drawn = terminal.getvalue()
+    assert "\r" in drawn and "tree 2 of 2" in drawn and "property 2 of 2" in drawn
+    assert "states, depth" in drawn and "states/s" in drawn
+    assert drawn.endswith("\r") and drawn.rstrip("\r").split("\r")[-1].strip() == ""
+    pipe = io.StringIO()
+    check_all(plan, Options(), workers=1, progress=Progress.for_stream(pipe))
+    assert pipe.getvalue() == ""
+    assert main(["check", "--format", "json", "--no-cache"]) == 1
+    captured = capsys.readouterr()
+    assert captured.err == "" and json.loads(captured.out)["exit_code"] == 1

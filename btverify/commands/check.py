@@ -87,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
     from btverify.batch import check_all, targets
     from btverify.check import Options
     from btverify.errors import InputError
+    from btverify.progress import Progress
     from btverify.report.sarif import repository_root
 
     if args.output:
@@ -103,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                  "properties/<tree stem>.toml")
     cached = not args.no_cache and (args.cache_dir or len(plan.jobs) > 1 or not args.trees)
     cache_dir = (args.cache_dir or DEFAULT_CACHE) if cached else None
-    run_report = check_all(plan, options, args.jobs, cache_dir)
+    run_report = check_all(plan, options, args.jobs, cache_dir, Progress.for_stream())
     if len(plan.jobs) == 1 and run_report.failures:
         failure = run_report.failures[0]
         raise InputError(failure.message, failure.location)
