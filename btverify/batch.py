@@ -204,7 +204,8 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
             cache.put(job, spec, tree_options, report, _read_files(job.tree, spec))
         return report, False
     except InputError as error:
-        return TreeFailure(job.tree, error.message, error.location), False
+        return TreeFailure(job.tree, error.message, error.location, error.hint,
+                           error.rule), False
 
 
 def _read_files(tree: str, spec: str) -> list[str]:

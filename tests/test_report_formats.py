@@ -160,3 +160,21 @@ def test_check_writes_sarif_and_junit_through_the_command_line(tmp_path, capsys,
     assert main(argv) == 1
     assert main(argv) == 1
     assert "tests/data/robustness/patrol.xml" in output.read_text(encoding="utf-8")
+
+
+def test_a_tree_that_could_not_be_checked_validates_in_json_and_junit(run):
+    from btverify.document import Location
+    from btverify.report.model import TreeFailure
+    failed = RunReport(run.reports, (TreeFailure("trees/bad.xml", "unclosed tag",
+                                                 Location("trees/bad.xml", 3, 7),
+                                                 hint="close it"),))
+    schema = json.loads((SCHEMAS / "btverify-report-2.schema.json").read_text())
+    data = json.loads(rendered(failed, "json"))
+    jsonschema.Draft202012Validator(schema).validate(data)
+    assert data["exit_code"] == 2 and data["failures"][0]["line"] == 3
+    xsd = etree.XMLSchema(etree.parse(str(SCHEMAS / "vendor" / "junit-10.xsd")))
+    document = etree.fromstring(rendered(failed, "junit").encode("utf-8"))
+    xsd.assertValid(document)
+    [error] = document.iter("error")
+    assert error.get("type") == "InputError" and "bad.xml:3:7" in error.text
+    assert "hint: close it" in rendered(failed, "text")

@@ -107,7 +107,8 @@ def run(args: argparse.Namespace) -> int:
     run_report = check_all(plan, options, args.jobs, cache_dir, Progress.for_stream())
     if len(plan.jobs) == 1 and run_report.failures:
         failure = run_report.failures[0]
-        raise InputError(failure.message, failure.location)
+        raise InputError(failure.message, failure.location, hint=failure.hint,
+                         rule=failure.rule)
     render_options = reports.RenderOptions(base_dir=args.base_dir or repository_root())
     content = reports.renderer(args.format).render(run_report, render_options)
     if args.output:

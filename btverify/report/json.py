@@ -60,7 +60,7 @@ def _tree(report: Report, cached: bool) -> dict:
 
 
 def _failure(failure: TreeFailure) -> dict:
-    return {"tree": failure.tree, "message": failure.message,
+    return {"tree": failure.tree, "message": failure.message, "hint": failure.hint,
             "exit_code": failure.exit_code, **_place(failure.location)}
 
 

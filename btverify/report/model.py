@@ -101,11 +101,13 @@ class Report:
 @dataclass(frozen=True)
 class TreeFailure:
     """A tree of a run that could not be checked: the input error (exit 2) that stopped
-    it, as it would be printed."""
+    it: its message, place and hint."""
 
     tree: str
     message: str
     location: Location | None = None
+    hint: str | None = None
+    rule: str | None = None
     exit_code: int = EXIT_INPUT_ERROR
 
 

@@ -171,11 +171,12 @@ def _message(result: PropertyResult) -> str:
 def code_flow(trace: Trace) -> tuple[FlowStep, ...]:
     """Per tick, each node whose status is not IDLE or changed, at its XML element."""
     steps = []
+    instances = {instance.uid: instance for instance in trace.instances}
     before = dict(trace.initial)
     for step in trace.steps:
         for name, status in step.state.items():
             parsed = parse_state_name(name)
-            instance = trace.instance(parsed.uid) if parsed.kind == "status" else None
+            instance = instances.get(parsed.uid) if parsed.kind == "status" else None
             if instance is None or (status == "IDLE" and before.get(name) == "IDLE"):
                 continue
             steps.append(FlowStep(instance.location,

@@ -49,6 +49,8 @@ def render(run: RunReport, options: RenderOptions = RenderOptions()) -> str:
         where = f"{failure.location}: " if failure.location else ""
         lines.append(f"{MARKER}: {failure.tree} not checked")
         lines.append(f"  {where}error: {failure.message}")
+        if failure.hint:
+            lines.append(f"  hint: {failure.hint}")
     if len(run.reports) + len(run.failures) > 1:
         lines.append("")
         lines.append(f"all {len(run.reports) + len(run.failures)} trees: "

@@ -204,7 +204,8 @@ def _check_choice(choice: _Field) -> None:
 
 
 def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
-    sources = []
+    sources: list[SourceFile] = []
+    seen: set[str] = set()
     for entry in top.items("sources"):
         role = entry.get("role", str)
         if role not in ROLES:
@@ -223,7 +224,16 @@ def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
         if sha256(content) != digest:
             raise entry.error("sha256", f"does not match the content of {path}: the trace "
                               "was edited", digest)
+        if not path or os.path.isabs(path) or path in seen:
+            raise entry.error("path", f"is {json.dumps(path)}: each source has its own path, "
+                              "relative to the trace file", path)
+        seen.add(path)
         sources.append(SourceFile(role, _resolved(path, base), content, digest))
+    for role, named in (("tree", top.value.get("tree")), ("spec", top.value.get("spec"))):
+        if [s.role for s in sources].count(role) != 1 or next(
+                s.path for s in sources if s.role == role) != _resolved(str(named), base):
+            raise top.error("sources", f"must record the trace's {role} once, at the path "
+                            f"its `{role}` field names")
     return tuple(sources)
 
 

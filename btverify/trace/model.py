@@ -104,6 +104,3 @@ class Trace:
     @property
     def is_lasso(self) -> bool:
         return self.loop_start is not None
-
-    def instance(self, uid: int) -> InstanceRef | None:
-        return next((i for i in self.instances if i.uid == uid), None)
