@@ -35,10 +35,13 @@ from btverify.check import Options, verify
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.outputfile import write_output
+from btverify.progress import Progress
 from btverify.report.json import tree_json, tree_report
 from btverify.report.model import Report, RunReport, TreeFailure
 from btverify.spec.discover import find_spec
+from btverify.trace.btlog import write_btlog
 from btverify.trace.files import write_trace
+from btverify.trace.html import write_html
 from btverify.userfile import read_bytes
 
 
@@ -193,13 +196,16 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
         cached = cache.get(job, spec, tree_options) if cache else None
         if cached is not None:
             _rewrite_traces(cached)
+            _write_exports(cached)
             return cached, True
         report = verify(job.tree, spec, tree_options)
+        _write_exports(report)
         if cache:
             cache.put(job, spec, tree_options, report, _read_files(job.tree, spec))
         return report, False
     except InputError as error:
-        return TreeFailure(job.tree, error.message, error.location), False
+        return TreeFailure(job.tree, error.message, error.location, error.hint,
+                           error.rule), False
 
 
 def _read_files(tree: str, spec: str) -> list[str]:
@@ -217,6 +223,16 @@ def _trace_dir(root: str | None, tree: str, many: bool) -> str | None:
     return os.path.join(root, name.replace(os.sep, "__").replace("..", "up"))
 
 
+def _write_exports(report: Report) -> None:
+    """Next to each trace file written, its Groot2 log (`<property>.btlog`) and its HTML
+    timeline (`<property>.html`)."""
+    for result in report.results:
+        if result.trace is not None and result.trace_file:
+            stem = os.path.splitext(result.trace_file)[0]
+            write_btlog(result.trace, stem + ".btlog")
+            write_html(result.trace, stem + ".html")
+
+
 def _rewrite_traces(report: Report) -> None:
     for result in report.verdicts:
         if result.trace is not None and result.trace_file:
@@ -224,18 +240,29 @@ def _rewrite_traces(report: Report) -> None:
 
 
 def check_all(plan: Plan, options: Options, workers: int | None = None,
-              cache_dir: str | None = None) -> RunReport:
-    """Check every job of `plan`, in parallel processes when there are several."""
+              cache_dir: str | None = None, progress: Progress | None = None) -> RunReport:
+    """Check every job of `plan`, in parallel processes when there are several.
+    `progress` (serial runs: per property; parallel runs: per tree finished)."""
     started = time.perf_counter()
     jobs = list(plan.jobs)
     many = len(jobs) > 1
+    progress = progress or Progress(None)
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     if workers == 1:
-        outcomes = [_check_one(job, options, cache_dir, many) for job in jobs]
+        outcomes = []
+        for index, job in enumerate(jobs):
+            progress.start_tree(index, len(jobs), job.tree)
+            tree_options = replace(options, progress=progress.property) \
+                if progress.active else options
+            outcomes.append(_check_one(job, tree_options, cache_dir, many))
     else:
         with concurrent.futures.ProcessPoolExecutor(workers) as pool:
-            outcomes = list(pool.map(_check_one, jobs, [options] * len(jobs),
-                                     [cache_dir] * len(jobs), [many] * len(jobs)))
+            futures = [pool.submit(_check_one, job, options, cache_dir, many)
+                       for job in jobs]
+            for done, _ in enumerate(concurrent.futures.as_completed(futures)):
+                progress.trees_done(done + 1, len(jobs))
+            outcomes = [future.result() for future in futures]
+    progress.clear()
     reports = tuple(o for o, _ in outcomes if isinstance(o, Report))
     failures = tuple(o for o, _ in outcomes if isinstance(o, TreeFailure))
     cached = tuple(o.tree for o, hit in outcomes if hit)

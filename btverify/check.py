@@ -22,6 +22,7 @@ import difflib
 import os
 import time
 from dataclasses import dataclass
+from typing import Callable
 
 from btverify import builtin_checks, engines, vacuity
 from btverify.builtin_checks import (
@@ -61,7 +62,9 @@ class Options:
     the built-in checks too (`btverify.builtin_checks`). `tick_mode`: the loop the
     application runs (`TICK_MODES`); only `tickExactlyOnce()` is verified, the others are
     refused. `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
-    `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`)."""
+    `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`).
+    `progress(done, total, property, result)` is called before (result None) and after
+    each property."""
 
     properties: tuple[str, ...] = ()
     engine: str = "auto"
@@ -74,6 +77,7 @@ class Options:
     fail_on: tuple[str, ...] = ()
     coverage: bool = False
     vacuity: bool = True
+    progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
 
 
 @dataclass
@@ -132,9 +136,11 @@ def verify(tree_path: str, spec_path: str | None = None,
     session = engines.Session([t.query for t in translations + checked] + ranges
                               + [q for probe in probes for q in probe.queries()])
     run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
-    results = [run.decide(_Subject.of(plan), t) for plan, t in zip(plans, translations)]
-    builtin = [run.decide(_Subject.of_check(check, tree_path), t)
-               for check, t in zip(builtins, checked)]
+    subjects = [(_Subject.of(plan), t) for plan, t in zip(plans, translations)] + \
+        [(_Subject.of_check(check, tree_path), t) for check, t in zip(builtins, checked)]
+    decided = [run.decide(subject, t, index, len(subjects))
+               for index, (subject, t) in enumerate(subjects)]
+    results, builtin = decided[:len(plans)], decided[len(plans):]
     results = _not_resting_on_cut_values(compilation, results, builtin, ranges, options,
                                          session)
     if options.vacuity:
@@ -312,8 +318,19 @@ class _Run:
     session: engines.Session
     budget: Budget
 
-    def decide(self, subject: "_Subject", translation: Translation) -> PropertyResult:
-        """The verdict on `subject`; UNKNOWN when the run's time or memory runs out."""
+    def decide(self, subject: "_Subject", translation: Translation, index: int,
+               total: int) -> PropertyResult:
+        """The verdict on `subject`, the `index`th of `total` (told to the progress
+        callback); UNKNOWN when the run's time or memory runs out."""
+        progress = self.options.progress
+        if progress:
+            progress(index, total, subject.name, None)
+        result = self._decide(subject, translation)
+        if progress:
+            progress(index + 1, total, subject.name, result)
+        return result
+
+    def _decide(self, subject: "_Subject", translation: Translation) -> PropertyResult:
         try:
             with self.budget.stage(f"checking property {subject.name}"):
                 return _check(self, subject, translation)

@@ -89,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
     from btverify.batch import check_all, targets
     from btverify.check import Options
     from btverify.errors import InputError
+    from btverify.progress import Progress
     from btverify.report.sarif import repository_root
     from btverify.userfile import check_output_dir
 
@@ -110,10 +111,11 @@ def run(args: argparse.Namespace) -> int:
                  "properties/<tree stem>.toml")
     cached = not args.no_cache and (args.cache_dir or len(plan.jobs) > 1 or not args.trees)
     cache_dir = (args.cache_dir or DEFAULT_CACHE) if cached else None
-    run_report = check_all(plan, options, args.jobs, cache_dir)
+    run_report = check_all(plan, options, args.jobs, cache_dir, Progress.for_stream())
     if len(plan.jobs) == 1 and run_report.failures:
         failure = run_report.failures[0]
-        raise InputError(failure.message, failure.location)
+        raise InputError(failure.message, failure.location, hint=failure.hint,
+                         rule=failure.rule)
     render_options = reports.RenderOptions(base_dir=args.base_dir or repository_root())
     content = reports.renderer(args.format).render(run_report, render_options)
     if args.output:

@@ -74,7 +74,7 @@ def _coverage(coverage) -> dict | None:
 
 
 def _failure(failure: TreeFailure) -> dict:
-    return {"tree": failure.tree, "message": failure.message,
+    return {"tree": failure.tree, "message": failure.message, "hint": failure.hint,
             "exit_code": failure.exit_code, **_place(failure.location)}
 
 

@@ -82,7 +82,8 @@ def to_json(trace: Trace, relative_to: str | None = None) -> dict[str, Any]:
                   for n in trace.nodes],
         "instances": [{"uid": i.uid, "parent": i.parent, "path": i.path, "id": i.id,
                        "name": i.name, "kind": i.kind, "file": rel(i.location.file),
-                       "line": i.location.line, "column": i.location.column}
+                       "line": i.location.line, "column": i.location.column,
+                       "ports": dict(i.ports)}
                       for i in trace.instances],
         "initial": dict(trace.initial),
         "steps": [{"tick": s.tick, "inputs": dict(s.inputs), "state": dict(s.state)}
@@ -203,7 +204,8 @@ def _check_choice(choice: _Field) -> None:
 
 
 def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
-    sources = []
+    sources: list[SourceFile] = []
+    seen: set[str] = set()
     for entry in top.items("sources"):
         role = entry.get("role", str)
         if role not in ROLES:
@@ -222,7 +224,16 @@ def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
         if sha256(content) != digest:
             raise entry.error("sha256", f"does not match the content of {path}: the trace "
                               "was edited", digest)
+        if not path or os.path.isabs(path) or path in seen:
+            raise entry.error("path", f"is {json.dumps(path)}: each source has its own path, "
+                              "relative to the trace file", path)
+        seen.add(path)
         sources.append(SourceFile(role, _resolved(path, base), content, digest))
+    for role, named in (("tree", top.value.get("tree")), ("spec", top.value.get("spec"))):
+        if [s.role for s in sources].count(role) != 1 or next(
+                s.path for s in sources if s.role == role) != _resolved(str(named), base):
+            raise top.error("sources", f"must record the trace's {role} once, at the path "
+                            f"its `{role}` field names")
     return tuple(sources)
 
 
@@ -295,10 +306,14 @@ def _instances(top: _Field, base: str) -> tuple[InstanceRef, ...]:
             raise entry.error("uid", f"is {uid}; instances are listed by uid 1, 2, 3, ...")
         if not 0 <= parent < uid or (parent == 0) != (uid == 1):
             raise entry.error("parent", f"is {parent}, not the uid of an earlier instance")
+        ports = entry.get("ports", dict)
+        if not all(isinstance(value, str) for value in ports.values()):
+            raise entry.error("ports", "must map port names to strings")
         instances.append(InstanceRef(
             uid, parent, entry.get("path", str), entry.get("id", str), entry.get("name", str),
             entry.get("kind", str), Location(_resolved(entry.get("file", str), base),
-                                             entry.get("line", int), entry.get("column", int))))
+                                             entry.get("line", int), entry.get("column", int)),
+            tuple(ports.items())))
     return tuple(instances)
 
 
