@@ -131,7 +131,8 @@ class ModelLeaf(NodeCompiler):
         """The completion status as a function of what the `when` conditions read
         (SUCCESS where SUCCESS is enabled, else FAILURE), when SUCCESS and FAILURE are
         never enabled together; None when they may be (then a choice decides)."""
-        if not never_both(enabled["SUCCESS"], enabled["FAILURE"]):
+        success, failure = enabled["SUCCESS"], enabled["FAILURE"]
+        if success.is_true or failure.is_true or not never_both(success, failure):
             return None
         return c.m.ite(enabled["SUCCESS"], c.S("SUCCESS"), c.S("FAILURE"))
 
