@@ -1,0 +1,45 @@
+"""Nav2's default navigate-to-pose tree, as Nav2 ships it (trees/nav2/), checks with the
+Nav2 pack and its spec: every property holds, every property is the catch of a mutant
+in trees/mutants/ (whose violation tests/test_mutants.py checks), and the trigger of
+every implication happens on the tree."""
+
+from __future__ import annotations
+
+import pathlib
+import tomllib
+
+from btverify.check import Options, verify
+from btverify.engines import Verdict
+from btverify.spec.load import load as load_spec
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+TREE = ROOT / "trees" / "nav2" / "navigate_to_pose_w_replanning_and_recovery.xml"
+SPEC = ROOT / "properties" / "nav2" / "navigate_to_pose.toml"
+MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text("utf-8"))
+
+
+def test_every_property_holds_on_nav2s_tree():
+    report = verify(str(TREE), str(SPEC), Options())
+    verdicts = {r.name: r.verdict for r in report.results}
+    assert len(verdicts) >= 3
+    assert set(verdicts.values()) == {Verdict.HOLDS}, verdicts
+
+
+def test_every_property_is_the_catch_of_a_mutant():
+    caught = {entry["property"] for entry in MUTANTS.values()
+              if ROOT / entry["spec"] == SPEC}
+    assert set(load_spec(str(SPEC)).properties) == caught
+
+
+def test_the_triggers_happen(tmp_path):
+    probe = tmp_path / "triggers.toml"
+    probe.write_text(f"import = [{str(SPEC)!r}]\n"
+                     "[property.starts_moving_never]\n"
+                     "formula = 'G !(world.moving && !(Y world.moving))'\n"
+                     "[property.goal_update_never]\n"
+                     "formula = 'G !sensor.goal_updated'\n"
+                     "[property.recovers_never]\n"
+                     "formula = 'G !world.recovering'\n", encoding="utf-8")
+    report = verify(str(TREE), str(probe), Options(properties=(
+        "starts_moving_never", "goal_update_never", "recovers_never")))
+    assert {r.verdict for r in report.results} == {Verdict.VIOLATED}
