@@ -2,7 +2,8 @@
 
 `load(path)` parses the file with `tomllib` (never evaluating anything), merges its
 imports depth-first (each file once; a cycle or a name defined in two files is an
-error), and checks every key against the format of `docs/spec-format.md`. Every problem
+error, except that a spec may define again what a library of `btverify.library`,
+imported as `btverify:NAME`, defines), and checks every key against the format of `docs/spec-format.md`. Every problem
 is an `InputError` at the `file:line:col` of the offending key or value; a misspelt key
 comes with the key that was probably meant. Expressions and scripts are kept as
 `Source`s, positioned at their first character; they are parsed here once, so that a
@@ -19,6 +20,7 @@ import tomllib
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable
 
+from btverify import library
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.spec.model import (
@@ -109,6 +111,19 @@ def _toml_error(path: str, message: str) -> InputError:
                       Location(path, int(match.group(1)), int(match.group(2))))
 
 
+def _import_target(importer: str, item) -> str:
+    """The file an `import` item names: `btverify:NAME`, a library shipped with
+    btverify (`btverify.library`), else a path relative to the importing file."""
+    if item.value.startswith(library.PREFIX):
+        name = item.value[len(library.PREFIX):]
+        found = library.path_of(name)
+        if found is None:
+            raise item.error(f"btverify has no library `{name}`",
+                             hint=f"libraries: {', '.join(library.names())}")
+        return found
+    return os.path.normpath(os.path.join(os.path.dirname(importer), item.value))
+
+
 def _read_with_imports(path: str) -> list[_File]:
     """Files in merge order: every import before the file that imports it."""
     order: list[_File] = []
@@ -129,8 +144,7 @@ def _read_with_imports(path: str) -> list[_File]:
             for item in imports.items_of(str, "a file name"):
                 if "\0" in item.value:
                     raise item.error("a file name cannot contain a NUL character")
-                target = os.path.join(os.path.dirname(path), item.value)
-                visit(os.path.normpath(target), item.location, chain + (real,))
+                visit(_import_target(path, item), item.location, chain + (real,))
         done.add(real)
         order.append(spec_file)
 
@@ -396,9 +410,10 @@ class _Builder:
             assumptions=self.assumptions, properties=self.properties, files=files)
 
     def _define(self, section: str, name: str, entry: _Entry) -> None:
-        """Record a definition; a second one anywhere is a conflict."""
+        """Record a definition; a second one anywhere is a conflict, except over a
+        definition of a shipped library, which the importing spec may replace."""
         key = (section, name)
-        if key in self.defined:
+        if key in self.defined and not library.is_library_file(self.defined[key].file):
             raise entry.error(f"{section} `{name}` is defined twice", at_key=True,
                               hint=f"first defined at {self.defined[key]}")
         self.defined[key] = entry.key_location
@@ -418,7 +433,8 @@ class _Builder:
         period = entry.expect(int, "an integer (milliseconds)")
         if period <= 0:
             raise entry.error("`tick_period_ms` must be positive")
-        if self.tick_period and self.tick_period[0] != period:
+        if self.tick_period and self.tick_period[0] != period \
+                and not library.is_library_file(self.tick_period[1].file):
             raise entry.error(f"`tick_period_ms` is {period} here but {self.tick_period[0]} "
                               f"at {self.tick_period[1]}", at_key=True)
         self.tick_period = (period, entry.key_location)
