@@ -10,7 +10,6 @@ from lxml import etree
 
 from benchmarks.family import spec_toml, tree_xml
 from btverify.cli import main
-from btverify.loader import load
 from btverify.mutate import campaign
 from btverify.mutate.operators import mutants
 

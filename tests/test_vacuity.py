@@ -9,7 +9,7 @@ import pathlib
 import pytest
 
 from benchmarks.family import spec_toml, tree_xml
-from btverify.check import Options, verify
+from btverify.check import verify
 from btverify.cli import main
 from btverify.engines import Verdict
 

@@ -65,8 +65,7 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
         found = _spread(mutants(tree, chosen, tuple(operators)), limit)
         plans.append((tree, spec_file, tuple(env.properties), found))
         jobs += [Job(os.path.abspath(tree), os.path.abspath(spec_file), files, m, chosen,
-                     max_states,
-                     timeout_s, equivalence) for m in found]
+                     max_states, timeout_s, equivalence) for m in found]
     outcomes = iter(run(jobs, workers, scheduler))
     return [TreeCampaign(tree, spec_file, props, tuple(found),
                          tuple(next(outcomes) for _ in found))
