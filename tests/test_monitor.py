@@ -165,11 +165,18 @@ def test_properties_a_log_cannot_show_are_reported_with_the_reason(runs):
     assert "liveness" in found["docks_again"].reason
 
 
-def write_rosbag(btlog, tree_file, bag, storage) -> None:
+HUMBLE = ("builtin_interfaces/Time timestamp\nnav2_msgs/BehaviorTreeStatusChange[] event_log\n"
+          "================================================================================\n"
+          "MSG: nav2_msgs/BehaviorTreeStatusChange\nbuiltin_interfaces/Time timestamp\n"
+          "string node_name\nstring previous_status\nstring current_status\n")
+"""Nav2 Humble's BehaviorTreeLog, whose changes carry node names only (no uid)."""
+
+
+def write_rosbag(btlog, tree_file, bag, storage, definition=None) -> None:
     """The recorded run as Nav2 publishes it: one BehaviorTreeLog per tick."""
     from rosbags.rosbag2 import StoragePlugin, Writer
 
-    store = typestore()
+    store = typestore(definition)
     Time = store.types["builtin_interfaces/msg/Time"]
     Change = store.types["nav2_msgs/msg/BehaviorTreeStatusChange"]
     Log = store.types[MSGTYPE]
@@ -182,7 +189,8 @@ def write_rosbag(btlog, tree_file, bag, storage) -> None:
             events = []
             for c in changes:
                 stamp = Time(sec=c.time_us // 1_000_000, nanosec=c.time_us % 1_000_000 * 1000)
-                events.append(Change(timestamp=stamp, node_name=names[c.uid], uid=c.uid,
+                ids = {} if definition else {"uid": c.uid}
+                events.append(Change(timestamp=stamp, node_name=names[c.uid], **ids,
                                      previous_status=status.get(c.uid, "IDLE"),
                                      current_status=c.status))
                 status[c.uid] = c.status
@@ -199,6 +207,14 @@ def test_the_same_run_in_a_rosbag2(runs, storage, tmp_path):
         write_rosbag(runs["directory"] / f"{name}.btlog", runs["files"][name], bag, storage)
         found = results(monitor(str(bag), runs["spec"], str(runs["files"][name])))
         assert found["goodbye_before_docking"].violated_at == expected
+
+
+def test_a_log_of_nav2_before_jazzy_is_matched_by_node_names(runs, tmp_path):
+    bag = tmp_path / "humble"
+    write_rosbag(runs["directory"] / "mutant.btlog", runs["files"]["mutant"], bag, "mcap",
+                 HUMBLE)
+    found = results(monitor(str(bag), runs["spec"], str(runs["files"]["mutant"])))
+    assert found["goodbye_before_docking"].violated_at == runs["counterexample_ticks"]
 
 
 def test_the_command_line_and_its_json(runs, capsys):

@@ -4,8 +4,9 @@ Nav2's `RosTopicLogger` (nav2_behavior_tree/include/nav2_behavior_tree/
 ros_topic_logger.hpp) publishes, after each tick in which some status changed, one
 `nav2_msgs/msg/BehaviorTreeLog`: its `event_log` lists the tick's changes, each with a
 timestamp, the node's name, its uid, and the previous and current status as text. One message is one tick.
-The bag is read with `rosbags` (the optional extra `btverify[rosbag]`) with Nav2's
-current message definition (with `uid`); a change without a uid is matched by name.
+The bag is read with `rosbags` (the optional extra `btverify[rosbag]`), with the message
+definition the bag stores, else Nav2's current one. Nav2 before Jazzy has no `uid`
+field: its changes are matched to nodes by name.
 """
 
 from __future__ import annotations
@@ -25,14 +26,18 @@ DEFINITIONS = {
 }
 
 
-def typestore():
-    """A ROS 2 type store that knows Nav2's log messages."""
+def typestore(stored: str | None = None):
+    """A ROS 2 type store that knows Nav2's log messages: as `stored` (the definition of
+    BehaviorTreeLog a bag holds, with its dependencies) defines them, else Nav2's."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
     store = get_typestore(Stores.ROS2_HUMBLE)
     types = {}
-    for name, text in DEFINITIONS.items():
-        types.update(get_types_from_msg(text, name))
+    if stored:
+        types.update(get_types_from_msg(stored, MSGTYPE))
+    else:
+        for name, text in DEFINITIONS.items():
+            types.update(get_types_from_msg(text, name))
     store.register(types)
     return store
 
@@ -45,7 +50,6 @@ def read_rosbag(path: str, topic: str = TOPIC) -> Recording:
         raise InputError("reading a rosbag2 needs the rosbags library",
                          hint="pip install 'btverify[rosbag]'") from None
     where = Location(path, 1)
-    store = typestore()
     bursts = []
     try:
         with Reader(path) as reader:
@@ -54,11 +58,15 @@ def read_rosbag(path: str, topic: str = TOPIC) -> Recording:
                 topics = ", ".join(sorted({c.topic for c in reader.connections})) or "none"
                 raise InputError(f"the bag has no topic {topic}", where,
                                  hint=f"topics: {topics}; choose one with --topic")
-            for connection, _, raw in reader.messages(connections=connections):
+            stores = {}
+            for connection in connections:
                 if connection.msgtype != MSGTYPE:
                     raise InputError(f"{topic} carries {connection.msgtype}, not {MSGTYPE}",
                                      where)
-                message = store.deserialize_cdr(raw, MSGTYPE)
+                definition = getattr(connection.msgdef, "data", None)
+                stores[connection.id] = typestore(definition)
+            for connection, _, raw in reader.messages(connections=connections):
+                message = stores[connection.id].deserialize_cdr(raw, MSGTYPE)
                 bursts.append(tuple(_change(event, where) for event in message.event_log))
     except (ReaderError, OSError) as error:
         raise InputError(f"cannot read the rosbag2 {path}: {error}", where,
@@ -73,4 +81,4 @@ def _change(event, where: Location) -> Change:
         raise InputError(f"status {status!r} of {event.node_name} is not a BT::NodeStatus",
                          where)
     time_us = event.timestamp.sec * 1_000_000 + event.timestamp.nanosec // 1000
-    return Change(time_us, int(event.uid), status, event.node_name)
+    return Change(time_us, int(getattr(event, "uid", 0)), status, event.node_name)
