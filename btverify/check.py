@@ -22,6 +22,7 @@ import time
 from dataclasses import dataclass
 
 from btverify import engines
+from btverify.engines import registry
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
     NodeRef, Trace, build_trace, check_writable, replay, source_line, write_trace,
@@ -39,7 +40,7 @@ from btverify.spec.discover import find_spec
 from btverify.spec.load import load as load_spec
 from btverify.spec.model import Environment, PropertySpec
 
-ENGINES = ("auto", "explicit")
+ENGINES = registry.names()
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ class Options:
     property (reaching one gives UNKNOWN). `trace_dir`: where to write counterexamples."""
 
     properties: tuple[str, ...] = ()
-    engine: str = "auto"
+    engine: str = registry.DEFAULT
     max_states: int | None = None
     timeout_s: float | None = None
     main_tree: str | None = None
@@ -150,7 +151,7 @@ def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
            options: Options, tree_path: str, spec_file: str,
            session: engines.Session) -> PropertyResult:
     limits = engines.Limits(options.max_states, options.timeout_s)
-    result = engines.check(translation.query, limits, engine="explicit", session=session)
+    result = engines.check(translation.query, limits, engine=options.engine, session=session)
     spec = plan.spec
     used = tuple(name for name, _ in plan.assumptions) if translation.kind == "liveness" \
         else ()
@@ -171,9 +172,11 @@ def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
     return PropertyResult(
         name=spec.name, sentence=spec.text, formula=spec.formula.text,
         location=spec.formula.location, kind=translation.kind, verdict=result.verdict,
-        engine=result.engine or "explicit", states=result.states_explored,
-        transitions=result.transitions, depth=result.max_depth, seconds=result.seconds,
-        reason=result.reason, sliced=result.sliced, assumptions=used,
+        engine=result.describe_method(), states=result.statistics.get("states", 0),
+        transitions=result.statistics.get("transitions", 0),
+        depth=result.statistics.get("depth", 0), seconds=result.seconds,
+        reason=result.reason, sliced=result.slice.describe() if result.slice else "",
+        assumptions=used,
         nodes=tuple(_ref(inst) for inst in plan.nodes), trace=trace,
         trace_file=trace_file)
 

@@ -66,7 +66,7 @@ def test_liveness_holds_only_under_fairness():
 
 
 def test_state_limit_gives_unknown_never_holds():
-    result = only(check("stops_eventually", max_states=2))
+    result = only(check("stops_eventually", max_states=2, engine="explicit"))
     assert result.verdict is Verdict.UNKNOWN
     assert "state limit" in result.reason
 
@@ -75,7 +75,8 @@ def test_exit_codes_and_json_through_the_command_line(tmp_path, capsys):
     base = ["check", TREE, "--spec", SPEC, "--format", "json"]
     assert main(base + ["--property", "stops_when_blocked"]) == 0
     assert json.loads(capsys.readouterr().out)["properties"][0]["verdict"] == "HOLDS"
-    assert main(base + ["--property", "stops_eventually", "--max-states", "2"]) == 3
+    assert main(base + ["--property", "stops_eventually", "--max-states", "2",
+                        "--engine", "explicit"]) == 3
     capsys.readouterr()
     traces = tmp_path / "traces"
     assert main(base + ["--property", "keeps_moving", "--trace-dir", str(traces)]) == 1

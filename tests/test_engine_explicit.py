@@ -41,7 +41,7 @@ def test_safety_holds_when_the_bad_state_is_unreachable():
                               {"x": m.const(0)}, {"x": nxt}, m.TRUE)
     result = check(SafetyQuery(system, m.eq(x, m.const(1))))
     assert result.verdict is Verdict.HOLDS
-    assert result.states_explored == 3
+    assert result.statistics["states"] == 3
 
 
 def test_monitor_sees_the_new_state():
@@ -110,7 +110,7 @@ def test_cone_of_influence_removes_unrelated_variables():
                               {**system.next, "y": m.ite(flip, m.not_(y), y)}, m.TRUE)
     result = check(SafetyQuery(bigger, m.eq(x, m.const(2))))
     assert result.verdict is Verdict.VIOLATED
-    assert "removed 1 state variables, 1 inputs" in result.sliced
+    assert "removed 1 state variables, 1 inputs" in result.slice.describe()
     assert "y" in result.trace[-1].state
 
 

@@ -1,4 +1,4 @@
-"""`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit]
+"""`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit|smt]
 [--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
 [--main-tree ID]`: prove or refute the properties of a spec (`btverify.check.verify`).
 
@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from btverify.engines import registry
+
 HELP = "check the properties of a spec on a behaviour tree"
 
 
@@ -22,8 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "else properties/<tree stem>.toml)")
     parser.add_argument("--property", action="append", dest="properties", default=[],
                         metavar="NAME", help="check only this property (repeatable)")
-    parser.add_argument("--engine", choices=("auto", "explicit"), default="auto",
-                        help="model-checking engine (default: auto)")
+    parser.add_argument("--engine", choices=registry.names(), default=registry.DEFAULT,
+                        help="; ".join(f"{e.name}: {e.summary}" for e in registry.ENGINES)
+                        + f" (default: {registry.DEFAULT})")
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="report format (default: text)")
     parser.add_argument("--output", metavar="FILE",

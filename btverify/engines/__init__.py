@@ -35,7 +35,11 @@ kinds of query cover every property the property language produces:
     `trace_init` the state before the first tick. A lasso (`loop_start` not None) means the
     run `trace[0:loop_start]` followed by `trace[loop_start:]` repeated forever: the tick
     after the last step leads back to the state of `trace[loop_start]`. `reason` says why
-    a verdict is UNKNOWN and what was covered.
+    a verdict is UNKNOWN and what was covered. `engine` names the engine that decided,
+    `method` how ("breadth-first search", "bmc", "k-induction", "pdr", ...),
+    `statistics` what it counted (by name: "states", "transitions", "depth", "k",
+    "frames", "invariant size", ...), `slice` what the cone of influence kept, and
+    `certificate`, for a proof that has one, the `engines.smt.certificate.Certificate`.
 
 `Limits(max_states, timeout_s)` bound a search: reaching one gives UNKNOWN, never HOLDS.
 `progress(states, depth, rate)`, if given, is called about once a second during long
@@ -113,20 +117,55 @@ class Step:
     state: Mapping[str, object]
 
 
+@dataclass(frozen=True, slots=True)
+class SliceSummary:
+    """How many state variables and inputs the cone of influence of a query kept, and
+    how many it removed (`constants`: state variables that never change, replaced by
+    their value)."""
+
+    kept_state: int
+    kept_inputs: int
+    removed_state: int
+    removed_inputs: int
+    constants: int
+
+    @classmethod
+    def of(cls, cut) -> "SliceSummary":
+        """The summary of a `btverify.ir.coi.Slice`."""
+        kept = cut.system
+        return cls(len(kept.state_vars), len(kept.inputs), len(cut.removed_state),
+                   len(cut.removed_inputs), len(cut.constants))
+
+    def describe(self) -> str:
+        return (f"kept {self.kept_state} state variables and {self.kept_inputs} inputs; "
+                f"removed {self.removed_state} state variables, "
+                f"{self.removed_inputs} inputs and {self.constants} constants "
+                "that cannot affect the property")
+
+
 @dataclass
 class EngineResult:
     verdict: Verdict
     trace: list[Step] = field(default_factory=list)
     trace_init: Mapping[str, object] | None = None
     loop_start: int | None = None
-    states_explored: int = 0
-    transitions: int = 0
-    max_depth: int = 0
     seconds: float = 0.0
-    sliced: str = ""
     reason: str = ""
-    bytes_per_state: float = 0.0
     engine: str = ""
+    method: str = ""
+    statistics: dict[str, int | float] = field(default_factory=dict)
+    slice: SliceSummary | None = None
+    certificate: object = None
+
+    def describe_method(self) -> str:
+        """`engine (method, statistic=value, ...)`: which engine decided and how."""
+        shown = ", ".join(f"{k}={v}" for k, v in self.statistics.items()
+                          if k in _SHOWN_STATISTICS)
+        detail = ", ".join(p for p in (self.method, shown) if p)
+        return f"{self.engine} ({detail})" if detail else self.engine
+
+
+_SHOWN_STATISTICS = ("k", "frames", "invariant size", "depth")
 
 
 Progress = Callable[[int, int, float], None]
@@ -145,8 +184,6 @@ class Session:
 
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
           engine: str = "explicit", session: Session | None = None) -> EngineResult:
-    """Answer `query` with the named engine (only "explicit" exists so far)."""
-    if engine != "explicit":
-        raise ValueError(f"unknown engine {engine!r}")
-    from btverify.engines import explicit
-    return explicit.check(query, limits, progress, session)
+    """Answer `query` with the engine registered as `engine` (`engines.registry`)."""
+    from btverify.engines.registry import engine_named
+    return engine_named(engine).run(query, limits, progress, session)

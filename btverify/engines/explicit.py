@@ -22,8 +22,8 @@ lists), its strongly connected components computed (iterative Tarjan), and a com
 that is non-trivial and carries every mark yields a lasso: a shortest path to it, then
 a cycle through each mark.
 
-Counterexamples are rebuilt on the full system (`_rebuild`), so traces show every
-variable and every input that mattered. States are `bytes`, one byte per kept
+Counterexamples are rebuilt on the full system (`btverify.engines.rebuild`), so traces
+show every variable and every input that mattered. States are `bytes`, one byte per kept
 variable. Reaching `Limits` gives UNKNOWN.
 """
 
@@ -36,15 +36,18 @@ from dataclasses import dataclass
 
 from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Session,
-    Step, Verdict,
+    SliceSummary, Verdict,
 )
+from btverify.engines.rebuild import SliceMove, rebuild
 from btverify.errors import InternalError
 from btverify.ir.codegen import CompiledSystem, compile_system, decode
 from btverify.ir.coi import Slice, cone_of_influence
-from btverify.ir.expr import BOOL, Expr, Op
-from btverify.ir.system import StateVar, TransitionSystem, default_value
+from btverify.ir.expr import Expr
+from btverify.ir.system import StateVar, TransitionSystem
 
 _PROGRESS_EVERY_S = 1.0
+
+_METHOD = {True: "breadth-first search", False: "strongly connected components"}
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are
@@ -100,14 +103,17 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     else:
         path, loop_start = search.fair_lasso(product)
         steps = search.lasso_steps(path, product) if path is not None else None
-    result = EngineResult(Verdict.HOLDS, states_explored=search.states,
-                          transitions=search.transitions, max_depth=search.depth,
-                          sliced=cut.describe(), engine="explicit",
-                          bytes_per_state=search.bytes_per_state())
+    result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
+                          statistics={"states": search.states,
+                                      "transitions": search.transitions,
+                                      "depth": search.depth,
+                                      "bytes per state": search.bytes_per_state()},
+                          slice=SliceSummary.of(cut))
     if path is not None:
         result.verdict = Verdict.VIOLATED
-        result.trace_init, result.trace, result.loop_start = _rebuild(
-            query.system, core, path[0][:core.width], steps, loop_start)
+        result.trace_init, result.trace, result.loop_start = rebuild(
+            query.system, core.system, core.decode(path[0][:core.width]),
+            _slice_moves(core, steps), loop_start)
     elif budget.exceeded:
         result.verdict = Verdict.UNKNOWN
         result.reason = (f"{budget.exceeded} after {search.states} states, depth "
@@ -526,118 +532,9 @@ def _tarjan(edges: list[list[int]]):
 
 # --------------------------------------------------------------------------- traces
 
-def _rebuild(full: TransitionSystem, core: _Core, initial: bytes, moves: list[tuple],
-             loop_start: int | None):
-    """A run of the core (its `initial` drivers, then the core transitions `moves`) as
-    a trace of the full system.
-
-    Each step takes the input codes of its core transition, holds the inputs outside
-    the slice at their first value and evaluates the variables outside the slice, the
-    guards of those inputs and the constraint conjuncts the slice dropped on the full
-    system; when a dropped conjunct fails, the step is found
-    by enumerating the full system's successors instead (`_FullSteps`).
-
-    For a lasso (`loop_start` indexes the trace, see `EngineResult`: the moves from
-    `loop_start` on repeat), the variables outside the slice need not be back at their
-    values when the core loop closes: the loop is followed again until a full state
-    recurs at the same place in it, and the trace and its loop start are those of the
-    full lasso. Returns (initial state, steps, loop start)."""
-    kept, compiled = core.system, core.compiled
-    outside = [v for v in full.state_vars if not kept.is_state_var(v.name)]
-    kept_inputs = {i.name for i in kept.inputs}
-    dropped = [i for i in full.inputs if i.name not in kept_inputs]
-    inside = full.manager.mask([v.name for v in kept.state_vars] + list(kept_inputs))
-    conjuncts = full.input_constraint.args if full.input_constraint.op is Op.AND \
-        else (full.input_constraint,)
-    checks = [c for c in conjuncts if c.support & ~inside]
-    exprs = [i.guard for i in dropped] + checks
-    completion = _completion(full, outside, exprs)
-    held = {i.name: default_value(i.sort) for i in dropped}
-    held.update((f"{_CHECK} {k}", False) for k in range(len(exprs)))
-    enumeration = _FullSteps(full, kept)
-
-    def follow(values: dict, move: tuple) -> tuple[dict, dict]:
-        t, codes, active = move
-        chosen = {i.name: decode(i.sort, c) for i, c in zip(kept.inputs, codes)}
-        results = completion.decode_state(completion.successors(
-            completion.encode_state({**values, **chosen, **held}), ())[0][0])
-        after = compiled.decode_state(t)
-        if not all(results[f"{_CHECK} {k}"] for k in range(len(dropped), len(exprs))):
-            return enumeration.follow(values, after)
-        after.update((v.name, results[v.name]) for v in outside)
-        inputs = compiled.decode_inputs(codes, active)
-        inputs.update((i.name, held[i.name]) for k, i in enumerate(dropped)
-                      if results[f"{_CHECK} {k}"])
-        return after, inputs
-
-    start = core.decode(initial)
-    for v in (v for v in full.state_vars if v.name not in start):
-        init = full.init.get(v.name)
-        start[v.name] = init.value if init is not None else v.sort.values()[0]
-    order = [v.name for v in full.state_vars]
-    period = len(moves) - loop_start if loop_start is not None else 0
-    seen: dict[tuple, int] = {}
-    values = start
-    steps = []
-    while True:
-        index = len(steps)
-        if loop_start is not None and index >= loop_start:
-            place = (index - loop_start) % period
-            key = (place, tuple(values[n] for n in order))
-            if key in seen:  # from here on, the steps from there repeat
-                loop_start = seen[key]
-                break
-            seen[key] = index
-            move = moves[loop_start + place]
-        elif index < len(moves):
-            move = moves[index]
-        else:
-            break
-        values, inputs = follow(values, move)
-        steps.append(Step(inputs, values))
-    return start, steps, loop_start
-
-
-_CHECK = "rebuild check"
-"""The name prefix of the completion's check variables (no system variable has a space)."""
-
-
-def _completion(full: TransitionSystem, outside: list[StateVar], checks: list[Expr]
-                ) -> CompiledSystem:
-    """A generated function from a full state and the inputs of a tick (all as state
-    variables) to the values of the variables `outside` after the tick and of the
-    boolean `checks` (`rebuild check k`) over the state and inputs before it."""
-    m = full.manager
-    reads = full.state_vars + tuple(StateVar(i.name, i.sort) for i in full.inputs)
-    flags = tuple(StateVar(f"{_CHECK} {k}", BOOL) for k in range(len(checks)))
-    nexts = {v.name: m.var(v.name, v.sort) for v in reads}
-    nexts.update((v.name, full.next[v.name]) for v in outside)
-    nexts.update((v.name, c) for v, c in zip(flags, checks))
-    return compile_system(TransitionSystem(m, reads + flags, (), {}, nexts, m.TRUE))
-
-
-class _FullSteps:
-    """Steps of the full system found by enumeration (its successor function is
-    generated on first use): a successor agreeing with the wanted values of the slice's
-    variables, the inputs outside the slice first held at their first value, then
-    enumerated if that does not fit."""
-
-    def __init__(self, full: TransitionSystem, kept: TransitionSystem):
-        self.full = full
-        self.kept = kept
-        self.compiled: CompiledSystem | None = None
-
-    def follow(self, values: dict, wanted: dict) -> tuple[dict, dict]:
-        if self.compiled is None:
-            self.compiled = compile_system(self.full, lazy=True)
-        compiled = self.compiled
-        kept_inputs = {i.name for i in self.kept.inputs}
-        frozen = [limit if i.name in kept_inputs else 0
-                  for i, limit in zip(self.full.inputs, compiled.limits)]
-        state = compiled.encode_state(values)
-        for limits in (frozen, compiled.limits):
-            for t, _bits, codes, active in compiled.successors(state, limits):
-                after = compiled.decode_state(t)
-                if all(after[name] == value for name, value in wanted.items()):
-                    return after, compiled.decode_inputs(codes, active)
-        raise InternalError("counterexample: the full system cannot follow the slice")
+def _slice_moves(core: _Core, moves: list[tuple]) -> list[SliceMove]:
+    """The core transitions of a path as moves of the slice."""
+    compiled = core.compiled
+    inputs = compiled.system.inputs
+    return [SliceMove({i.name: decode(i.sort, c) for i, c in zip(inputs, codes)},
+                      compiled.decode_state(t)) for t, codes, _active in moves]

@@ -27,13 +27,6 @@ class Slice:
     constants: tuple[str, ...]
     targets: tuple[Expr, ...]
 
-    def describe(self) -> str:
-        kept = self.system
-        return (f"kept {len(kept.state_vars)} state variables and {len(kept.inputs)} inputs; "
-                f"removed {len(self.removed_state)} state variables, "
-                f"{len(self.removed_inputs)} inputs and {len(self.constants)} constants "
-                "that cannot affect the property")
-
 
 def _conjuncts(e: Expr) -> list[Expr]:
     return list(e.args) if e.op is Op.AND else ([] if e.is_true else [e])

@@ -1,0 +1,133 @@
+"""The `auto` engine: the explicit and the SMT engine on one query, side by side.
+
+With two cores or more, the SMT engine runs in a forked child process while the explicit
+engine runs in this one (so the `Session`'s explored states stay here for the next
+query); with one core, the explicit engine runs first within `_SOLO_STATES` states (or
+half the time limit) and the SMT engine then gets what is left. The first conclusive
+answer (HOLDS or VIOLATED) wins and the result names the engine that gave it: the other
+is stopped (the explicit engine is polled about once a second, through its progress
+callback). When both have answered conclusively they must agree: a disagreement is an
+`InternalError` naming both answers. Neither conclusive: UNKNOWN, with both reasons.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import time
+
+from btverify.engines import EngineResult, Limits, Progress, Query, Session, Verdict
+from btverify.engines.registry import engine_named
+from btverify.errors import InternalError
+
+_SOLO_STATES = 200_000
+
+
+class _Decided(Exception):
+    """Raised inside the explicit engine's progress callback: the SMT engine answered."""
+
+
+def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
+          session: Session | None = None) -> EngineResult:
+    session = session or Session()
+    if _cores() < 2:
+        return _one_after_the_other(query, limits, progress, session)
+    return _side_by_side(query, limits, progress, session)
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def _one_after_the_other(query, limits: Limits, progress, session) -> EngineResult:
+    started = time.perf_counter()
+    solo = Limits(min(limits.max_states or _SOLO_STATES, _SOLO_STATES),
+                  None if limits.timeout_s is None else limits.timeout_s / 2)
+    first = engine_named("explicit").run(query, solo, progress, session)
+    if first.verdict is not Verdict.UNKNOWN:
+        return first
+    left = None if limits.timeout_s is None else \
+        max(limits.timeout_s - (time.perf_counter() - started), 0.001)
+    second = engine_named("smt").run(query, Limits(limits.max_states, left), None, session)
+    return _combined(first, second)
+
+
+def _smt_child(connection, query, limits: Limits) -> None:
+    try:
+        connection.send(("result", engine_named("smt").run(query, limits)))
+    except BaseException as error:  # reported to the parent, which raises it
+        connection.send(("error", error))
+    finally:
+        connection.close()
+
+
+def _side_by_side(query, limits: Limits, progress, session) -> EngineResult:
+    context = multiprocessing.get_context("fork")
+    receiver, sender = context.Pipe(duplex=False)
+    child = context.Process(target=_smt_child, args=(sender, query, limits), daemon=True)
+    child.start()
+    sender.close()
+    try:
+        return _race(query, limits, progress, session, receiver)
+    finally:
+        if child.is_alive():
+            child.kill()
+        child.join()
+        receiver.close()
+
+
+def _race(query, limits: Limits, progress, session, receiver) -> EngineResult:
+    smt: list[EngineResult] = []
+
+    def poll(states: int, depth: int, rate: float) -> None:
+        if progress is not None:
+            progress(states, depth, rate)
+        if receiver.poll() and _received(receiver, smt).verdict is not Verdict.UNKNOWN:
+            raise _Decided()
+
+    try:
+        explicit = engine_named("explicit").run(query, limits, poll, session)
+    except _Decided:
+        return smt[0]
+    if not smt and (explicit.verdict is Verdict.UNKNOWN or receiver.poll()):
+        try:
+            _received(receiver, smt)
+        except EOFError:
+            raise InternalError("the smt engine stopped without an answer") from None
+    if not smt:
+        return explicit
+    if explicit.verdict is Verdict.UNKNOWN:
+        return smt[0] if smt[0].verdict is not Verdict.UNKNOWN else _combined(explicit, smt[0])
+    _agree(explicit, smt[0])
+    return explicit
+
+
+def _received(receiver, into: list[EngineResult]) -> EngineResult:
+    kind, payload = receiver.recv()
+    if kind == "error":
+        raise payload
+    into.append(payload)
+    return payload
+
+
+def _agree(a: EngineResult, b: EngineResult) -> None:
+    if Verdict.UNKNOWN in (a.verdict, b.verdict) or a.verdict is b.verdict:
+        return
+    raise InternalError(f"the engines disagree: {a.engine} says {a.verdict.value} "
+                        f"({a.describe_method()}), {b.engine} says {b.verdict.value} "
+                        f"({b.describe_method()})")
+
+
+def _combined(first: EngineResult, second: EngineResult) -> EngineResult:
+    """The conclusive one of two results, or UNKNOWN with both reasons."""
+    _agree(first, second)
+    for result in (first, second):
+        if result.verdict is not Verdict.UNKNOWN:
+            return result
+    first.reason = f"explicit: {first.reason}; smt: {second.reason}"
+    first.engine = "auto"
+    first.seconds += second.seconds
+    return first
