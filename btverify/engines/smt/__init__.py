@@ -1,14 +1,10 @@
 """The SMT engine: Z3 on the symbolic system of a query (`engines.smt.symbolic`).
 
-Safety: bounded model checking (`bmc`) and the k-induction step case (`induction`)
-alternate for k = 1 .. `_INDUCTION_DEPTH`: a bad position at depth k is a shortest
-counterexample, a step case that holds at k a proof. Then Spacer (`pdr`) looks for an
-inductive invariant; when it finds the property violated, bounded model checking goes
-on until it reaches the (shortest) counterexample.
-
-Büchi: lasso-shaped bounded model checking (`bmc.LassoBmc`) up to `_LASSO_DEPTH`, then
-the liveness-to-safety system (`l2s`) is proved by k-induction or Spacer; a violation
-found there is again found as a shortest lasso by bounded model checking.
+Depth by depth (`_deepen`): bounded model checking (`bmc`; for a Büchi query, of
+lassos) finds a shortest counterexample; the completeness threshold (`diameter`), the
+k-induction step case (`induction`) and, in growing time slices, Spacer (`pdr`) try to
+prove the property, for a Büchi query on its liveness-to-safety system (`l2s`). A proof
+carries its `certificate`.
 
 Every Z3 call gets the time left (`Limits.timeout_s`); a timeout or an `unknown` answer
 is UNKNOWN, never HOLDS. `Limits.max_states` does not apply. Counterexamples are runs
@@ -27,6 +23,7 @@ from btverify.engines import (
 from btverify.engines.rebuild import RebuildTimeout, rebuild
 from btverify.engines.smt.bmc import LassoBmc, SafetyBmc
 from btverify.engines.smt.certificate import Certificate
+from btverify.engines.smt.diameter import Diameter
 from btverify.engines.smt.induction import KInduction
 from btverify.engines.smt.l2s import liveness_to_safety
 from btverify.engines.smt.pdr import spacer
@@ -36,8 +33,15 @@ from btverify.engines.smt.trace import slice_run
 ENCODING = "bitvec"
 """The encoding of finite sorts (`engines.smt.encoding`); `benchmarks/` measures both."""
 
-_INDUCTION_DEPTH = 8
-_LASSO_DEPTH = 8
+_INDUCTION_AT = frozenset([1, 2, 3, 4, 6, 8] + [2 ** j for j in range(4, 20)]
+                          + [3 * 2 ** j for j in range(2, 20)])
+"""The depths at which the k-induction step case is asked (it is costly when it fails)."""
+
+_PDR_FROM = 8
+_PDR_EVERY = 8
+_PDR_SLICE_S = 2.0
+"""Spacer first runs after depth `_PDR_FROM`, then every `_PDR_EVERY` depths, for
+`_PDR_SLICE_S` seconds doubling each time (a Spacer that gave up is not an answer)."""
 
 
 class _Unknown(Exception):
@@ -90,52 +94,53 @@ def _answer(answer, solver_reason) -> bool:
 
 def _safety(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> None:
     bmc = SafetyBmc(sym)
-    step = KInduction(sym)
-    for k in range(1, _INDUCTION_DEPTH + 1):
-        if _answer(bmc.extend(clock.left()), bmc.reason_unknown):
-            return _violated(query, bmc, None, result, clock, "bmc")
-        result.statistics["depth"] = k
-        if not _answer(step.step(clock.left()), step.solver.reason_unknown):
-            result.verdict, result.method = Verdict.HOLDS, "k-induction"
-            result.statistics["k"] = k
-            result.certificate = Certificate.k_inductive(sym, k)
-            return None
-    _prove_or_search(query, sym, bmc, clock, result, "pdr")
-
-
-def _prove_or_search(query, sym: Symbolic, bmc, clock: _Clock, result: EngineResult,
-                     method: str, proved: Symbolic | None = None) -> None:
-    """Spacer on `proved` (default `sym`); if it finds a violation, `bmc` goes deeper
-    until it has the counterexample."""
-    outcome = spacer(proved or sym, clock.left())
-    if outcome.answer == z3.unknown:
-        raise _Unknown(f"Spacer answered unknown ({outcome.reason})")
-    if outcome.answer == z3.unsat:
-        result.verdict, result.method = Verdict.HOLDS, method
-        result.statistics.update({"frames": outcome.proof.frames,
-                                  "invariant size": outcome.proof.size})
-        result.certificate = Certificate.inductive(proved or sym, outcome.proof.invariant)
-        return
-    while not _answer(bmc.extend(clock.left()), bmc.reason_unknown):
-        result.statistics["depth"] = bmc.depth
-    _violated(query, bmc, getattr(bmc, "loop_start", None), result, clock, "bmc")
+    _deepen(query, sym, bmc, clock, result, "")
 
 
 def _liveness(query: BuchiQuery, sym: Symbolic, clock: _Clock, result: EngineResult) -> None:
-    lasso = LassoBmc(sym)
-    for d in range(1, _LASSO_DEPTH + 1):
-        if _answer(lasso.extend(clock.left()), lasso.reason_unknown):
-            return _violated(query, lasso, lasso.loop_start, result, clock, "lasso bmc")
-        result.statistics["depth"] = d
-    safety = liveness_to_safety(sym)
-    step = KInduction(safety)
-    for k in range(1, _INDUCTION_DEPTH + 1):
-        if not _answer(step.step(clock.left()), step.solver.reason_unknown):
-            result.verdict, result.method = Verdict.HOLDS, "liveness-to-safety k-induction"
-            result.statistics["k"] = k
-            result.certificate = Certificate.k_inductive(safety, k)
-            return None
-    _prove_or_search(query, sym, lasso, clock, result, "liveness-to-safety pdr", safety)
+    _deepen(query, liveness_to_safety(sym), LassoBmc(sym), clock, result,
+            "liveness-to-safety ")
+
+
+def _deepen(query: Query, safety: Symbolic, bmc, clock: _Clock, result: EngineResult,
+            prefix: str) -> None:
+    """Depth by depth: a counterexample (`bmc`), the completeness threshold
+    (`diameter`) and the k-induction step case of `safety`; from `_PDR_FROM` on, Spacer
+    in rounds of growing time slices between depths. For a Büchi query `bmc` searches
+    lassos and `safety` is its liveness-to-safety system, whose bad positions up to a
+    depth are exactly the lassos closing by then."""
+    diameter, step = Diameter(safety), KInduction(safety)
+    pdr_slice = _PDR_SLICE_S
+    while True:
+        if _answer(bmc.extend(clock.left()), bmc.reason_unknown):
+            return _violated(query, bmc, getattr(bmc, "loop_start", None), result, clock,
+                             "lasso bmc" if prefix else "bmc")
+        depth = result.statistics["depth"] = bmc.depth
+        while diameter.length < depth:
+            if not _answer(diameter.extend(clock.left()), diameter.solver.reason_unknown):
+                return _proved(result, prefix + "bmc to the diameter", {"diameter": depth},
+                               Certificate.bounded(safety, "diameter", depth))
+        while step.k < depth - 1:
+            step.grow()
+        if step.k < depth and depth in _INDUCTION_AT:
+            if not _answer(step.step(clock.left()), step.solver.reason_unknown):
+                return _proved(result, prefix + "k-induction", {"k": depth},
+                               Certificate.bounded(safety, "k-inductive", depth))
+        if depth >= _PDR_FROM and depth % _PDR_EVERY == 0:
+            left = clock.left()
+            outcome = spacer(safety, pdr_slice if left is None else min(pdr_slice, left))
+            pdr_slice *= 2
+            if outcome.answer == z3.unsat:
+                return _proved(result, prefix + "pdr",
+                               {"frames": outcome.proof.frames,
+                                "invariant size": outcome.proof.size},
+                               Certificate.inductive(safety, outcome.proof.invariant))
+
+
+def _proved(result: EngineResult, method: str, statistics: dict, certificate) -> None:
+    result.verdict, result.method = Verdict.HOLDS, method
+    result.statistics.update(statistics)
+    result.certificate = certificate
 
 
 def _violated(query: Query, bmc, loop_start: int | None, result: EngineResult,

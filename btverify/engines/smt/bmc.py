@@ -51,8 +51,12 @@ class SafetyBmc(_Bmc):
     def extend(self, timeout_s: float | None = None):
         self._tick()
         literal = z3.Bool(f"bmc bad@{self.depth}")
-        self.solver.add(z3.Implies(literal, self.frames.at(self.sym.bad, self.depth)))
-        return self._ask(literal, timeout_s)
+        bad = self.frames.at(self.sym.bad, self.depth)
+        self.solver.add(z3.Implies(literal, bad))
+        answer = self._ask(literal, timeout_s)
+        if answer == z3.unsat:  # a lemma for the deeper questions
+            self.solver.add(z3.Not(bad))
+        return answer
 
 
 class LassoBmc(_Bmc):

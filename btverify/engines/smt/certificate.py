@@ -13,9 +13,14 @@ state (`x`), the inputs of a tick (`i`) or both and the next state (`x'`):
 
 Kind "inductive" (from PDR): `invariant` holds at position 1 (initiation: init(x) &
 bounds(x) & trans(x,i,x') & input-bounds(i) & bounds(x') -> invariant(x')), is kept by
-every tick (consecution) and excludes `bad` (safety). Kind "k-inductive" (from
-k-induction, with `k`): no bad position among 1..k (base) and no path of k+1 distinct
-states whose first k are good ends in a bad one (step). `check_text` re-checks either
+every tick (consecution) and excludes `bad` (safety). The other kinds name a `key`, the
+state variables (by index) that determine the future, and first check that it does: a
+state with the key of one that moves to x' can move to x' too (trans(x,i,x') and
+key(x) = key(y) -> trans(y,i,x')), so a run repeating a key can be shortened. Kind
+"k-inductive" (from k-induction, with `k`): no bad position among 1..k (base) and no
+path of k+1 states of distinct keys whose first k are good ends in a bad one (step).
+Kind "diameter" (bounded model checking to the completeness threshold, `k`): no bad
+position among 1..k and no path from the initial state of k ticks with distinct keys. `check_text` re-checks either
 with a fresh Z3 context; the checks are built from the definitions alone, so nothing the
 engine concluded is trusted.
 """
@@ -28,27 +33,30 @@ import z3
 
 from btverify.engines.smt.symbolic import Symbolic
 
-KINDS = ("inductive", "k-inductive")
+KINDS = ("inductive", "k-inductive", "diameter")
 
 
 @dataclass(frozen=True)
 class Certificate:
     """`text`: the SMT-LIB definitions; `kind` and `k` as in the module docstring;
-    `state`, `inputs`: the parameters (SMT-LIB name, SMT-LIB sort) of x and i."""
+    `state`, `inputs`: the parameters (SMT-LIB name, SMT-LIB sort) of x and i; `key`
+    the indices of the key's state parameters."""
 
     kind: str
     k: int
     text: str
     state: tuple[tuple[str, str], ...]
     inputs: tuple[tuple[str, str], ...]
+    key: tuple[int, ...] = ()
 
     @classmethod
     def inductive(cls, sym: Symbolic, invariant: z3.BoolRef) -> "Certificate":
         return cls._of(sym, "inductive", 1, invariant)
 
     @classmethod
-    def k_inductive(cls, sym: Symbolic, k: int) -> "Certificate":
-        return cls._of(sym, "k-inductive", k, None)
+    def bounded(cls, sym: Symbolic, kind: str, k: int) -> "Certificate":
+        """A "k-inductive" or "diameter" certificate."""
+        return cls._of(sym, kind, k, None)
 
     @classmethod
     def _of(cls, sym: Symbolic, kind: str, k: int, invariant) -> "Certificate":
@@ -65,7 +73,8 @@ class Certificate:
         ]
         if invariant is not None:
             defs.append(_define("invariant", cur, invariant))
-        return cls(kind, k, "".join(defs), _params(cur), _params(inp))
+        key = tuple(names.index(n) for n in sym.key) if invariant is None else ()
+        return cls(kind, k, "".join(defs), _params(cur), _params(inp), key)
 
     def definitions(self) -> str:
         """The definitions other than the invariant: what the proof is about."""
@@ -88,23 +97,31 @@ class Rejected(Exception):
     failed."""
 
 
-def check_text(kind: str, k: int, text: str, state, inputs) -> None:
-    """Re-check a certificate (see the module docstring) with a fresh solver; raise
+def check(certificate: Certificate) -> None:
+    """Re-check a certificate (see the module docstring) with fresh solvers; raise
     `Rejected` when a check fails or the text is not well-formed SMT-LIB."""
-    if kind not in KINDS or not isinstance(k, int) or k < 1:
+    kind, k = certificate.kind, certificate.k
+    if kind not in KINDS or not isinstance(k, int) or isinstance(k, bool) or k < 1:
         raise Rejected(f"unknown certificate kind {kind!r} or bad k {k!r}")
-    checker = _Checker(text, state, inputs)
+    checker = _Checker(certificate)
     if kind == "inductive":
         checker.inductive()
-    else:
+        return
+    checker.key_determines_future()
+    if kind == "k-inductive":
         checker.k_inductive(k)
+    else:
+        checker.diameter(k)
 
 
 class _Checker:
-    def __init__(self, text: str, state, inputs):
-        self.text = text
-        self.state = [tuple(p) for p in state]
-        self.inputs = [tuple(p) for p in inputs]
+    def __init__(self, certificate: Certificate):
+        self.text = certificate.text
+        self.state = [tuple(p) for p in certificate.state]
+        self.inputs = [tuple(p) for p in certificate.inputs]
+        self.key = list(certificate.key)
+        if any(not isinstance(j, int) or not 0 <= j < len(self.state) for j in self.key):
+            raise Rejected("the key names a state variable the certificate does not have")
         self.declared: list[str] = []
 
     def _vars(self, params, tag: str) -> list[str]:
@@ -156,15 +173,36 @@ class _Checker:
         self._unsat("safety", [self._app("invariant", x), self._app("bounds", x),
                                self._app("bad", x)])
 
-    def k_inductive(self, k: int) -> None:
+    def _same_key(self, s: list[str], t: list[str]) -> str:
+        return "(and " + " ".join(f"(= {s[j]} {t[j]})" for j in self.key) + " true)"
+
+    def _distinct(self, states: list[list[str]]) -> list[str]:
+        return [f"(not {self._same_key(s, t)})"
+                for j, s in enumerate(states) for t in states[j + 1:]]
+
+    def key_determines_future(self) -> None:
+        states, facts = self._path(1, "key")
+        other = self._vars(self.state, "key y")
+        inputs = [n for n in (f"|cert key i0 {j}|" for j in range(len(self.inputs)))]
+        self._unsat("the key determines the future",
+                    facts + [self._app("bounds", other), self._same_key(states[0], other),
+                             f"(not {self._app('trans', other, inputs, states[1])})"])
+
+    def _base(self, k: int) -> None:
         states, facts = self._path(k, "base")
         bad_somewhere = "(or " + " ".join(self._app("bad", s) for s in states[1:]) + ")"
         self._unsat(f"base case up to {k}", [self._app("init", states[0])] + facts +
                     [bad_somewhere])
+
+    def k_inductive(self, k: int) -> None:
+        self._base(k)
         states, facts = self._path(k, "step")
         good = [f"(not {self._app('bad', s)})" for s in states[:-1]]
-        distinct = [f"(not (and {' '.join(f'(= {a} {b})' for a, b in zip(s, t))}))"
-                    if s else "false"
-                    for j, s in enumerate(states) for t in states[j + 1:]]
-        self._unsat(f"step case at {k}", facts + good + distinct +
+        self._unsat(f"step case at {k}", facts + good + self._distinct(states) +
                     [self._app("bad", states[-1])])
+
+    def diameter(self, k: int) -> None:
+        self._base(k)
+        states, facts = self._path(k, "diameter")
+        self._unsat(f"no simple path of {k} ticks", [self._app("init", states[0])] +
+                    facts + self._distinct(states))

@@ -9,9 +9,10 @@ and its last k+1 states would be such a path. The distinctness (simple-path)
 constraints make the method complete on finite systems: k beyond the longest simple
 path always succeeds.
 
-`step(k)` is asked for k = 1, 2, ... in order; it returns z3.unsat when the step case
-holds at k (with the base case up to k: proved), z3.sat when it does not (yet), z3.unknown
-when the solver gave up.
+`step()` moves to k + 1 and asks; `grow()` moves to k + 1 without asking (the step case
+is costly when it fails, so the engine asks at some k only). `step` returns z3.unsat when
+the step case holds at k (with the base case up to k: proved), z3.sat when it does not
+(yet), z3.unknown when the solver gave up.
 """
 
 from __future__ import annotations
@@ -29,14 +30,18 @@ class KInduction:
         self.solver.add(*sym.state_bounds(self.frames.state(0)))
         self.k = 0
 
-    def step(self, timeout_s: float | None = None):
-        """The step case at k = (the previous k) + 1."""
+    def grow(self) -> None:
         frames, k = self.frames, self.k
         self.solver.add(z3.Not(frames.at(self.sym.bad, k)))
         self.solver.add(frames.tick(k))
         self.k = k + 1
         for j in range(self.k):
             self.solver.add(z3.Not(frames.same(j, self.k)))
+
+    def step(self, timeout_s: float | None = None):
+        """The step case at k = (the previous k) + 1."""
+        self.grow()
+        frames = self.frames
         literal = z3.Bool(f"{frames.prefix}bad@{self.k}")
         self.solver.add(z3.Implies(literal, frames.at(self.sym.bad, self.k)))
         if timeout_s is not None:

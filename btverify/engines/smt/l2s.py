@@ -2,7 +2,7 @@
 FMICS 2002): a Büchi query's symbolic system as a safety system whose bad positions are
 exactly the closings of accepted lassos.
 
-The state is extended with a copy of the original state, `saved` (a copy was taken),
+The state is extended with a copy of the original state's key (`Symbolic.key`), `saved` (a copy was taken),
 and one `seen` flag per mark plus one for "a tick has passed since the copy". Each tick
 may take the copy (input `save`, at most once): the new state is copied and every flag
 cleared; afterwards each flag records its mark on every new state. Bad: saved, the state
@@ -34,7 +34,8 @@ def _seen(j: int) -> str:
 def liveness_to_safety(sym: Symbolic) -> Symbolic:
     enc = sym.encoding
     marks = list(sym.marks) + [z3.BoolVal(True)]
-    extra = [(_copy(n), s) for n, s in sym.state] + [(_SAVED, BOOL)] + \
+    sorts = dict(sym.state)
+    extra = [(_copy(n), sorts[n]) for n in sym.key] + [(_SAVED, BOOL)] + \
         [(_seen(j), BOOL) for j in range(len(marks))]
     state = sym.state + extra
     cur = {**sym.cur, **{n: enc.declare(n, s) for n, s in extra}}
@@ -42,7 +43,7 @@ def liveness_to_safety(sym: Symbolic) -> Symbolic:
     inp = {**sym.inp, _SAVE: z3.Bool(_SAVE)}
     saving = z3.And(z3.Not(cur[_SAVED]), inp[_SAVE])
     parts = [sym.trans, nxt[_SAVED] == z3.Or(cur[_SAVED], inp[_SAVE])]
-    parts += [nxt[_copy(n)] == z3.If(saving, sym.nxt[n], cur[_copy(n)]) for n, _ in sym.state]
+    parts += [nxt[_copy(n)] == z3.If(saving, sym.nxt[n], cur[_copy(n)]) for n in sym.key]
     on_new = [z3.substitute(mark, *((sym.cur[n], sym.nxt[n]) for n, _ in sym.state))
               for mark in marks]
     parts += [nxt[_seen(j)] == z3.If(saving, False, z3.And(cur[_SAVED],
@@ -50,7 +51,7 @@ def liveness_to_safety(sym: Symbolic) -> Symbolic:
               for j, mark in enumerate(on_new)]
     init = z3.And(sym.init, z3.Not(cur[_SAVED]),
                   *(z3.Not(cur[_seen(j)]) for j in range(len(marks))))
-    bad = z3.And(cur[_SAVED], *(cur[n] == cur[_copy(n)] for n, _ in sym.state),
+    bad = z3.And(cur[_SAVED], *(cur[n] == cur[_copy(n)] for n in sym.key),
                  *(cur[_seen(j)] for j in range(len(marks))))
     return Symbolic(sym.cut, enc, state, sym.inputs + [(_SAVE, BOOL)], cur, nxt, inp,
-                    init, z3.And(*parts), bad=bad)
+                    init, z3.And(*parts), bad=bad, key=sym.key + [n for n, _ in extra])

@@ -50,7 +50,11 @@ def spacer(sym: Symbolic, timeout_s: float | None = None) -> Outcome:
     step = [sym.trans, *sym.input_bounds(sym.inp), *sym.state_bounds(sym.nxt)]
     fp.rule(reach(*nxt), [sym.init, *sym.state_bounds(sym.cur), *step])
     fp.rule(reach(*nxt), [reach(*cur), *step])
-    answer = fp.query(z3.And(reach(*cur), sym.bad))
+    try:
+        answer = fp.query(z3.And(reach(*cur), sym.bad))
+    except z3.Z3Exception as error:  # Spacer reports its timeout as "canceled"
+        return Outcome(z3.unknown, reason=str(error.value.decode(errors="replace")
+                                              if isinstance(error.value, bytes) else error))
     if answer == z3.unsat:
         cover = fp.get_cover_delta(-1, reach)
         invariant = z3.substitute_vars(cover, *cur)

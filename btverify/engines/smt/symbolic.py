@@ -16,7 +16,12 @@ tick"). Every formula is a template over the state (`cur`), the inputs of one ti
 * `bounds` (over `cur` or `inp`): the range of every non-Bool variable;
 * `bad` (over `cur`, safety): checked at every position after the first tick;
 * `marks` (over `cur`, Büchi): one per accepting set, then one per fairness
-  expression; an accepted lasso visits every mark on its loop.
+  expression; an accepted lasso visits every mark on its loop;
+* `key`: the names of the variables that determine the future: the slice's *drivers*
+  (read by a next-state function, a guard or the constraint), the monitors and the
+  automaton state. The others (outputs: observations of the last tick) are functions of
+  the key before the tick and the tick's inputs, so two positions with equal keys have
+  the same futures: lassos close and simple paths are distinct on the key alone.
 
 `Frames` instantiates the templates at steps 0, 1, ... of an unrolling.
 """
@@ -51,6 +56,7 @@ class Symbolic:
     bad: z3.BoolRef | None = None
     marks: list[z3.BoolRef] = field(default_factory=list)
     automaton_states: list = field(default_factory=list)
+    key: list[str] = field(default_factory=list)
 
     def state_bounds(self, terms: dict[str, z3.ExprRef]) -> list[z3.BoolRef]:
         return _bounds(self.encoding, self.state, terms)
@@ -118,7 +124,17 @@ def symbolic(query: Query, encoding_name: str = "int") -> Symbolic:
         result.automaton_states = list(automaton.states)
     result.init = z3.And(*init)
     result.trans = z3.And(*parts)
+    result.key = _drivers(kept) + [n for n, _ in state[len(kept.state_vars):]]
     return result
+
+
+def _drivers(kept) -> list[str]:
+    read = kept.input_constraint.support
+    for e in kept.next.values():
+        read |= e.support
+    for i in kept.inputs:
+        read |= i.guard.support
+    return [v.name for v in kept.state_vars if kept.var(v.name).support & read]
 
 
 def _edges(query: BuchiQuery, encoding: IntEncoding, cur, nxt, guards) -> z3.BoolRef:
@@ -192,5 +208,6 @@ class Frames:
         return z3.And(self.at(self.sym.init, 0), *self.sym.state_bounds(self.state(0)))
 
     def same(self, j: int, k: int) -> z3.BoolRef:
+        """The keys (see the module docstring) at steps j and k are equal."""
         a, b = self.state(j), self.state(k)
-        return z3.And(*(a[n] == b[n] for n in a))
+        return z3.And(*(a[n] == b[n] for n in self.sym.key))
