@@ -54,6 +54,7 @@ class Options:
     timeout_s: float | None = None
     main_tree: str | None = None
     trace_dir: str | None = None
+    certificate_dir: str | None = None
 
 
 @dataclass
@@ -169,6 +170,11 @@ def _check(compilation, env: Environment, plan: _Plan, translation: Translation,
         if options.trace_dir:
             trace_file = os.path.join(options.trace_dir, f"{spec.name}.json")
             write_trace(trace, trace_file)
+    if result.certificate is not None and options.certificate_dir:
+        from btverify.engines.smt.certificate import save
+        save(result.certificate, options.certificate_dir, spec.name,
+             {"property": spec.name, "formula": spec.formula.text, "tree": tree_path,
+              "spec": spec_file})
     return PropertyResult(
         name=spec.name, sentence=spec.text, formula=spec.formula.text,
         location=spec.formula.location, kind=translation.kind, verdict=result.verdict,

@@ -20,7 +20,7 @@ import traceback
 from btverify import __version__
 from btverify.errors import InputError, InternalError
 
-SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show")
+SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "certify")
 
 EXIT_INPUT_ERROR = 2
 EXIT_INTERNAL_ERROR = 4

@@ -1,5 +1,5 @@
 """`btverify check TREE.xml [--spec FILE] [--property NAME]... [--engine auto|explicit|smt]
-[--format text|json] [--output FILE] [--trace-dir DIR] [--max-states N] [--timeout S]
+[--format text|json] [--output FILE] [--trace-dir DIR] [--certificate DIR] [--max-states N] [--timeout S]
 [--main-tree ID]`: prove or refute the properties of a spec (`btverify.check.verify`).
 
 Exit codes: 0 every property holds, 1 one is violated, 3 none violated but one is
@@ -33,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write the report here (only replacing a previous report)")
     parser.add_argument("--trace-dir", metavar="DIR",
                         help="write each counterexample as DIR/<property>.json")
+    parser.add_argument("--certificate", metavar="DIR",
+                        help="write a proof certificate (SMT-LIB 2) for each property "
+                             "the smt engine proves, for btverify certify DIR")
     parser.add_argument("--max-states", type=_positive_int, metavar="N",
                         help="explore at most N states per property (then UNKNOWN)")
     parser.add_argument("--timeout", type=_positive_float, metavar="S",
@@ -62,7 +65,8 @@ def run(args: argparse.Namespace) -> int:
 
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,
-                      main_tree=args.main_tree, trace_dir=args.trace_dir)
+                      main_tree=args.main_tree, trace_dir=args.trace_dir,
+                      certificate_dir=args.certificate)
     report = verify(args.tree, args.spec, options)
     content = reports.RENDERERS[args.format](report)
     if args.output:

@@ -48,6 +48,8 @@ class Certificate:
     state: tuple[tuple[str, str], ...]
     inputs: tuple[tuple[str, str], ...]
     key: tuple[int, ...] = ()
+    system: str = "safety"
+    """"safety", or "liveness-to-safety" for the reduction of a Büchi query."""
 
     @classmethod
     def inductive(cls, sym: Symbolic, invariant: z3.BoolRef) -> "Certificate":
@@ -59,26 +61,68 @@ class Certificate:
         return cls._of(sym, kind, k, None)
 
     @classmethod
-    def _of(cls, sym: Symbolic, kind: str, k: int, invariant) -> "Certificate":
+    def about(cls, sym: Symbolic, prefix: str = "") -> "Certificate":
+        """The definitions of `sym` alone, their names prefixed (to compare a
+        certificate's with: `same_system`)."""
+        return cls._of(sym, "k-inductive", 1, None, prefix)
+
+    @classmethod
+    def _of(cls, sym: Symbolic, kind: str, k: int, invariant, prefix: str = ""
+            ) -> "Certificate":
         names = [n for n, _ in sym.state]
         cur = [sym.cur[n] for n in names]
         nxt = [sym.nxt[n] for n in names]
         inp = list(sym.inp.values())
         defs = [
-            _define("init", cur, sym.init),
-            _define("bounds", cur, z3.And(*sym.state_bounds(sym.cur))),
-            _define("input-bounds", inp, z3.And(*sym.input_bounds(sym.inp))),
-            _define("trans", cur + inp + nxt, sym.trans),
-            _define("bad", cur, sym.bad),
+            _define(prefix + "init", cur, sym.init),
+            _define(prefix + "bounds", cur, z3.And(*sym.state_bounds(sym.cur))),
+            _define(prefix + "input-bounds", inp, z3.And(*sym.input_bounds(sym.inp))),
+            _define(prefix + "trans", cur + inp + nxt, sym.trans),
+            _define(prefix + "bad", cur, sym.bad),
         ]
         if invariant is not None:
             defs.append(_define("invariant", cur, invariant))
         key = tuple(names.index(n) for n in sym.key) if invariant is None else ()
-        return cls(kind, k, "".join(defs), _params(cur), _params(inp), key)
+        return cls(kind, k, "".join(defs), _params(cur), _params(inp), key, sym.reduction)
 
     def definitions(self) -> str:
         """The definitions other than the invariant: what the proof is about."""
         return self.text.split("(define-fun invariant ", 1)[0]
+
+
+_CURRENT = "current-"
+
+
+def same_system(certificate: Certificate, sym: Symbolic) -> None:
+    """Raise `Rejected` unless the certificate's init, bounds, trans and bad are
+    equivalent to those of `sym` (decided by a fresh solver, parameters matched by name,
+    so the order of variables does not matter)."""
+    current = Certificate.about(sym, _CURRENT)
+    if sorted(certificate.state) != sorted(current.state) or \
+            sorted(certificate.inputs) != sorted(current.inputs):
+        raise Rejected("its variables are not those of the system btverify compiles")
+    checker = _Checker(certificate)
+    checker.text = certificate.definitions() + current.text
+    state = checker._vars(certificate.state, "same x")
+    inputs = checker._vars(certificate.inputs, "same i")
+    after = checker._vars(certificate.state, "same y")
+    by_name = {}
+    for params, names in ((certificate.state, state), (certificate.inputs, inputs)):
+        by_name.update((p[0], n) for p, n in zip(params, names))
+    primed = dict(zip((p[0] for p in certificate.state), after))
+
+    def args(params, table):
+        return [table[p[0]] for p in params]
+
+    mine = {"x": args(certificate.state, by_name), "i": args(certificate.inputs, by_name),
+            "y": args(certificate.state, primed)}
+    theirs = {"x": args(current.state, by_name), "i": args(current.inputs, by_name),
+              "y": args(current.state, primed)}
+    for name, groups in (("init", "x"), ("bounds", "x"), ("input-bounds", "i"),
+                         ("trans", "xiy"), ("bad", "x")):
+        a = checker._app(name, *(mine[g] for g in groups))
+        b = checker._app(_CURRENT + name, *(theirs[g] for g in groups))
+        checker._unsat(f"its {name} is not the compiled system's", [f"(not (= {a} {b}))"])
 
 
 def _params(terms) -> tuple[tuple[str, str], ...]:
@@ -206,3 +250,63 @@ class _Checker:
         states, facts = self._path(k, "diameter")
         self._unsat(f"no simple path of {k} ticks", [self._app("init", states[0])] +
                     facts + self._distinct(states))
+
+
+# --------------------------------------------------------------------------- files
+
+FORMAT = "btverify-certificate-1"
+
+
+def save(certificate: Certificate, directory: str, name: str, about: dict) -> str:
+    """Write `name.smt2` (the definitions) and `name.json` (kind, k, parameters, key and
+    `about`: which tree, spec and property) into `directory`, each through a temporary
+    file renamed into place; returns the JSON file's path."""
+    import json
+    import os
+    os.makedirs(directory, exist_ok=True)
+    smt = os.path.join(directory, f"{name}.smt2")
+    manifest = os.path.join(directory, f"{name}.json")
+    header = (f"; btverify certificate ({certificate.kind}, k = {certificate.k}) of "
+              f"{about.get('property', name)}: see {name}.json and `btverify certify`\n")
+    _write(smt, header + certificate.text)
+    _write(manifest, json.dumps({
+        "format": FORMAT, "kind": certificate.kind, "k": certificate.k,
+        "definitions": f"{name}.smt2", "state": [list(p) for p in certificate.state],
+        "inputs": [list(p) for p in certificate.inputs], "key": list(certificate.key),
+        "system": certificate.system,
+        **about}, indent=2) + "\n")
+    return manifest
+
+
+def _write(path: str, text: str) -> None:
+    import os
+    import tempfile
+    folder = os.path.dirname(path) or "."
+    handle, temporary = tempfile.mkstemp(dir=folder, prefix=".btverify-", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as out:
+            out.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        os.unlink(temporary)
+        raise
+
+
+def load(manifest: dict, definitions: str) -> Certificate:
+    """The certificate a manifest (parsed JSON) and its definitions' text describe;
+    `Rejected` when the manifest is not one."""
+    try:
+        if manifest.get("format") != FORMAT:
+            raise Rejected(f"not a {FORMAT} manifest")
+        return Certificate(manifest["kind"], manifest["k"], definitions,
+                           tuple(_pair(p) for p in manifest["state"]),
+                           tuple(_pair(p) for p in manifest["inputs"]),
+                           tuple(manifest.get("key", ())), str(manifest.get("system")))
+    except (KeyError, TypeError, AttributeError):
+        raise Rejected("the manifest lacks kind, k, state or inputs") from None
+
+
+def _pair(item) -> tuple[str, str]:
+    if not (isinstance(item, list) and len(item) == 2 and all(isinstance(x, str) for x in item)):
+        raise Rejected(f"a parameter is not a [name, sort] pair: {item!r}")
+    return item[0], item[1]

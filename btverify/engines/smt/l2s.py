@@ -54,4 +54,5 @@ def liveness_to_safety(sym: Symbolic) -> Symbolic:
     bad = z3.And(cur[_SAVED], *(cur[n] == cur[_copy(n)] for n in sym.key),
                  *(cur[_seen(j)] for j in range(len(marks))))
     return Symbolic(sym.cut, enc, state, sym.inputs + [(_SAVE, BOOL)], cur, nxt, inp,
-                    init, z3.And(*parts), bad=bad, key=sym.key + [n for n, _ in extra])
+                    init, z3.And(*parts), bad=bad, key=sym.key + [n for n, _ in extra],
+                    reduction="liveness-to-safety")

@@ -57,6 +57,8 @@ class Symbolic:
     marks: list[z3.BoolRef] = field(default_factory=list)
     automaton_states: list = field(default_factory=list)
     key: list[str] = field(default_factory=list)
+    reduction: str = "safety"
+    """"safety" for a safety query's system, "liveness-to-safety" for `engines.smt.l2s`'s."""
 
     def state_bounds(self, terms: dict[str, z3.ExprRef]) -> list[z3.BoolRef]:
         return _bounds(self.encoding, self.state, terms)

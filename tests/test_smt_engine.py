@@ -1,0 +1,107 @@
+"""The SMT engine on hand-made transition systems whose verdicts are known, and the
+`auto` portfolio's rules."""
+
+from __future__ import annotations
+
+import pytest
+
+from btverify.engines import (
+    Automaton, BuchiQuery, EngineResult, Limits, SafetyQuery, Verdict, check, portfolio,
+)
+from btverify.errors import InternalError
+from btverify.ir.expr import BOOL, ExprManager, IntSort
+from btverify.ir.system import InputVar, StateVar, TransitionSystem
+
+
+def counter(high: int, low: int = 0):
+    """x counts up by 0 or 1 each tick (input `step`), saturating at `high`."""
+    m = ExprManager()
+    sort = IntSort(low, high)
+    x = m.var("x", sort)
+    step = m.var("step", BOOL)
+    nxt = m.ite(m.and_(step, m.lt(x, m.const(high))), m.add(x, m.const(1)), x)
+    system = TransitionSystem(m, (StateVar("x", sort),),
+                              (InputVar("step", BOOL, "step", m.TRUE),),
+                              {"x": m.const(low)}, {"x": nxt}, m.TRUE)
+    return m, system, x
+
+
+def test_bmc_finds_a_shortest_counterexample():
+    m, system, x = counter(7)
+    result = check(SafetyQuery(system, m.eq(x, m.const(5))), engine="smt")
+    assert result.verdict is Verdict.VIOLATED and result.method == "bmc"
+    assert [s.state["x"] for s in result.trace] == [1, 2, 3, 4, 5]
+    assert result.trace_init == {"x": 0}
+
+
+def test_a_counter_far_beyond_one_byte_is_handled():
+    """x in 0..100000: the violation needs 70000 ticks, beyond any BMC here, but
+    x < 0 is proved at once; nothing is limited to 256 values."""
+    m, system, x = counter(100_000)
+    result = check(SafetyQuery(system, m.lt(x, m.const(0))), engine="smt")
+    assert result.verdict is Verdict.HOLDS
+
+
+def test_a_property_needing_an_invariant_is_proved_by_pdr_or_induction():
+    """x steps by 2 from 0 within 0..9: x == 5 is never reached; the step case fails
+    for small k from x = 3, so an invariant (x even) or deep k is needed."""
+    m = ExprManager()
+    sort = IntSort(0, 9)
+    x = m.var("x", sort)
+    step = m.var("step", BOOL)
+    nxt = m.ite(m.and_(step, m.lt(x, m.const(8))), m.add(x, m.const(2)), x)
+    system = TransitionSystem(m, (StateVar("x", sort),),
+                              (InputVar("step", BOOL, "step", m.TRUE),),
+                              {"x": m.const(0)}, {"x": nxt}, m.TRUE)
+    result = check(SafetyQuery(system, m.eq(x, m.const(5))), engine="smt")
+    assert result.verdict is Verdict.HOLDS
+    assert result.certificate is not None
+
+
+def test_lasso_counterexample_to_a_liveness_property():
+    m, system, x = counter(5)
+    never = m.not_(m.eq(x, m.const(3)))
+    automaton = Automaton(("q",), ("q",), (("q", never, "q"),), (frozenset({"q"}),))
+    result = check(BuchiQuery(system, automaton), engine="smt")
+    assert result.verdict is Verdict.VIOLATED and result.loop_start is not None
+    assert all(s.state["x"] != 3 for s in result.trace)
+    last, looped = result.trace[-1].state["x"], result.trace[result.loop_start].state["x"]
+    assert looped in (last, min(last + 1, 5))  # one tick leads back into the loop
+
+
+def test_liveness_under_fairness_is_proved():
+    """F x == 3 under G F step: the counter steps infinitely often, so it gets there."""
+    m, system, x = counter(5)
+    never = m.not_(m.eq(x, m.const(3)))
+    automaton = Automaton(("q",), ("q",), (("q", never, "q"),), (frozenset({"q"}),))
+    stepped = m.var("stepped", BOOL)
+    observed = TransitionSystem(m, system.state_vars + (StateVar("stepped", BOOL),),
+                                system.inputs, {"x": m.const(0), "stepped": m.FALSE},
+                                {**system.next, "stepped": m.var("step", BOOL)}, m.TRUE)
+    result = check(BuchiQuery(observed, automaton, (stepped,)), engine="smt")
+    assert result.verdict is Verdict.HOLDS
+    assert result.method.startswith("liveness-to-safety")
+
+
+def test_a_timeout_gives_unknown_never_holds():
+    m, system, x = counter(100_000)
+    result = check(SafetyQuery(system, m.eq(x, m.const(90_000))), Limits(timeout_s=0.5),
+                   engine="smt")
+    assert result.verdict is Verdict.UNKNOWN
+    assert "timeout" in result.reason or "unknown" in result.reason
+
+
+def test_auto_names_the_engine_that_decided():
+    m, system, x = counter(7)
+    result = check(SafetyQuery(system, m.eq(x, m.const(5))), engine="auto")
+    assert result.verdict is Verdict.VIOLATED
+    assert result.engine in ("explicit", "smt")
+
+
+def test_engines_that_disagree_are_an_internal_error():
+    holds = EngineResult(Verdict.HOLDS, engine="explicit")
+    violated = EngineResult(Verdict.VIOLATED, engine="smt")
+    with pytest.raises(InternalError, match="explicit says HOLDS.*smt says VIOLATED"):
+        portfolio._combined(holds, violated)
+    unknown = EngineResult(Verdict.UNKNOWN, engine="explicit", reason="limit")
+    assert portfolio._combined(unknown, violated) is violated
