@@ -1,31 +1,43 @@
-"""A variable the explicit engine cannot encode is the user's to narrow, not a crash.
-
-The explicit engine packs every state variable and input into one byte. A spec whose
-property reads a world variable of 1001 values gets an input error (exit 2) naming the
-variable and where the spec declares it, with a hint, never an internal error.
-"""
+"""Variables of more than 256 values: the explicit engine (one byte per variable) says
+UNKNOWN and why, the smt engine decides, and `auto` answers through it; a huge but legal
+model is never a crash."""
 
 from pathlib import Path
+
+import pytest
 
 from btverify.cli import main
 
 DATA = Path(__file__).parent / "data" / "robustness"
 
 
-def test_a_variable_of_more_than_256_values_is_an_input_error(tmp_path, capsys):
+@pytest.fixture()
+def wide_spec(tmp_path):
     spec = (DATA / "patrol.toml").read_text().replace(
         'on_start = "world.moving = true"',
         'on_start = "world.moving = true; world.odometer = 1"')
-    spec += ('\n[world.odometer]\ntype = "int"\nrange = [0, 1000]\ninitial = 0\n'
+    spec += ('\n[world.odometer]\ntype = "int"\nrange = [0, 60000]\ninitial = 0\n'
              '\n[property.odometer_small]\nsentence = "The odometer stays small."\n'
              'formula = "G (world.odometer < 900)"\n')
     path = tmp_path / "wide.toml"
     path.write_text(spec)
-    code = main(["check", str(DATA / "patrol.xml"), "--spec", str(path),
-                 "--property", "odometer_small"])
-    err = capsys.readouterr().err
-    assert code == 2
-    line = spec.splitlines().index("[world.odometer]") + 1
-    assert f"{path}:{line}:" in err
-    assert "world variable odometer takes 1001 values" in err
-    assert "hint:" in err
+    return path
+
+
+def _check(spec, engine, capsys):
+    code = main(["check", str(DATA / "patrol.xml"), "--spec", str(spec),
+                 "--property", "odometer_small", "--engine", engine, "--timeout", "60"])
+    return code, capsys.readouterr().out
+
+
+def test_the_explicit_engine_is_unknown_on_a_variable_wider_than_a_byte(wide_spec, capsys):
+    code, out = _check(wide_spec, "explicit", capsys)
+    assert code == 3
+    assert "world variable odometer takes 60001 values" in out
+
+
+@pytest.mark.parametrize("engine", ["smt", "auto"])
+def test_the_smt_engine_decides_it(wide_spec, engine, capsys):
+    code, out = _check(wide_spec, engine, capsys)
+    assert code == 0
+    assert "HOLDS     odometer_small  (safety, smt" in out

@@ -24,7 +24,10 @@ a cycle through each mark.
 
 Counterexamples are rebuilt on the full system (`btverify.engines.rebuild`), so traces
 show every variable and every input that mattered. States are `bytes`, one byte per kept
-variable. Reaching `Limits` gives UNKNOWN.
+variable (a query over a variable of more than 256 values, or an automaton of more than
+255 states, is UNKNOWN here, for the smt engine). Reaching `Limits` gives UNKNOWN; the
+deadline is also checked inside the enumeration of a state's inputs and while a
+counterexample is rebuilt.
 """
 
 from __future__ import annotations
@@ -38,11 +41,13 @@ from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Session,
     SliceSummary, Verdict,
 )
-from btverify.engines.rebuild import SliceMove, rebuild
+from btverify.engines.rebuild import RebuildTimeout, SliceMove, rebuild
 from btverify.errors import InternalError
-from btverify.ir.codegen import CompiledSystem, compile_system, decode
+from btverify.ir.codegen import (
+    BYTE_VALUES, CompiledSystem, DeadlineReached, compile_system, decode, fits_in_bytes,
+)
 from btverify.ir.coi import Slice, cone_of_influence
-from btverify.ir.expr import Expr
+from btverify.ir.expr import Expr, sort_size
 from btverify.ir.system import StateVar, TransitionSystem
 
 _PROGRESS_EVERY_S = 1.0
@@ -61,6 +66,7 @@ class _Budget:
         self.start = time.perf_counter()
         self.last_report = self.start
         self.exceeded = ""
+        self.deadline = None if limits.timeout_s is None else self.start + limits.timeout_s
 
     def check(self, states: int, depth: int) -> bool:
         """False (and `exceeded` set) once a limit is reached."""
@@ -93,9 +99,35 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     session = session or Session()
     updates = [query.monitor_next[v.name] for v in query.monitor]
     cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+    result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
+                          slice=SliceSummary.of(cut))
+    too_large = _too_large(cut, query, product, limits)
+    if too_large:
+        result.verdict, result.reason = Verdict.UNKNOWN, too_large
+        result.seconds = budget.seconds
+        return result
     core = _core(session, query.system, cut)
+    core.deadline = budget.deadline
     observer = _observer(cut, core, query.monitor, query.monitor_init, len(labels))
     search = _Search(core, observer, budget)
+    try:
+        _search(query, core, search, product, budget, result)
+    except (DeadlineReached, RebuildTimeout):
+        budget.exceeded = f"timeout of {limits.timeout_s} s reached"
+        result.verdict, result.trace, result.trace_init = Verdict.HOLDS, [], None
+    result.statistics = {"states": search.states, "transitions": search.transitions,
+                         "depth": search.depth, "bytes per state": search.bytes_per_state()}
+    if result.verdict is Verdict.HOLDS and budget.exceeded:
+        result.verdict = Verdict.UNKNOWN
+        result.reason = (f"{budget.exceeded} after {search.states} states, depth "
+                         f"{search.depth}; no violation among them")
+    result.seconds = budget.seconds
+    return result
+
+
+def _search(query: Query, core: "_Core", search: "_Search", product, budget: _Budget,
+            result: EngineResult) -> None:
+    """Search, and for a violation rebuild the counterexample into `result`."""
     if product is None:
         path = search.reach_bad()
         loop_start = None
@@ -103,23 +135,38 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     else:
         path, loop_start = search.fair_lasso(product)
         steps = search.lasso_steps(path, product) if path is not None else None
-    result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
-                          statistics={"states": search.states,
-                                      "transitions": search.transitions,
-                                      "depth": search.depth,
-                                      "bytes per state": search.bytes_per_state()},
-                          slice=SliceSummary.of(cut))
     if path is not None:
-        result.verdict = Verdict.VIOLATED
         result.trace_init, result.trace, result.loop_start = rebuild(
             query.system, core.system, core.decode(path[0][:core.width]),
-            _slice_moves(core, steps), loop_start)
-    elif budget.exceeded:
-        result.verdict = Verdict.UNKNOWN
-        result.reason = (f"{budget.exceeded} after {search.states} states, depth "
-                         f"{search.depth}; no violation among them")
-    result.seconds = budget.seconds
-    return result
+            _slice_moves(core, steps), loop_start, budget.deadline)
+        result.verdict = Verdict.VIOLATED
+
+
+_MAX_INITIAL_STATES = 1_000_000
+
+
+def _too_large(cut: Slice, query: Query, product, limits: Limits) -> str:
+    """Why the explicit engine cannot take this query ("" when it can): it encodes a
+    state in one byte per variable (and the automaton state in one byte), and it
+    enumerates the initial states."""
+    wide = fits_in_bytes(cut.system)
+    if wide is None:
+        wide = next((v for v in query.monitor if sort_size(v.sort) > BYTE_VALUES), None)
+    if wide is not None:
+        return (f"{wide.label or wide.name} takes {sort_size(wide.sort)} values; the "
+                f"explicit engine encodes each variable in one byte (at most {BYTE_VALUES} "
+                "values): the smt engine can check this property")
+    if product is not None and product.pre >= BYTE_VALUES:
+        return (f"the property's automaton has {product.pre} states; the explicit engine "
+                f"encodes the automaton state in one byte (at most {BYTE_VALUES - 1})")
+    initial = 1
+    for v in cut.system.state_vars:
+        if v.name not in cut.system.init:
+            initial *= sort_size(v.sort)
+    bound = min(limits.max_states or _MAX_INITIAL_STATES, _MAX_INITIAL_STATES)
+    if initial > bound:
+        return f"{initial} initial states, more than the {bound} the search may explore"
+    return ""
 
 
 # --------------------------------------------------------------------------- parts
@@ -155,6 +202,7 @@ class _Core:
         self._pad = bytes(len(outputs))
         self.known: dict[bytes, list[tuple[bytes, tuple, tuple]]] = {}
         self.cached = 0
+        self.deadline: float | None = None
 
     def successors(self, state: bytes) -> list[tuple[bytes, tuple, tuple]]:
         known = self.known.get(state)
@@ -162,7 +210,8 @@ class _Core:
             return known
         distinct: dict[bytes, tuple[bytes, tuple, tuple]] = {}
         compiled = self.compiled
-        for t, _bits, codes, active in compiled.successors(state + self._pad, compiled.limits):
+        for t, _bits, codes, active in compiled.successors(state + self._pad, compiled.limits,
+                                                           self.deadline):
             if t not in distinct:
                 distinct[t] = (t, codes, active)
         known = list(distinct.values())

@@ -3,12 +3,14 @@
 The explicit engine spends its time computing successors, so each transition system is
 turned into one generated function instead of being interpreted node by node:
 
-    successors(state: bytes, limits: list[int])
+    successors(state: bytes, limits: list[int], deadline: float | None = None)
         -> list[tuple[bytes, int, tuple[int, ...], tuple[bool, ...]]]
 
 A state is a `bytes` object, one byte per state variable: a Bool is 0/1, an Int its
-value minus its lower bound, an Enum the index of its value (every sort must have at
-most 256 values). The function returns each successor with a bit mask of `labels`
+value minus its lower bound, an Enum the index of its value. The caller makes sure every
+sort has at most `BYTE_VALUES` values (`fits_in_bytes`); the explicit engine owns that
+rule. `deadline` (a `time.perf_counter()` value) bounds the enumeration of the inputs:
+past it, `DeadlineReached` is raised (checked every `_CHECK_EVERY` valuations). The function returns each successor with a bit mask of `labels`
 (boolean expressions over the state variables, evaluated on the successor), the code of
 every input in the transition, and for every input whether it was active (its guard
 held; an inactive input is at code 0, its first value). A successor reached by several
@@ -57,13 +59,13 @@ state and the monitors).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from btverify.ir.expr import (
     BoolSort, EnumSort, Expr, IntSort, Op, Sort, postorder, sort_size, substitute,
 )
-from btverify.errors import InputError
 from btverify.ir.system import TransitionSystem
 
 _MAX_INLINE_HEIGHT = 40
@@ -129,20 +131,29 @@ class CompiledSystem:
                 for i, code, on in zip(self.system.inputs, codes, active) if on}
 
 
+BYTE_VALUES = 256
+_CHECK_EVERY = 1024
+
+
+class DeadlineReached(Exception):
+    """The deadline given to a successor function passed during its enumeration."""
+
+
+def fits_in_bytes(system: TransitionSystem):
+    """The first variable of `system` with more than `BYTE_VALUES` values, or None."""
+    for v in list(system.state_vars) + list(system.inputs):
+        if sort_size(v.sort) > BYTE_VALUES:
+            return v
+    return None
+
+
 def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                    lazy: bool = False) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
-    for v in list(system.state_vars) + list(system.inputs):
-        if sort_size(v.sort) > 256:
-            raise InputError(
-                f"{v.label or v.name} takes {sort_size(v.sort)} values; the explicit engine "
-                "encodes every variable in one byte (at most 256 values)",
-                getattr(v, "location", None),
-                hint="narrow its range or domain in the spec to what the properties need")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
     source = _Generator(system, label_exprs, lazy).source()
-    namespace: dict = {}
+    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached}
     exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
@@ -262,14 +273,15 @@ class _Generator:
             checks.setdefault(self.level[c.uid], []).append(c)
         done = "return" if self.lazy else "return out"
 
-        lines = ["def successors(state, limits):"]
+        lines = ["def successors(state, limits, deadline=None):"]
         lines += self.unpack()
         lines.append("    out = []")
         for node in by_level.get(_STATE, []):
             self.define(node, lines, "    ")
         for c in checks.get(_STATE, []):
             lines.append(f"    if not {self.ref(c)}: {done}")
-        lines += [f"    ch = [0] * {len(inputs)}",
+        lines += ["    count = 0",
+                  f"    ch = [0] * {len(inputs)}",
                   f"    act = [False] * {len(inputs)}",
                   "    start = 0",
                   "    while True:",
@@ -285,7 +297,7 @@ class _Generator:
                           f"                    top = {k}",
                           "                    break"]
         lines += ["            " + self.emit(), "            break"]
-        lines += ["        " + line for line in _ODOMETER.format(done=done).splitlines()]
+        lines += ["        " + line for line in _ODOMETER.format(done=done, every=_CHECK_EVERY).splitlines()]
         return "\n".join(lines) + "\n"
 
     def unpack(self) -> list[str]:
@@ -355,6 +367,9 @@ _OPERATIONS = {
 """The code of each operator applied to the code of its arguments."""
 
 _ODOMETER = """\
+count += 1
+if deadline is not None and not count % {every} and clock() > deadline:
+    raise DeadlineReached()
 k = top
 while k >= 0:
     if act[k] and ch[k] < limits[k]:
