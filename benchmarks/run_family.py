@@ -73,11 +73,13 @@ def run_cell(directory: Path, n: int, k: int) -> list[dict]:
         comp = compile_tree(expand(load(str(tree_path))), load_spec(str(spec_path)))
         query = safety_query(comp) if prop == "safety" else liveness_query(comp, n)
         compiled_at = time.perf_counter()
-        result = check(query)
+        result = check(query, engine="explicit")
         rows.append(dict(n=n, k=k, prop=prop, verdict=result.verdict.value,
-                         states=result.states_explored, transitions=result.transitions,
-                         rate=result.states_explored / max(result.seconds, 1e-9),
-                         bytes=result.bytes_per_state, compile=compiled_at - start,
+                         states=result.statistics["states"],
+                         transitions=result.statistics["transitions"],
+                         rate=result.statistics["states"] / max(result.seconds, 1e-9),
+                         bytes=result.statistics["bytes per state"],
+                         compile=compiled_at - start,
                          total=time.perf_counter() - start, cpu=time.process_time() - cpu))
     return rows
 
