@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from btverify import builtin_checks, engines, vacuity
+from btverify.engines import registry
 from btverify.builtin_checks import (
     CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
 )
@@ -49,7 +50,7 @@ from btverify.spec.discover import find_spec
 from btverify.spec.load import load as load_spec
 from btverify.spec.model import Environment, PropertySpec
 
-ENGINES = ("auto", "explicit")
+ENGINES = registry.names()
 TICK_MODES = {"exactly-once": "tickExactlyOnce", "once": "tickOnce",
               "while-running": "tickWhileRunning"}
 
@@ -67,7 +68,7 @@ class Options:
     each property."""
 
     properties: tuple[str, ...] = ()
-    engine: str = "auto"
+    engine: str = registry.DEFAULT
     max_states: int | None = None
     timeout_s: float | None = None
     main_tree: str | None = None
@@ -78,6 +79,7 @@ class Options:
     coverage: bool = False
     vacuity: bool = True
     progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
+    certificate_dir: str | None = None
 
 
 @dataclass
@@ -210,7 +212,7 @@ def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
         return results
     if ranges:
         limits = engines.Limits(options.max_states, options.timeout_s)
-        verdict = engines.check(ranges[0], limits, engine="explicit", session=session).verdict
+        verdict = engines.check(ranges[0], limits, engine=options.engine, session=session).verdict
         where = "a value can leave its spec range"
     else:
         (checked,) = [r for r in builtin if r.name == STAYS_IN_RANGE.name]
@@ -357,7 +359,8 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
     compilation, env, options = run.compilation, run.env, run.options
     tree_path, spec_file = run.tree_path, run.spec_file
     limits = engines.Limits(options.max_states, run.budget.remaining())
-    result = engines.check(translation.query, limits, engine="explicit", session=run.session)
+    result = engines.check(translation.query, limits, engine=options.engine,
+                           session=run.session)
     used = subject.assumptions if translation.kind == "liveness" else ()
     trace: Trace | None = None
     trace_file = None
@@ -380,12 +383,19 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         if options.trace_dir:
             trace_file = os.path.join(options.trace_dir, f"{subject.name}.json")
             write_trace(trace, trace_file)
+    if result.certificate is not None and options.certificate_dir:
+        from btverify.engines.smt.certificate import save
+        save(result.certificate, options.certificate_dir, subject.name,
+             {"property": subject.name, "formula": subject.formula, "tree": tree_path,
+              "spec": spec_file})
     return PropertyResult(
         name=subject.name, sentence=subject.sentence, formula=formula,
         location=location, kind=translation.kind, verdict=result.verdict,
-        engine=result.engine or "explicit", states=result.states_explored,
-        transitions=result.transitions, depth=result.max_depth, seconds=result.seconds,
-        reason=result.reason, sliced=result.sliced, assumptions=used,
+        engine=result.describe_method(), states=result.statistics.get("states", 0),
+        transitions=result.statistics.get("transitions", 0),
+        depth=result.statistics.get("depth", 0), seconds=result.seconds,
+        reason=result.reason, sliced=result.slice.describe() if result.slice else "",
+        assumptions=used,
         nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
 

@@ -34,7 +34,8 @@ from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
 from btverify.limits import Budget, LimitReached, UsageError, parse_memory, parse_timeout
 
-SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "mutate", "monitor")
+SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "mutate", "monitor",
+               "certify")
 
 EXIT_INCONCLUSIVE = 3
 EXIT_INPUT_ERROR = 2

@@ -1,5 +1,6 @@
 """`btverify check [TREE.xml|DIR]... [--spec FILE] [--property NAME]... [--engine
-auto|explicit] [--format FORMAT] [--output FILE] [--base-dir DIR] [--trace-dir DIR]
+auto|explicit|smt] [--format FORMAT] [--output FILE] [--base-dir DIR] [--trace-dir DIR]
+[--certificate DIR]
 [--max-states N] [--main-tree ID] [--no-builtin-checks] [--tick-mode MODE]
 [--fail-on vacuous] [--coverage] [--jobs N] [--cache-dir DIR | --no-cache]`: prove or
 refute the properties of specs on trees (`btverify.check.verify`, many trees through
@@ -23,6 +24,7 @@ from btverify.report.formats import FORMATS
 HELP = "check the properties of a spec on behaviour trees"
 DEFAULT_CACHE = ".btverify-cache"
 TICK_MODES = ("exactly-once", "once", "while-running")
+from btverify.engines import registry
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,8 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "else properties/<tree stem>.toml)")
     parser.add_argument("--property", action="append", dest="properties", default=[],
                         metavar="NAME", help="check only this property (repeatable)")
-    parser.add_argument("--engine", choices=("auto", "explicit"), default="auto",
-                        help="model-checking engine (default: auto)")
+    parser.add_argument("--engine", choices=registry.names(), default=registry.DEFAULT,
+                        help="; ".join(f"{e.name}: {e.summary}" for e in registry.ENGINES)
+                        + f" (default: {registry.DEFAULT})")
     parser.add_argument("--format", choices=tuple(FORMATS), default="text",
                         help="report format: " + "; ".join(
                             f"{f.name}: {f.summary}" for f in FORMATS.values()))
@@ -47,6 +50,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trace-dir", metavar="DIR",
                         help="write each counterexample as DIR/<property>.json "
                              "(several trees: DIR/<tree>/<property>.json)")
+    parser.add_argument("--certificate", metavar="DIR",
+                        help="write a proof certificate (SMT-LIB 2) for each property "
+                             "the smt engine proves, for btverify certify DIR")
     parser.add_argument("--max-states", type=_positive_int, metavar="N",
                         help="explore at most N states per property (then UNKNOWN)")
     parser.add_argument("--no-builtin-checks", action="store_false", dest="builtin_checks",
@@ -99,7 +105,8 @@ def run(args: argparse.Namespace) -> int:
                       max_states=args.max_states, timeout_s=args.timeout,
                       main_tree=args.main_tree, trace_dir=args.trace_dir,
                       builtin_checks=args.builtin_checks, tick_mode=args.tick_mode,
-                      fail_on=tuple(args.fail_on), coverage=args.coverage)
+                      fail_on=tuple(args.fail_on), coverage=args.coverage,
+                      certificate_dir=args.certificate)
     if args.trace_dir:
         check_output_dir(args.trace_dir, "--trace-dir", what="the trace directory")
     plan = targets(list(args.trees), args.spec, tuple(args.properties))
