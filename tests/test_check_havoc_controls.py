@@ -13,7 +13,7 @@ import pytest
 from btverify.check import Options, verify
 from btverify.cli import main
 from btverify.compiler import has_semantics
-from btverify.counterexample import replay
+from btverify.trace.replay import replay
 from btverify.engines import Verdict
 from btverify.errors import InputError
 from btverify.lint import lint

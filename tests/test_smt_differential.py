@@ -21,7 +21,8 @@ from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
 from btverify.compiler.context import STATUS
-from btverify.counterexample import build_trace, replay
+from btverify.trace.build import build_trace
+from btverify.trace.replay import replay
 from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, Verdict, check
 from btverify.expand import expand
 from btverify.ir.expr import BOOL
