@@ -66,8 +66,8 @@ def test_coverage_is_in_the_json_report(tmp_path, capsys):
     spec.write_text(DEAD_SPEC)
     assert main(["check", str(tree), "--spec", str(spec), "--coverage",
                  "--format", "json"]) == 0
-    report = json.loads(capsys.readouterr().out)
+    (report,) = json.loads(capsys.readouterr().out)["trees"]
     rules = {(f["rule"], f["line"]) for f in report["coverage"]["findings"]}
     assert ("never-ticked", 5) in rules
     assert main(["check", str(tree), "--spec", str(spec), "--format", "json"]) == 0
-    assert json.loads(capsys.readouterr().out)["coverage"] is None
+    assert json.loads(capsys.readouterr().out)["trees"][0]["coverage"] is None

@@ -28,13 +28,14 @@ TREE, SPEC = DATA / "patrol.xml", DATA / "patrol.toml"
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> RunReport:
-    """patrol: keeps_moving VIOLATED, stops_when_blocked HOLDS, and with a state limit of
-    2 on a second run, stops_eventually UNKNOWN."""
+    """patrol: keeps_moving VIOLATED, stops_when_blocked HOLDS and the built-in checks
+    HOLD, and with a state limit of 2 on a second run (built-in checks left out),
+    stops_eventually UNKNOWN."""
     traces = tmp_path_factory.mktemp("traces")
     decided = verify(str(TREE), str(SPEC), Options(
         properties=("keeps_moving", "stops_when_blocked"), trace_dir=str(traces)))
     undecided = verify(str(TREE), str(SPEC), Options(properties=("stops_eventually",),
-                                                     max_states=2))
+                                                     max_states=2, builtin_checks=False))
     return RunReport((decided, undecided))
 
 
@@ -136,7 +137,8 @@ def test_junit_validates_against_the_xsd_and_maps_verdicts(run):
     assert "counterexample to keeps_moving" in failure.text
     [skipped] = cases["stops_eventually"]
     assert skipped.tag == "skipped" and skipped.get("type") == "UNKNOWN"
-    assert document.get("failures") == "1" and document.get("tests") == "3"
+    assert len(cases["never_throws"]) == 0 and len(cases["stays_in_range"]) == 0
+    assert document.get("failures") == "1" and document.get("tests") == "5"
 
 
 def test_each_format_recognises_only_its_own_output(run):

@@ -78,7 +78,7 @@ def test_fail_on_vacuous_sets_the_exit_code(tmp_path, capsys):
     assert main(["check", tree, "--spec", spec, "--fail-on", "vacuous"]) == 1
     capsys.readouterr()
     assert main(["check", tree, "--spec", spec, "--format", "json"]) == 0
-    (prop,) = json.loads(capsys.readouterr().out)["properties"]
+    (prop,) = json.loads(capsys.readouterr().out)["trees"][0]["properties"]
     assert prop["vacuous"] and "never happens" in prop["vacuous"][0]
 
 

@@ -1,8 +1,11 @@
 """The `auto` engine: the explicit and the SMT engine on one query, side by side.
 
-With two cores or more, the SMT engine runs in a forked child process while the explicit
-engine runs in this one (so the `Session`'s explored states stay here for the next
-query); with one core, the explicit engine runs first within `_SOLO_STATES` states (or
+The explicit engine first runs alone for `HEAD_START_S` seconds: most queries over a
+well-sliced tree are decided within it, and forking a solver for them would only slow
+them down. Then, with two cores or more, the SMT engine runs in a forked child process
+while the explicit engine goes on in this one (so the `Session`'s explored states stay
+here for the next query, and the states explored in the head start are not explored
+again); with one core, the explicit engine runs first within `_SOLO_STATES` states (or
 half the time limit) and the SMT engine then gets what is left. The first conclusive
 answer (HOLDS or VIOLATED) wins and the result names the engine that gave it: the other
 is stopped (the explicit engine is polled about once a second, through its progress
@@ -21,6 +24,8 @@ from btverify.engines.registry import engine_named
 from btverify.errors import InternalError
 
 _SOLO_STATES = 200_000
+HEAD_START_S = 2.0
+"""Seconds the explicit engine runs alone before the SMT engine joins it."""
 
 
 class _Decided(Exception):
@@ -30,9 +35,28 @@ class _Decided(Exception):
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
           session: Session | None = None) -> EngineResult:
     session = session or Session()
+    started = time.perf_counter()
+    head = Limits(limits.max_states, HEAD_START_S if limits.timeout_s is None
+                  else min(HEAD_START_S, limits.timeout_s))
+    first = engine_named("explicit").run(query, head, progress, session)
+    if first.verdict is not Verdict.UNKNOWN or _exhausted(limits, started):
+        return first
+    rest = _remaining(limits, started)
     if _cores() < 2:
-        return _one_after_the_other(query, limits, progress, session)
-    return _side_by_side(query, limits, progress, session)
+        return _one_after_the_other(query, rest, progress, session)
+    return _side_by_side(query, rest, progress, session)
+
+
+def _remaining(limits: Limits, started: float) -> Limits:
+    if limits.timeout_s is None:
+        return limits
+    return Limits(limits.max_states,
+                  max(limits.timeout_s - (time.perf_counter() - started), 0.001))
+
+
+def _exhausted(limits: Limits, started: float) -> bool:
+    """Whether the head start already used the caller's whole time limit."""
+    return limits.timeout_s is not None and time.perf_counter() - started >= limits.timeout_s
 
 
 def _cores() -> int:
