@@ -32,8 +32,11 @@ TREES = ROOT / "trees"
 PROPERTIES = ROOT / "properties"
 
 EXAMPLE_TREES = sorted(
-    p for p in TREES.rglob("*.xml") if p.parent.name != "subtrees"
+    p for p in TREES.rglob("*.xml")
+    if p.parent.name not in ("subtrees", "nav2") and not p.name.startswith("nav2_")
 )
+"""The SHAPES trees and their mutants (Nav2's trees need Nav2's plugins, which the real
+engine's binding does not have: tests/test_nav2_trees.py)."""
 CUSTOM_KINDS = ("Action", "Condition")
 
 

@@ -17,7 +17,7 @@ tree).
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Callable, Mapping
 
 from btverify.document import NodeKind, NodeModel
 from btverify.nodes import btcpp, nav2
@@ -43,7 +43,7 @@ def extension_packs(version: int) -> tuple[Mapping[str, NodeType], ...]:
     return (nav2.pack(version),)
 
 
-PACKS: Mapping[str, "callable"] = {
+PACKS: Mapping[str, Callable[[], Mapping[str, NodeType]]] = {
     "btcpp48": lambda: btcpp.pack(4), "btcpp38": lambda: btcpp.pack(3),
     "nav2": lambda: nav2.pack(4), "nav2_humble": lambda: nav2.pack(3),
 }
