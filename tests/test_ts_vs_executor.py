@@ -1,6 +1,7 @@
 """The compiled transition system and the reference executor agree tick by tick.
 
-Hypothesis draws a tree over every builtin node and a spec (`tests/ts_strategies.py`),
+Hypothesis draws a tree over every builtin node (and, in the second test, the Nav2 pack
+as well) and a spec (`tests/ts_strategies.py`),
 then a path through the compiled system: at each tick, inputs chosen in the system's
 order, each active input (guard true) taking a value in an order seeded by the draw,
 backtracking where the input constraint fails; the next state is the concrete value of
