@@ -1,12 +1,14 @@
-"""Nav2's default navigate-to-pose tree, as Nav2 ships it (trees/nav2/), checks with the
-Nav2 pack and its spec: every property holds, every property is the catch of a mutant
-in trees/mutants/ (whose violation tests/test_mutants.py checks), and the trigger of
-every implication happens on the tree."""
+"""Nav2's default navigate-to-pose tree, as Nav2 ships it (trees/nav2/, main and Humble),
+checks with the Nav2 pack and its spec: every property holds on both versions, every
+property is the catch of a mutant of the main tree in trees/mutants/ (whose violation
+tests/test_mutants.py checks), and the trigger of every implication happens."""
 
 from __future__ import annotations
 
 import pathlib
 import tomllib
+
+import pytest
 
 from btverify.check import Options, verify
 from btverify.engines import Verdict
@@ -15,11 +17,15 @@ from btverify.spec.load import load as load_spec
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 TREE = ROOT / "trees" / "nav2" / "navigate_to_pose_w_replanning_and_recovery.xml"
 SPEC = ROOT / "properties" / "nav2" / "navigate_to_pose.toml"
+HUMBLE_TREE = TREE.with_name("navigate_to_pose_w_replanning_and_recovery_humble.xml")
+HUMBLE_SPEC = SPEC.with_name("navigate_to_pose_humble.toml")
 MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text("utf-8"))
 
 
-def test_every_property_holds_on_nav2s_tree():
-    report = verify(str(TREE), str(SPEC), Options())
+@pytest.mark.parametrize("tree,spec", [(TREE, SPEC), (HUMBLE_TREE, HUMBLE_SPEC)],
+                         ids=["main", "humble"])
+def test_every_property_holds_on_nav2s_tree(tree, spec):
+    report = verify(str(tree), str(spec), Options())
     verdicts = {r.name: r.verdict for r in report.results}
     assert len(verdicts) >= 3
     assert set(verdicts.values()) == {Verdict.HOLDS}, verdicts
