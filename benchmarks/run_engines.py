@@ -130,13 +130,15 @@ def cells(timeout: float, sets: set[str], tmp: Path):
             yield "large", f"{nodes} nodes", paths, generated.two_leaves
 
 
-def run(timeout: float, sets: set[str], engines) -> list[str]:
+def run(timeout: float, sets: set[str], engines, cases: list[str] = ()) -> list[str]:
     lines = ["| set | case | engine | verdict | how | s | MiB |", "|---|---|---|---|---|---|---|"]
     print("\n".join(lines), flush=True)
     hard = 2 * timeout + 60
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
         for set_name, case, paths, build in cells(timeout, sets, tmp):
+            if cases and not any(c == case for c in cases):
+                continue
             for engine in engines:
                 job = (lambda p=paths, b=build, e=engine:
                        _query_cell(lambda: b(_compiled(*p)), e, timeout))
@@ -177,9 +179,12 @@ def main() -> None:
     parser.add_argument("--timeout", type=float, default=60.0)
     parser.add_argument("--only", default="family,gated,counters,large,shapes")
     parser.add_argument("--engines", default=",".join(ENGINES))
+    parser.add_argument("--cases", default="",
+                        help="only these cases (their labels, separated by ';')")
     parser.add_argument("--readme", action="store_true")
     args = parser.parse_args()
-    lines = run(args.timeout, set(args.only.split(",")), args.engines.split(","))
+    cases = [c for c in args.cases.split(";") if c]
+    lines = run(args.timeout, set(args.only.split(",")), args.engines.split(","), cases)
     if args.readme:
         command = (f".venv/bin/python benchmarks/run_engines.py --timeout {args.timeout:g} "
                    f"--only {args.only} --engines {args.engines} --readme")

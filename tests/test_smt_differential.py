@@ -15,7 +15,6 @@ tests/test_smt_differential.py` (then with a random seed, `--hypothesis-seed=N`)
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from hypothesis import HealthCheck, event, given, settings, strategies as st
 

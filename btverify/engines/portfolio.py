@@ -128,6 +128,6 @@ def _combined(first: EngineResult, second: EngineResult) -> EngineResult:
         if result.verdict is not Verdict.UNKNOWN:
             return result
     first.reason = f"explicit: {first.reason}; smt: {second.reason}"
-    first.engine = "auto"
+    first.engine, first.method = "auto", ""
     first.seconds += second.seconds
     return first

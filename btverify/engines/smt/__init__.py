@@ -58,7 +58,7 @@ class _Clock:
             return None
         left = self.deadline - time.perf_counter()
         if left <= 0:
-            raise _Unknown(f"timeout reached")
+            raise _Unknown("timeout reached")
         return left
 
 
