@@ -81,3 +81,16 @@ def test_a_certificate_claiming_another_kind_is_rejected(certificates, tmp_path,
 def test_a_directory_without_certificates_is_an_input_error(tmp_path, capsys):
     assert main(["certify", str(tmp_path)]) == 2
     assert "no certificate" in capsys.readouterr().err
+
+
+def test_a_file_that_is_not_a_certificate_is_never_replaced(tmp_path, capsys):
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    mine = folder / "moves_only_when_clear.json"
+    mine.write_text('{"my": "notes"}\n')
+    code = main(["check", str(DATA / "patrol.xml"), "--spec", str(DATA / "patrol.toml"),
+                 "--engine", "smt", "--property", "moves_only_when_clear",
+                 "--certificate", str(folder)])
+    assert code == 2
+    assert "is not a btverify certificate" in capsys.readouterr().err
+    assert mine.read_text() == '{"my": "notes"}\n'

@@ -266,7 +266,9 @@ def save(certificate: Certificate, directory: str, name: str, about: dict) -> st
     os.makedirs(directory, exist_ok=True)
     smt = os.path.join(directory, f"{name}.smt2")
     manifest = os.path.join(directory, f"{name}.json")
-    header = (f"; btverify certificate ({certificate.kind}, k = {certificate.k}) of "
+    for path, mark in ((smt, _SMT_MARK), (manifest, f'"format": "{FORMAT}"')):
+        _refuse_foreign(path, mark)
+    header = (f"{_SMT_MARK} ({certificate.kind}, k = {certificate.k}) of "
               f"{about.get('property', name)}: see {name}.json and `btverify certify`\n")
     _write(smt, header + certificate.text)
     _write(manifest, json.dumps({
@@ -276,6 +278,27 @@ def save(certificate: Certificate, directory: str, name: str, about: dict) -> st
         "system": certificate.system,
         **about}, indent=2) + "\n")
     return manifest
+
+
+_SMT_MARK = "; btverify certificate"
+
+
+def _refuse_foreign(path: str, mark: str) -> None:
+    """An `InputError` when `path` exists and is not a certificate file (`mark` is in
+    the first 4 kB of every one): a user's file is never replaced."""
+    import os
+    from btverify.errors import InputError
+    if not os.path.lexists(path):
+        return
+    try:
+        with open(path, encoding="utf-8", errors="replace") as handle:
+            start = handle.read(4096) if os.path.isfile(path) and not os.path.islink(path) \
+                else ""
+    except OSError:
+        start = ""
+    if mark not in start:
+        raise InputError(f"{path} exists and is not a btverify certificate; not replacing it",
+                         hint="give --certificate a directory of certificates, or a new one")
 
 
 def _write(path: str, text: str) -> None:
