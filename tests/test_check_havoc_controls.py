@@ -35,27 +35,27 @@ formula = "G !world.moving"
 
 
 def test_an_unknown_control_ticks_its_children(tmp_path):
-    report = check_files(tmp_path, "<PipelineSequence><Drive/></PipelineSequence>", DRIVE)
+    report = check_files(tmp_path, "<ScanSequence><Drive/></ScanSequence>", DRIVE)
     moving = result(report, "never_moves")
     assert moving.verdict is Verdict.VIOLATED
     assert replay(moving.trace).reproduced
-    (havoc,) = [n for n in report.havoc if n.id == "PipelineSequence"]
+    (havoc,) = [n for n in report.havoc if n.id == "ScanSequence"]
     assert havoc.location.line == 3
 
 
 def test_a_control_declared_in_the_palette_is_havoc_not_refused(tmp_path):
     palette = """  <TreeNodesModel>
-    <Control ID="RecoveryNode"><input_port name="number_of_retries"/></Control>
-    <Decorator ID="RateController"><input_port name="hz"/></Decorator>
+    <Control ID="TeamRecovery"><input_port name="number_of_retries"/></Control>
+    <Decorator ID="TeamRate"><input_port name="hz"/></Decorator>
   </TreeNodesModel>
 """
-    body = """<RecoveryNode number_of_retries="2">
-      <RateController hz="1.0"><Drive/></RateController>
+    body = """<TeamRecovery number_of_retries="2">
+      <TeamRate hz="1.0"><Drive/></TeamRate>
       <Drive name="other"/>
-    </RecoveryNode>"""
+    </TeamRecovery>"""
     report = check_files(tmp_path, body, DRIVE, extra=palette)
     assert result(report, "never_moves").verdict is Verdict.VIOLATED
-    assert {n.id for n in report.havoc} == {"RecoveryNode", "RateController"}
+    assert {n.id for n in report.havoc} == {"TeamRecovery", "TeamRate"}
 
 
 ORDER = """
@@ -173,17 +173,17 @@ def test_a_leaf_model_for_a_node_with_children_is_refused(tmp_path):
 
 def test_the_report_lists_havoc_nodes_with_their_place(tmp_path, capsys):
     tree = tmp_path / "tree.xml"
-    tree.write_text(tree_xml("<PipelineSequence><Drive/></PipelineSequence>"))
+    tree.write_text(tree_xml("<ScanSequence><Drive/></ScanSequence>"))
     spec = tmp_path / "spec.toml"
     spec.write_text(DRIVE)
     assert main(["check", str(tree), "--spec", str(spec)]) == 1
     out = capsys.readouterr().out
-    assert f"PipelineSequence::1 [PipelineSequence] at {tree}:3:1" in out
+    assert f"ScanSequence::1 [ScanSequence] at {tree}:3:1" in out
 
 
 def test_lint_says_what_check_does_with_a_node_it_has_no_semantics_for(tmp_path):
     tree = tmp_path / "tree.xml"
-    tree.write_text(tree_xml("<PipelineSequence><Drive/><Drive/></PipelineSequence>"))
+    tree.write_text(tree_xml("<ScanSequence><Drive/><Drive/></ScanSequence>"))
     spec = tmp_path / "spec.toml"
     spec.write_text(DRIVE.replace("[leaves.Drive]", "[leaves.Other]"))
     notes = [f for f in lint(load(str(tree)), load_spec(str(spec))) if f.rule == "havoc-node"]
@@ -197,17 +197,24 @@ NAV2 = (Path(__file__).resolve().parent / "corpus" / "ros-navigation__navigation
         / "navigate_to_pose_w_replanning_and_recovery.xml")
 
 
-def test_what_runs_below_nav2_controls_is_not_taken_to_be_idle(tmp_path):
-    """RecoveryNode, PipelineSequence, RateController and RoundRobin: without exact
-    semantics they are havoc controls, and the recovery actions (Spin) are reachable."""
+def test_what_runs_below_unknown_controls_is_not_taken_to_be_idle(tmp_path):
+    """Nav2's reference tree with its control nodes renamed to IDs no pack knows (as a
+    team's own copies of them would be): each is a havoc control, and the recovery
+    actions below them (Spin) are reachable."""
+    controls = ("RecoveryNode", "PipelineSequence", "RateController", "RoundRobin")
+    text = NAV2.read_text()
+    for node_id in controls:
+        text = text.replace(f"<{node_id}", f"<Team{node_id}").replace(
+            f"</{node_id}>", f"</Team{node_id}>")
+    tree = tmp_path / "team_nav.xml"
+    tree.write_text(text)
     spec = tmp_path / "nav.toml"
     spec.write_text('[blackboard]\ngoal = { type = "enum", values = ["g1"], initial = "g1" }\n'
                     'path = { type = "enum", values = ["p1"] }\n'
                     '[property.never_spins]\nformula = "G !ticked(Spin)"\n')
-    report = verify(str(NAV2), str(spec), Options(builtin_checks=False))
+    report = verify(str(tree), str(spec), Options(builtin_checks=False, engine="explicit"))
     (spins,) = report.results
     assert spins.verdict is Verdict.VIOLATED
-    nav2 = {"RecoveryNode", "PipelineSequence", "RateController", "RoundRobin"}
-    document = load(str(NAV2))
-    unknown = {i for i in nav2 if not has_semantics(i, document)}
-    assert unknown <= {n.id for n in report.havoc}
+    document = load(str(tree))
+    assert not any(has_semantics(f"Team{i}", document) for i in controls)
+    assert {f"Team{i}" for i in controls} <= {n.id for n in report.havoc}
