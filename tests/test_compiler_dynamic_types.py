@@ -13,6 +13,7 @@ import random
 import pytest
 
 from btverify.compiler import compile_tree
+from btverify.errors import InputError
 from btverify.spec.model import EnumDomain
 from test_compiler_entries import returned, tree_of
 from test_ts_vs_executor import ConcreteSystem, run_case
@@ -146,3 +147,13 @@ def test_an_integer_other_than_zero_or_one_stored_into_a_bool_entry_leaves_its_d
     assert endings == {"range"}
     comp, states, endings = run_env(tmp_path, '<Script code="b0 := 1"/>', "a")
     assert states[0]["bb.b0"] is True and endings == {"end"}
+
+
+@pytest.mark.parametrize("code", ["0 &lt; 0 / 0", "i0 &gt;= 1.5", "i0 / 2 == 0"])
+def test_reals_and_division_are_refused_so_nan_never_reaches_a_comparison(tmp_path, code):
+    """The compiler has no reals: a script that could make a NaN or an infinity (whose
+    comparisons the executor follows, `test_script_btcpp`) is refused, never
+    approximated."""
+    tree = tree_of(tmp_path, f'<ScriptCondition code="{code}"/>')
+    with pytest.raises(InputError, match="not supported"):
+        compile_tree(tree, environment({}))
