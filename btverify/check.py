@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from btverify import builtin_checks, engines
 from btverify.builtin_checks import (
-    CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
+    CHECKS, NEVER_THROWS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
 )
 from btverify.compiler import compile_tree
 from btverify.counterexample import (
@@ -117,6 +117,7 @@ def verify(tree_path: str, spec_path: str | None = None,
                for check, t in zip(builtins, checked)]
     results = _not_resting_on_cut_values(compilation, results, builtin, ranges, options,
                                          session)
+    results = _liveness_beside_throws(results, builtin)
     system = compilation.system
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
@@ -173,6 +174,21 @@ def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
               "(widen the range in the spec)"
     return [dataclasses.replace(r, verdict=engines.Verdict.UNKNOWN, reason=reason)
             if r.verdict is engines.Verdict.HOLDS else r for r in results]
+
+
+def _liveness_beside_throws(results: list[PropertyResult],
+                            builtin: list[PropertyResult]) -> list[PropertyResult]:
+    """The spec's verdicts, a liveness HOLDS made UNKNOWN when some run may throw: a run
+    that throws is finite, and the search of infinite runs says nothing about it."""
+    throws = next((r for r in builtin if r.name == NEVER_THROWS.name), None)
+    if throws is None or throws.verdict is engines.Verdict.HOLDS:
+        return results
+    reason = ("it holds on the runs that never throw; a run may throw "
+              f"({NEVER_THROWS.name} is {throws.verdict.value}), and such a finite run "
+              "is not judged by a liveness property")
+    return [dataclasses.replace(r, verdict=engines.Verdict.UNKNOWN, reason=reason)
+            if r.kind == "liveness" and r.verdict is engines.Verdict.HOLDS else r
+            for r in results]
 
 
 def _refuse_clashes(env: Environment, builtins: list[BuiltinCheck]) -> None:

@@ -171,3 +171,13 @@ def test_a_tick_loop_other_than_tick_exactly_once_is_refused(tmp_path, capsys, m
     assert main(["check", str(tree), "--spec", str(spec), "--tick-mode", mode]) == 2
     err = capsys.readouterr().err
     assert f"{call} is not verified" in err and "--tick-mode exactly-once" in err
+
+
+def test_a_liveness_property_is_not_proved_on_runs_that_throw(tmp_path):
+    """Every run throws at tick 2: there is no infinite run for `G F` to speak of."""
+    spec = SKIPPED_SPEC + '[property.live]\nformula = "G F x == 5"\n'
+    report = check_files(tmp_path, SKIPPED_CONDITION, spec)
+    live = result(report, "live")
+    assert live.verdict is Verdict.UNKNOWN and "never_throws" in live.reason
+    quiet = check_files(tmp_path, SKIPPED_CONDITION, spec, builtin_checks=False)
+    assert result(quiet, "live").verdict is Verdict.HOLDS

@@ -13,7 +13,9 @@
 
 `alive` (TRUE by default) says that the run is still going in a state: the compiled tree
 gives `!error`, since the tick that throws ends the run. A safety property is judged on
-the states before the throw only; a Büchi run cannot pass a state without successors.
+the states before the throw only; a Büchi run cannot pass a state without successors,
+and `alive` is also given as a fairness condition (true on every state of such a run),
+so that the engine's cone of influence keeps what makes those states dead ends.
 
 `atom(a)` is the IR expression of an atom (`btverify.properties.atoms` builds it from a
 compiled tree); the translation itself knows nothing about trees.
@@ -65,6 +67,7 @@ def query_for(system: TransitionSystem, formula: ast.Formula,
         searched = ast.Binary(ast.AND, assumption, searched)
     aut = automaton(searched, system.manager, encoder.now)
     monitors = encoder.monitors()
-    query = BuchiQuery(system, aut, monitor=monitors.variables,
+    fairness = (alive,) if alive is not None and not alive.is_true else ()
+    query = BuchiQuery(system, aut, fairness=fairness, monitor=monitors.variables,
                        monitor_init=monitors.init, monitor_next=monitors.next)
     return Translation(LIVENESS, query, searched, tuple(v.name for v in monitors.variables))
