@@ -5,6 +5,9 @@ the value beyond the range at the tick the counterexample ends with."""
 
 from __future__ import annotations
 
+import dataclasses
+import json
+
 from btverify.cli import main
 from btverify.counterexample import read_trace, replay
 from btverify.engines import Verdict
@@ -158,7 +161,21 @@ def test_the_report_says_which_tick_loop_was_verified(tmp_path, capsys):
     tree = tmp_path / "tree.xml"
     assert main(["check", str(tree), "--spec", str(tmp_path / "spec.toml"),
                  "--format", "json"]) == 1
-    assert '"tick_mode": "tickExactlyOnce"' in capsys.readouterr().out
+    data = json.loads(capsys.readouterr().out)
+    assert data["tick_mode"] == "tickExactlyOnce"
+    assert [c["name"] for c in data["builtin_checks"]] == ["never_throws", "stays_in_range"]
+    assert [p["name"] for p in data["properties"]] == ["bounded"]
+
+
+def test_a_range_ending_replays_only_where_the_executor_leaves_the_range(tmp_path):
+    report = check_files(tmp_path, COUNTER_TREE, COUNTER)
+    trace = result(report, "stays_in_range").trace
+    assert trace.replay["ends_with"]["range"] == [0, 2]
+    assert replay(trace).reproduced
+    ending = {**trace.replay["ends_with"], "range": [0, 3]}
+    widened = dataclasses.replace(trace, replay={**trace.replay, "ends_with": ending})
+    outcome = replay(widened)
+    assert not outcome.reproduced and "inside it" in outcome.difference
 
 
 @pytest.mark.parametrize("mode,call", [("once", "tickOnce()"),
