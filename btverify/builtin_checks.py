@@ -7,8 +7,8 @@
   declares (sites of kind "range"). BT.CPP has no such limit: it is the abstraction's,
   and a run that would leave it cannot be followed further.
 
-Both are safety queries over the compiled system's `error_site` variable, reported like
-any property (`Compilation.error`). A counterexample ends with the tick that raises; its
+Both are safety queries over the compiled system's `error` variables, reported like any
+property (`Compilation.error`). A counterexample ends with the tick that raises; its
 trace carries an `ends_with` record (the error, its XML location, and for a range the variable and what
 it allows) that `check_ending` compares with the reference executor on replay: the
 executor must raise in that tick, or hold a value outside the range after it. The state
@@ -23,7 +23,8 @@ from typing import Any, Mapping
 from btverify.compiler.context import ErrorSite
 from btverify.document import Location
 from btverify.engines import SafetyQuery
-from btverify.ir.expr import IntSort
+from btverify.ir.expr import IntSort, evaluate
+from btverify.ir.system import default_value
 from btverify.properties import ast
 from btverify.properties.translate import SAFETY, Translation
 
@@ -54,10 +55,15 @@ def translation(compilation, check: BuiltinCheck) -> Translation:
     return Translation(SAFETY, SafetyQuery(compilation.system, bad), ast.TRUE, ())
 
 
-def site_reached(compilation, state: Mapping[str, Any]) -> ErrorSite | None:
-    """The error site the tick that led to `state` raised, if any."""
-    index = state.get("error_site", 0)
-    return compilation.error_sites[index - 1] if index else None
+def site_reached(compilation, before: Mapping[str, Any],
+                 inputs: Mapping[str, Any]) -> ErrorSite | None:
+    """The error site a tick raises, from the state before it and its inputs (an input
+    not given takes its default value): the first site whose condition holds."""
+    values = dict(before)
+    values.update((i.name, inputs.get(i.name, default_value(i.sort)))
+                  for i in compilation.system.inputs)
+    return next((site for site in compilation.error_sites
+                 if evaluate(site.condition, values)), None)
 
 
 def ending(compilation, site: ErrorSite) -> dict:

@@ -286,7 +286,10 @@ def _check(compilation, env: Environment, subject: _Subject, translation: Transl
         trace = build_trace(compilation, result, translation, list(subject.nodes),
                             property_name=subject.name, formula=subject.formula,
                             tree_path=tree_path, spec_path=spec_file)
-        site = site_reached(compilation, trace.steps[-1].state) if subject.builtin else None
+        site = None
+        if subject.builtin:
+            before = result.trace[-2].state if len(result.trace) > 1 else result.trace_init
+            site = site_reached(compilation, before, result.trace[-1].inputs)
         if site is not None:
             trace = dataclasses.replace(
                 trace, replay={**trace.replay, "ends_with": ending(compilation, site)})

@@ -14,7 +14,8 @@ can be absent or empty, and `updated.<uid>` flags of the nodes watching it,
 `btverify.compiler.entries`), world variables (`world.<name>`),
 leaf-model counters, the `first_tick` flag and previous samples of constrained sensors,
 and, when some tick can raise a run-time error or leave a spec range, `error` (the last
-tick raised) and `error_site` (which error site it reached first, 0: none). A state with
+tick raised) and, with sites of both kinds, `error.runtime` / `error.range` (the first
+site it reached is of that kind). A state with
 an error has no successor: the run ends where BT.CPP throws, and no run goes on from a
 value the abstraction had to cut. Inputs: one sample per sensor per tick
 (`sensor.<name>`), one choice per leaf tick (`choice.<uid>`), havoc values written to
@@ -72,7 +73,7 @@ from btverify.compiler.scripts import ScriptCompiler
 from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
-from btverify.ir.expr import BOOL, Expr, ExprManager, IntSort, free_vars
+from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.spec.model import Environment
 
@@ -96,7 +97,11 @@ _TIMED = {"Delay": DelayCompiler, "Timeout": TimeoutCompiler, "Sleep": SleepLeaf
 
 EVENT_KINDS = ("ticked", "started", "halted")
 ERROR = "error"
-ERROR_SITE = "error_site"
+
+
+def error_of_kind(kind: str) -> str:
+    """The state variable saying that the last tick raised an error of `kind`."""
+    return f"{ERROR}.{kind}"
 
 
 def has_semantics(node_id: str, document: Document) -> bool:
@@ -256,16 +261,16 @@ class Compilation:
         init = dict(c.init)
         constraints = list(c.constraints)
         if c.errors:
-            sort = self._error_sort()
             state_vars.append(StateVar(ERROR, BOOL, "the last tick raised an error"))
             next_state[ERROR] = m.or_(*(site.condition for site in c.errors))
             init[ERROR] = m.FALSE
-            state_vars.append(StateVar(ERROR_SITE, sort, "the error site the last tick "
-                                                         "reached first (0: none)"))
-            next_state[ERROR_SITE] = m.ite_chain(
-                [(site.condition, m.const(k, sort)) for k, site in enumerate(c.errors, 1)],
-                m.const(0, sort))
-            init[ERROR_SITE] = m.const(0, sort)
+            for kind in self._error_kinds():
+                name = error_of_kind(kind)
+                state_vars.append(StateVar(name, BOOL, f"the last tick raised a {kind} error"))
+                next_state[name] = m.ite_chain(
+                    [(site.condition, m.const(site.kind == kind)) for site in c.errors],
+                    m.FALSE)
+                init[name] = m.FALSE
             constraints.append(m.not_(m.var(ERROR, BOOL)))
         for var, next_expr, init_expr in self._observations.values():
             state_vars.append(var)
@@ -275,8 +280,11 @@ class Compilation:
         return TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
                                 m.and_(*constraints))
 
-    def _error_sort(self) -> IntSort:
-        return IntSort(0, len(self.context.errors))
+    def _error_kinds(self) -> list[str]:
+        """The kinds of the error sites, each once, when there are two or more (with one
+        kind, `error` says it)."""
+        kinds = list(dict.fromkeys(site.kind for site in self.context.errors))
+        return kinds if len(kinds) > 1 else []
 
     def _ordered_inputs(self) -> list[InputVar]:
         """Leaf inputs in creation order, each sensor input right after the last input its
@@ -385,18 +393,16 @@ class Compilation:
         A tick that raises ends the run: such a state has no successor."""
         if not self.context.errors:
             return self.manager.FALSE
-        if set(kinds) >= set(ERROR_KINDS):
+        present = {site.kind for site in self.context.errors}
+        if present <= set(kinds):
             return self.manager.var(ERROR, BOOL)
-        sort = self._error_sort()
-        raised = [self.manager.eq(self.manager.var(ERROR_SITE, sort),
-                                  self.manager.const(k, sort))
-                  for k, site in enumerate(self.context.errors, 1) if site.kind in kinds]
-        return self.manager.or_(*raised)
+        return self.manager.or_(*(self.manager.var(error_of_kind(kind), BOOL)
+                                  for kind in self._error_kinds() if kind in kinds))
 
     @property
     def error_sites(self) -> list[ErrorSite]:
-        """The error sites in tick order; the state variable `error_site` holds the
-        1-based index of the one the last tick raised (`error`: some did)."""
+        """The error sites in tick order: the first whose condition holds in a tick is the
+        error that tick raises (`error`: some did; `error.<kind>`: of that kind)."""
         return list(self.context.errors)
 
     def resolve_node(self, text: str, location: Location | None = None) -> Instance:
