@@ -27,7 +27,7 @@ from typing import Callable
 from btverify import builtin_checks, engines, vacuity
 from btverify.engines import registry
 from btverify.builtin_checks import (
-    CHECKS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
+    CHECKS, NEVER_THROWS, STAYS_IN_RANGE, BuiltinCheck, ending, site_reached,
 )
 from btverify.compiler import compile_tree
 from btverify.coverage import coverage
@@ -145,6 +145,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     results, builtin = decided[:len(plans)], decided[len(plans):]
     results = _not_resting_on_cut_values(compilation, results, builtin, ranges, options,
                                          session)
+    results = _liveness_beside_throws(results, builtin)
     if options.vacuity:
         try:
             with budget.stage("deciding vacuity"):
@@ -225,6 +226,21 @@ def _not_resting_on_cut_values(compilation, results: list[PropertyResult],
               "(widen the range in the spec)"
     return [dataclasses.replace(r, verdict=engines.Verdict.UNKNOWN, reason=reason)
             if r.verdict is engines.Verdict.HOLDS else r for r in results]
+
+
+def _liveness_beside_throws(results: list[PropertyResult],
+                            builtin: list[PropertyResult]) -> list[PropertyResult]:
+    """The spec's verdicts, a liveness HOLDS made UNKNOWN when some run may throw: a run
+    that throws is finite, and the search of infinite runs says nothing about it."""
+    throws = next((r for r in builtin if r.name == NEVER_THROWS.name), None)
+    if throws is None or throws.verdict is engines.Verdict.HOLDS:
+        return results
+    reason = ("it holds on the runs that never throw; a run may throw "
+              f"({NEVER_THROWS.name} is {throws.verdict.value}), and such a finite run "
+              "is not judged by a liveness property")
+    return [dataclasses.replace(r, verdict=engines.Verdict.UNKNOWN, reason=reason)
+            if r.kind == "liveness" and r.verdict is engines.Verdict.HOLDS else r
+            for r in results]
 
 
 def _refuse_clashes(env: Environment, builtins: list[BuiltinCheck]) -> None:
@@ -370,7 +386,10 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         trace = build_trace(compilation, result, translation, list(subject.nodes),
                             property_name=subject.name, formula=subject.formula,
                             tree_path=tree_path, spec_path=spec_file)
-        site = site_reached(compilation, trace.steps[-1].state) if subject.builtin else None
+        site = None
+        if subject.builtin:
+            before = result.trace[-2].state if len(result.trace) > 1 else result.trace_init
+            site = site_reached(compilation, before, result.trace[-1].inputs)
         if site is not None:
             trace = dataclasses.replace(
                 trace, replay={**trace.replay, "ends_with": ending(compilation, site)})

@@ -65,8 +65,6 @@ LITERALS_THE_ENGINE_REFUSES = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="needs the executor's creation-time literal check "
-                                       "(createNodeFromXML), which branch conv adds")
 @pytest.mark.parametrize("body", LITERALS_THE_ENGINE_REFUSES)
 def test_a_literal_the_engine_cannot_convert_stops_check(tmp_path, body):
     assert run_btcpp(tree_xml(body), ACT, 1, blackboard={"y": 0}).create_error is not None
