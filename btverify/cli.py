@@ -13,9 +13,12 @@ internal error.
 The command runs in a worker thread (with a stack deep enough for the deepest tree
 accepted); the main thread watches the clock and the memory. A stage that does not look
 at its `Budget` in time gets `LimitReached` raised in it (`PyThreadState_SetAsyncExc`),
-as Ctrl-C gets `KeyboardInterrupt`, so its `finally` blocks remove what it was writing;
-one that still does not stop (inside a long C call) is ended after `STOP_GRACE_S` with
-the same message and exit code. Everything printed goes through `errors.printable`.
+as Ctrl-C gets `KeyboardInterrupt`, so its `finally` blocks remove what it was writing.
+A stage inside a long C call holds the interpreter lock, so no thread of its process
+can stop it: the `btverify` program therefore runs the command in a forked child, and
+the parent, which only waits, ends a child that is still running `STOP_GRACE_S` after a
+limit was passed (or after Ctrl-C), with the same message and exit code. Everything
+printed goes through `errors.printable`.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import ctypes
 import importlib
 import io
 import os
+import signal
 import sys
 import threading
 import time
@@ -32,7 +36,8 @@ import traceback
 
 from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
-from btverify.limits import Budget, LimitReached, UsageError, parse_memory, parse_timeout
+from btverify.limits import (Budget, LimitReached, UsageError, parse_memory, parse_timeout,
+                             resident_bytes)
 
 SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show")
 
@@ -109,6 +114,8 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
         budget = Budget(args.timeout, args.max_memory)
         args.budget = budget
+        if standalone and hasattr(os, "fork"):
+            return _in_child(args, budget)
         return _supervise(args, budget, standalone)
     except KeyboardInterrupt:  # while the command line is read, before any file is
         print("btverify: interrupted", file=sys.stderr)
@@ -117,6 +124,78 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()
         sys.stderr.flush()
         sys.stdout, sys.stderr = stdout, stderr
+
+
+def _in_child(args: argparse.Namespace, budget: Budget) -> int:
+    """Run the command in a forked child; wait for it, and end it if it overruns."""
+    budget.share()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:
+        code = EXIT_INTERNAL_ERROR
+        try:
+            code = _supervise(args, budget, standalone=True)
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    return _guard(pid, budget)
+
+
+def _guard(pid: int, budget: Budget) -> int:
+    """The child's exit code; or, once it overruns a limit or an interruption by
+    `STOP_GRACE_S`, kill it and say why."""
+    interrupted: list[float] = []
+
+    def interrupt(signum, frame) -> None:
+        interrupted.append(time.monotonic())
+        try:
+            os.kill(pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+
+    previous = signal.signal(signal.SIGINT, interrupt)
+    over_memory_since = None
+    try:
+        while True:
+            done, status = os.waitpid(pid, os.WNOHANG)
+            if done:
+                return _child_code(status)
+            now = time.monotonic()
+            if budget.deadline is not None and now > budget.deadline + LATE_S + STOP_GRACE_S:
+                return _kill(pid, f"btverify: UNKNOWN: {budget.time_limit()} reached while "
+                             f"{budget.shared_stage()}", EXIT_INCONCLUSIVE)
+            if resident_bytes(pid) > budget.max_memory:
+                over_memory_since = over_memory_since or now
+                if now > over_memory_since + STOP_GRACE_S:
+                    return _kill(pid, f"btverify: UNKNOWN: {budget.memory_limit()} reached "
+                                 f"while {budget.shared_stage()}", EXIT_INCONCLUSIVE)
+            if interrupted and now > interrupted[0] + STOP_GRACE_S:
+                return _kill(pid, "btverify: interrupted", EXIT_INTERRUPTED)
+            time.sleep(WATCH_EVERY_S)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _kill(pid: int, message: str, code: int) -> int:
+    try:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    except (ProcessLookupError, ChildProcessError):
+        pass
+    print(message, file=sys.stderr)
+    return code
+
+
+def _child_code(status: int) -> int:
+    code = os.waitstatus_to_exitcode(status)
+    if code >= 0:
+        return code
+    if -code == signal.SIGINT:
+        return EXIT_INTERRUPTED
+    print(f"btverify: internal error: the run ended by signal {-code}", file=sys.stderr)
+    return EXIT_INTERNAL_ERROR
 
 
 def _supervise(args: argparse.Namespace, budget: Budget, standalone: bool) -> int:

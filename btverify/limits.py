@@ -21,6 +21,7 @@ force leaves free.
 from __future__ import annotations
 
 import math
+import mmap
 import os
 import re
 import resource
@@ -39,6 +40,7 @@ ADDRESS_SPACE_SLACK = 256 * 1024 * 1024
 
 _UNITS = {"": 1, "k": 1024, "m": 1024 ** 2, "g": 1024 ** 3, "t": 1024 ** 4}
 _SIZE = re.compile(r"\s*([0-9]+(?:\.[0-9]+)?)\s*([kmgt]?)(?:i?b)?\s*", re.IGNORECASE)
+_SHARED_BYTES = 512
 _PAGE = os.sysconf("SC_PAGE_SIZE") if hasattr(os, "sysconf") else 4096
 
 
@@ -78,10 +80,11 @@ def parse_memory(text: str) -> int:
     return int(value)
 
 
-def resident_bytes() -> int:
-    """The resident memory of this process now (0 where /proc is not available)."""
+def resident_bytes(pid: int | None = None) -> int:
+    """The resident memory of this process (or of `pid`) now (0 where /proc is not
+    available)."""
     try:
-        with open("/proc/self/statm", "rb") as handle:
+        with open(f"/proc/{pid or 'self'}/statm", "rb") as handle:
             return int(handle.read().split()[1]) * _PAGE
     except (OSError, IndexError, ValueError):
         return 0
@@ -123,8 +126,34 @@ class Budget:
         self.timeout_s = timeout_s
         self.max_memory = max_memory if max_memory is not None else default_memory()
         self.started = time.monotonic()
-        self.current = "starting"
         self.peak = 0
+        self._shared: mmap.mmap | None = None
+        self._current = "starting"
+
+    @property
+    def current(self) -> str:
+        """What the run is doing ("compiling the tree"), for messages."""
+        return self._current
+
+    @current.setter
+    def current(self, doing: str) -> None:
+        self._current = doing
+        if self._shared is not None:
+            data = doing.encode("utf-8", "replace")[:_SHARED_BYTES - 2]
+            self._shared[:2 + len(data)] = len(data).to_bytes(2, "little") + data
+
+    def share(self) -> None:
+        """Keep `current` in memory shared with processes forked from now on, so that a
+        supervising parent can name the stage of a child it has to stop."""
+        self._shared = mmap.mmap(-1, _SHARED_BYTES)
+        self.current = self._current
+
+    def shared_stage(self) -> str:
+        """`current` as the last process that set it left it."""
+        if self._shared is None:
+            return self._current
+        size = int.from_bytes(self._shared[:2], "little")
+        return self._shared[2:2 + size].decode("utf-8", "replace")
 
     @property
     def deadline(self) -> float | None:

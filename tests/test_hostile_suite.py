@@ -42,6 +42,8 @@ STARTUP_S = 20
 EXIT_INTERNAL = 4
 LOCATION = re.compile(r":\d+:\d+: (error|warning)")
 USAGE = re.compile(r"usage: btverify")
+PROC = re.compile(r"/proc/(self|\d+)/statm")
+"""The memory of the run (the program watches its own, and its child's)."""
 
 BOOT = r"""
 import os, sys
@@ -189,12 +191,13 @@ def _assert_confined(case: Case, run: Run) -> None:
         if mode == "W":
             assert path in outputs, f"{command} wrote {path}"
         else:
-            assert path.startswith(inside + READ_PREFIXES), f"{command} read {path}"
+            assert path.startswith(inside + READ_PREFIXES) or PROC.fullmatch(path), \
+                f"{command} read {path}"
     assert run.after - run.before <= set(case.outputs), \
         f"{command} left {sorted(run.after - run.before)}"
     assert not run.before - run.after, f"{command} removed {sorted(run.before - run.after)}"
 
 
 READ_PREFIXES = (sys.prefix + os.sep, sys.base_prefix + os.sep, str(ROOT / "btverify") + os.sep,
-                 str(ROOT / "btverify.egg-info") + os.sep, "/proc/self/", "/dev/urandom")
+                 str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom")
 """Where btverify's own code lives (the interpreter, its packages, btverify itself)."""

@@ -68,6 +68,9 @@ MAX_SPEC_FILES = 1_000
 """Most spec files one spec may bring in through its imports."""
 MAX_SUGGESTION_CHOICES = 1_000
 """A did-you-mean search looks through at most this many names (it is quadratic)."""
+MAX_SPEC_VALUES = 100_000
+"""Most values (strings, numbers, booleans, arrays, tables) in one spec file; counted
+before the file is scanned for the positions of its keys."""
 INT_RANGE = (-(1 << 63), (1 << 63) - 1)
 """Integers a spec may write: BehaviorTree.CPP stores numbers in 64 bits at most."""
 
@@ -104,6 +107,7 @@ def _read(path: str, referenced_at: Location | None) -> _File:
         raise InputError("the spec file is not valid UTF-8", Location(path, line))
     try:
         data = tomllib.loads(text)
+        _within_value_count(data, path)
         positions = locate(text, path)
     except tomllib.TOMLDecodeError as error:
         raise _toml_error(path, str(error)) from None
@@ -123,6 +127,21 @@ def _toml_error(path: str, message: str) -> InputError:
                           Location(path, 1))
     return InputError(f"invalid TOML: {message[:match.start()]}",
                       Location(path, int(match.group(1)), int(match.group(2))))
+
+
+def _within_value_count(data: dict, path: str) -> None:
+    count, stack = 0, [data]
+    while stack:
+        value = stack.pop()
+        count += 1
+        if count > MAX_SPEC_VALUES:
+            raise InputError(f"the spec holds more than {MAX_SPEC_VALUES} values",
+                             Location(path, 1, 1),
+                             hint="a spec is an abstraction: keep only the values that matter")
+        if isinstance(value, dict):
+            stack.extend(value.values())
+        elif isinstance(value, list):
+            stack.extend(value)
 
 
 def _long_number_error(text: str, path: str) -> InputError:

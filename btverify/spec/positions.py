@@ -223,14 +223,20 @@ class _Scanner:
         return _unescape_key(self.text[start:end]) if quote == '"' else self.text[start:end], start
 
     def _find_close(self, closing: str, escapes: bool) -> int:
+        """Where `closing` ends the string begun at `pos` (one not escaped by an odd
+        number of backslashes, in a basic string)."""
         pos = self.pos
         while True:
-            if escapes and self.text[pos] == "\\":
-                pos += 2
-                continue
-            if self.text.startswith(closing, pos):
-                return pos
-            pos += 1
+            found = self.text.find(closing, pos)
+            if found < 0:
+                raise IndexError("unterminated string")  # tomllib has refused it already
+            backslashes = 0
+            while escapes and found - backslashes > pos and \
+                    self.text[found - backslashes - 1] == "\\":
+                backslashes += 1
+            if backslashes % 2 == 0:
+                return found
+            pos = found + 1
 
 
 def _unescape_key(raw: str) -> str:
