@@ -1,0 +1,112 @@
+"""The run-wide limits and the input boundary, in process (the hostile suite runs the
+same as a program): limits that are not limits are usage errors, a limit reached is an
+UNKNOWN naming the stage, outputs that would block are refused before any work, and
+what is printed cannot drive the terminal."""
+
+import os
+
+import pytest
+
+from btverify.check import Options, verify
+from btverify.cli import main
+from btverify.engines import Verdict
+from btverify.errors import InputError, printable
+from btverify.limits import Budget, LimitReached, UsageError, parse_memory, parse_timeout
+from tests import hostile_cases
+
+
+@pytest.mark.parametrize("text", ["nan", "inf", "-1", "0", "abc"])
+def test_a_timeout_that_is_not_a_duration_is_refused(text):
+    with pytest.raises(UsageError):
+        parse_timeout(text)
+
+
+@pytest.mark.parametrize("text", ["nan", "-5G", "1", "inf", "2X"])
+def test_a_memory_size_that_is_not_one_is_refused(text):
+    with pytest.raises(UsageError):
+        parse_memory(text)
+
+
+def test_memory_sizes_are_read_in_powers_of_1024():
+    assert parse_memory("2G") == 2 * 1024 ** 3
+    assert parse_memory("512MiB") == 512 * 1024 ** 2
+
+
+def test_a_bad_limit_on_the_command_line_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["tree", "t.xml", "--timeout", "nan"])
+    assert stop.value.code == 2
+    assert "--timeout" in capsys.readouterr().err
+
+
+def test_a_stage_past_the_deadline_raises_limit_reached_naming_the_stage():
+    budget = Budget(timeout_s=1e-9)
+    with pytest.raises(LimitReached) as reached:
+        with budget.stage("compiling the tree"):
+            pass
+    assert "time limit" in str(reached.value) and "compiling the tree" in str(reached.value)
+
+
+def test_a_memory_budget_below_what_is_used_is_reached():
+    budget = Budget(max_memory=1)
+    assert budget.exceeded() == budget.memory_limit()
+
+
+def _case_dir(tmp_path, case):
+    hostile_cases.write(case, tmp_path)
+    return tmp_path
+
+
+class _ExpiresAtTheSearch(Budget):
+    """A budget whose deadline passes when the first search starts."""
+
+    def stage(self, doing):
+        if doing.startswith("checking property"):
+            self.started -= 2 * self.timeout_s
+        return super().stage(doing)
+
+
+def test_properties_left_when_the_time_is_up_are_unknown_with_the_reason(tmp_path):
+    directory = _case_dir(tmp_path, hostile_cases.on_spec("x", "y", hostile_cases.SPEC))
+    tree, spec = str(directory / "t.xml"), str(directory / "t.toml")
+    report = verify(tree, spec, Options(), Budget(timeout_s=3600))
+    assert {r.verdict for r in report.results} == {Verdict.VIOLATED, Verdict.HOLDS}
+    report = verify(tree, spec, Options(), _ExpiresAtTheSearch(timeout_s=3600))
+    assert [r.verdict for r in report.results] == [Verdict.UNKNOWN, Verdict.UNKNOWN]
+    assert all("time limit of 3600 s reached while checking property" in r.reason
+               for r in report.results)
+    assert report.exit_code == 3
+
+
+def test_a_fifo_as_output_is_refused_before_any_work(tmp_path, capsys):
+    directory = _case_dir(tmp_path, hostile_cases.on_spec("x", "y", hostile_cases.SPEC))
+    os.mkfifo(directory / "out")
+    code = main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
+                 "--output", str(directory / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and "FIFO" in err and "--output" in err
+
+
+def test_an_include_of_a_device_says_what_it_is_at_the_include(tmp_path):
+    from btverify.loader import load
+    (tmp_path / "zero.xml").symlink_to("/dev/zero")
+    (tmp_path / "t.xml").write_text(hostile_cases.tree_file(
+        "<AlwaysSuccess/>", '\n<include path="zero.xml"/>'))
+    with pytest.raises(InputError) as error:
+        load(tmp_path / "t.xml")
+    assert "device" in error.value.message
+    assert error.value.location.file == str(tmp_path / "t.xml")
+    assert error.value.location.line == 2
+
+
+def test_control_and_bidi_characters_are_escaped_and_newlines_kept():
+    assert printable("a\x1b[31mb\u202ec\nd\te") == "a\\x1b[31mb\\u202ec\nd\te"
+    assert printable("plain é ✓") == "plain é ✓"
+
+
+def test_an_escape_in_an_option_is_printed_escaped(tmp_path, capsys):
+    directory = _case_dir(tmp_path, hostile_cases.on_spec("x", "y", hostile_cases.SPEC))
+    code = main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
+                 "--property", "\x1b[2J"])
+    captured = capsys.readouterr()
+    assert code == 2 and "\x1b" not in captured.err and "\\x1b[2J" in captured.err
