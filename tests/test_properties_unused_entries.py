@@ -26,7 +26,9 @@ def test_an_unused_entry_keeps_its_initial_value(tmp_path, capsys):
     spec = _spec(tmp_path, "G (target == 'Sara')")
     assert main(["check", str(DATA / "patrol.xml"), "--spec", str(spec),
                  "--property", "about_target"]) == 0
-    assert "HOLDS     about_target" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "HOLDS (vacuous) about_target" in out  # a constant: it holds whatever the tree does
+    assert "its slice keeps no state variable" in out
 
 
 def test_a_property_contradicting_the_initial_value_is_violated_at_once(tmp_path, capsys):
