@@ -75,12 +75,16 @@ def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     for t in targets:
         pending |= t.support
     while pending:
-        keep |= pending
-        found = pending
-        pending = 0
-        for var in m.variables_of(found):
-            pending |= reads.get(var.value, 0)
-        pending &= ~keep
+        while pending:
+            keep |= pending
+            found = pending
+            pending = 0
+            for var in m.variables_of(found):
+                pending |= reads.get(var.value, 0)
+            pending &= ~keep
+        for c in conjuncts:  # a kept conjunct keeps every variable it reads
+            if c.support & keep:
+                pending |= c.support & ~keep
     kept_names = {var.value for var in m.variables_of(keep)}
     kept_inputs = tuple(InputVar(i.name, i.sort, i.label, g)
                         for i, g in zip(system.inputs, guards) if i.name in kept_names)

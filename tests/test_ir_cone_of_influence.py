@@ -1,0 +1,35 @@
+"""The cone of influence keeps everything a kept expression reads: a slice is itself a
+well-formed transition system (`TransitionSystem.check`)."""
+
+from btverify.ir.coi import cone_of_influence
+from btverify.ir.expr import BOOL, ExprManager
+from btverify.ir.system import InputVar, StateVar, TransitionSystem
+
+
+def test_a_constraint_conjunct_keeps_the_input_it_links_to_a_kept_variable():
+    """`touch` is read by no next-state expression, only by a constraint conjunct with the
+    state variable `docked`; a slice that keeps `docked` must keep `touch` too."""
+    m = ExprManager()
+    docked, moving = m.var("docked", BOOL), m.var("moving", BOOL)
+    touch = m.var("touch", BOOL)
+    system = TransitionSystem(
+        m, (StateVar("docked", BOOL), StateVar("moving", BOOL)),
+        (InputVar("touch", BOOL, "a sensor sample", m.TRUE),),
+        {"docked": m.TRUE, "moving": m.FALSE},
+        {"docked": m.not_(moving), "moving": docked},
+        m.or_(m.not_(docked), m.not_(touch)))
+    sliced = cone_of_influence(system, [docked]).system
+    assert {v.name for v in sliced.state_vars} == {"docked", "moving"}
+    assert [i.name for i in sliced.inputs] == ["touch"]
+
+
+def test_a_slice_drops_what_no_target_reads():
+    m = ExprManager()
+    a, b = m.var("a", BOOL), m.var("b", BOOL)
+    system = TransitionSystem(
+        m, (StateVar("a", BOOL), StateVar("b", BOOL)),
+        (InputVar("i", BOOL, "an input", m.TRUE),),
+        {"a": m.FALSE, "b": m.FALSE},
+        {"a": m.not_(a), "b": m.var("i", BOOL)}, m.TRUE)
+    sliced = cone_of_influence(system, [a]).system
+    assert [v.name for v in sliced.state_vars] == ["a"] and sliced.inputs == ()
