@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         if standalone and hasattr(os, "fork"):
             return _in_child(args, budget)
         return _supervise(args, budget, standalone)
-    except KeyboardInterrupt:  # while the command line is read, before any file is
+    except KeyboardInterrupt:  # while the command line is being read
         print("btverify: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     finally:
