@@ -91,14 +91,15 @@ def tree_file(body: str, extra: str = "", main: str = "Main") -> str:
 
 def on_tree(category: str, name: str, xml: str | bytes, spec: str = SPEC,
             extra: dict[str, object] | None = None, timeout_s: float = 10) -> Case:
-    """Every command that reads a tree, on the tree `xml`."""
+    """Every command that reads a tree, on the tree `xml`, each within `timeout_s`."""
     files = {"t.xml": xml, "t.toml": spec, "s.json": json.dumps(SCENARIO)}
     files.update(extra or {})
+    limit = ("--timeout", str(timeout_s))
     return Case(category, name, files, (
-        ("tree", "t.xml"),
-        ("lint", "t.xml"),
-        ("check", "t.xml", "--spec", "t.toml", "--timeout", str(timeout_s)),
-        ("run", "t.xml", "--scenario", "s.json"),
+        ("tree", "t.xml", *limit),
+        ("lint", "t.xml", *limit),
+        ("check", "t.xml", "--spec", "t.toml", *limit),
+        ("run", "t.xml", "--scenario", "s.json", *limit),
     ), timeout_s=timeout_s)
 
 
@@ -106,9 +107,10 @@ def on_spec(category: str, name: str, spec: str | bytes,
             extra: dict[str, object] | None = None, timeout_s: float = 10) -> Case:
     files = {"t.xml": TREE, "t.toml": spec}
     files.update(extra or {})
+    limit = ("--timeout", str(timeout_s))
     return Case(category, name, files, (
-        ("check", "t.xml", "--spec", "t.toml", "--timeout", str(timeout_s)),
-        ("lint", "t.xml", "--spec", "t.toml"),
+        ("check", "t.xml", "--spec", "t.toml", *limit),
+        ("lint", "t.xml", "--spec", "t.toml", *limit),
     ), timeout_s=timeout_s)
 
 
