@@ -2,11 +2,13 @@
 
 `cone_of_influence(system, targets)` returns the subsystem of the state variables and
 inputs that the `targets` (expressions over state variables) depend on, transitively
-through next-state functions, input guards and the conjuncts of the input constraint
-that mention a kept input. Dropped constraint conjuncts only mention dropped inputs; the
-compiler writes constraints so that some value of those inputs always satisfies them
-(`guard -> ...`, and leaf outcomes fall back to FAILURE), so dropping them removes no
-behaviour of the kept variables. Before slicing, state variables that never change
+through next-state functions, input guards, the conjuncts of the input constraint
+that mention a kept input, and every conjunct that reads no input at all: such a conjunct
+(`!error`) is not a choice of inputs but makes the states where it fails dead ends, and
+a slice without it would go on from them. Dropped constraint conjuncts only mention
+dropped inputs; the compiler writes constraints so that some value of those inputs
+always satisfies them (`guard -> ...`, and leaf outcomes fall back to FAILURE), so
+dropping them neither removes nor adds behaviour of the kept variables. Before slicing, state variables that never change
 (next-state function = the variable, constant initial value) are replaced by their value
 and the expressions simplified again.
 """
@@ -74,6 +76,9 @@ def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     pending = 0
     for t in targets:
         pending |= t.support
+    for c in conjuncts:  # a dead-end condition matters wherever anything does
+        if not c.support & input_mask:
+            pending |= c.support
     while pending:
         while pending:
             keep |= pending
