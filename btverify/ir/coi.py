@@ -2,22 +2,23 @@
 
 `cone_of_influence(system, targets)` returns the subsystem of the state variables and
 inputs that the `targets` (expressions over state variables) depend on, transitively
-through next-state functions, input guards, the conjuncts of the input constraint
-that mention a kept input, and every conjunct that reads no input at all: such a conjunct
-(`!error`) is not a choice of inputs but makes the states where it fails dead ends, and
-a slice without it would go on from them. Dropped constraint conjuncts only mention
-dropped inputs; the compiler writes constraints so that some value of those inputs
-always satisfies them (`guard -> ...`, and leaf outcomes fall back to FAILURE), so
-dropping them neither removes nor adds behaviour of the kept variables. Before slicing, state variables that never change
-(next-state function = the variable, constant initial value) are replaced by their value
-and the expressions simplified again.
+through next-state functions, input guards, the conjuncts of the input constraint that
+mention a kept variable, and, when a state variable is kept, every conjunct that reads
+no input at all: such a conjunct (`!error`) is no choice of inputs but makes the states
+where it fails dead ends, and a slice without it would go on from them. Dropped
+conjuncts only mention dropped inputs; the compiler writes constraints so that some
+value of those inputs always satisfies them (`guard -> ...`, and leaf outcomes fall back
+to FAILURE), so dropping them neither removes nor adds behaviour of the kept variables.
+Before slicing, state variables that never change (next-state function = the variable,
+constant initial value) are replaced by their value and the expressions simplified
+again.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from btverify.ir.expr import Expr, Op, substitute_all
+from btverify.ir.expr import Expr, ExprManager, Op, substitute_all
 from btverify.ir.system import InputVar, TransitionSystem
 
 
@@ -46,6 +47,32 @@ def _constants(system: TransitionSystem, nexts: dict[str, Expr]) -> dict[str, Ex
     return fixed
 
 
+def _closure(m: ExprManager, reads: dict[str, int], conjuncts: list[Expr], input_mask: int,
+             seed: int) -> int:
+    """The mask of the variables `seed` depends on: through `reads`, through every
+    constraint conjunct reading a kept variable, and, once a state variable is kept,
+    through every conjunct that reads no input (a dead-end condition: which states a run
+    can go on from decides which values the kept state variables reach)."""
+    dead_ends = [c.support for c in conjuncts if not c.support & input_mask]
+    keep = 0
+    pending = seed
+    while pending:
+        while pending:
+            keep |= pending
+            found = pending
+            pending = 0
+            for var in m.variables_of(found):
+                pending |= reads.get(var.value, 0)
+            pending &= ~keep
+        for c in conjuncts:
+            if c.support & keep:
+                pending |= c.support & ~keep
+        if keep & ~input_mask:
+            for support in dead_ends:
+                pending |= support & ~keep
+    return keep
+
+
 def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     m = system.manager
     names = [v.name for v in system.state_vars]
@@ -72,24 +99,10 @@ def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     for c in conjuncts:  # an input's conjuncts matter wherever the input does
         for var in m.variables_of(c.support & input_mask):
             reads[var.value] |= c.support
-    keep = 0
     pending = 0
     for t in targets:
         pending |= t.support
-    for c in conjuncts:  # a dead-end condition matters wherever anything does
-        if not c.support & input_mask:
-            pending |= c.support
-    while pending:
-        while pending:
-            keep |= pending
-            found = pending
-            pending = 0
-            for var in m.variables_of(found):
-                pending |= reads.get(var.value, 0)
-            pending &= ~keep
-        for c in conjuncts:  # a kept conjunct keeps every variable it reads
-            if c.support & keep:
-                pending |= c.support & ~keep
+    keep = _closure(m, reads, conjuncts, input_mask, pending)
     kept_names = {var.value for var in m.variables_of(keep)}
     kept_inputs = tuple(InputVar(i.name, i.sort, i.label, g)
                         for i, g in zip(system.inputs, guards) if i.name in kept_names)
