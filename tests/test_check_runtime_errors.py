@@ -7,8 +7,14 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import pathlib
+import shutil
 
+from lxml import etree
+
+from btverify.check import Options, verify
 from btverify.cli import main
+from btverify.trace.build import source_line
 from btverify.trace.jsonio import read_trace
 from btverify.trace.replay import replay
 from btverify.engines import Verdict
@@ -199,3 +205,67 @@ def test_a_liveness_property_is_not_proved_on_runs_that_throw(tmp_path):
     assert live.verdict is Verdict.UNKNOWN and "never_throws" in live.reason
     quiet = check_files(tmp_path, SKIPPED_CONDITION, spec, builtin_checks=False)
     assert result(quiet, "live").verdict is Verdict.HOLDS
+
+
+THROW_THEN_SET = """
+    <Sequence>
+      <Fallback>
+        <ScriptCondition code="y == 1"/>
+        <Act/>
+      </Fallback>
+      <Script code="y := 1"/>
+      <Act name="Finish"/>
+    </Sequence>"""
+THROW_THEN_SET_SPEC = """
+[blackboard]
+y = { type = "int", range = [0, 2] }
+[leaves.Act]
+kind = "sync_action"
+outcomes = ["SUCCESS"]
+[property.after_y]
+formula = "G ((Y y == 1) -> started(Finish))"
+"""
+
+
+@pytest.mark.parametrize("engine", ["explicit", "smt"])
+def test_no_run_goes_on_past_a_throw_in_a_slice_that_does_not_read_the_error(tmp_path,
+                                                                             engine):
+    """Tick 1 throws at the condition (y has no value); the values the abstraction
+    computes for that tick set y. The vacuity probe `G !(Y y == 1)` reads no error
+    variable, yet its slice must stop where the run does: its trigger never happens."""
+    report = check_files(tmp_path, THROW_THEN_SET, THROW_THEN_SET_SPEC, engine=engine)
+    after_y = result(report, "after_y")
+    assert after_y.verdict is Verdict.HOLDS
+    assert any("trigger `Y y == 1` never happens" in r for r in after_y.vacuous)
+    throws = result(report, "never_throws")
+    assert throws.verdict is Verdict.VIOLATED and len(throws.trace.steps) == 1
+    assert replay(throws.trace).reproduced
+
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def _check_before_set(tmp_path) -> pathlib.Path:
+    """The look-for-user tree with the user compared before the recogniser sets it (the
+    two children of DeliverIfRightUser swapped)."""
+    document = etree.parse(str(ROOT / "trees" / "look_for_user.xml"))
+    (deliver,) = document.xpath("//Sequence[@name='DeliverIfRightUser']")
+    recognise, compare = [child for child in deliver if isinstance(child.tag, str)]
+    recognise.addprevious(compare)
+    shutil.copytree(ROOT / "trees" / "subtrees", tmp_path / "subtrees")
+    tree = tmp_path / "look_for_user.xml"
+    document.write(str(tree))
+    return tree
+
+
+def test_comparing_the_user_before_it_is_recognised_throws_and_the_throw_replays(tmp_path):
+    report = verify(str(_check_before_set(tmp_path)),
+                    str(ROOT / "properties" / "look_for_user.toml"),
+                    Options(engine="explicit", properties=("target_gets_reminder",)))
+    throws = result(report, "never_throws")
+    assert throws.verdict is Verdict.VIOLATED
+    assert "username == name" in source_line(throws.location)
+    assert replay(throws.trace).reproduced
+    reminder = result(report, "target_gets_reminder")
+    assert reminder.verdict is Verdict.HOLDS
+    assert any("never happens" in reason for reason in reminder.vacuous)
