@@ -125,6 +125,8 @@ def verify(tree_path: str, spec_path: str | None = None,
     if options.trace_dir:
         _prepare_trace_dir(options.trace_dir, [spec.name for spec in selected]
                            + [check.name for check in builtins])
+    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
+              for plan in plans if options.vacuity]
     alive = compilation.manager.not_(compilation.error())
     with budget.stage("building the property automata"):
         translations = [query_for(compilation.system, plan.formula,
@@ -133,8 +135,6 @@ def verify(tree_path: str, spec_path: str | None = None,
                         for plan in plans]
         checked = [builtin_checks.translation(compilation, check) for check in builtins]
         ranges = _range_query(compilation, builtins)
-    probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
-              for plan in plans if options.vacuity]
     session = engines.Session([t.query for t in translations + checked] + ranges
                               + [q for probe in probes for q in probe.queries()])
     run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
