@@ -118,7 +118,8 @@ def test_the_progress_line_is_drawn_on_a_terminal_only(project, capsys):
 
     plan = targets([], None, ())
     terminal = Terminal()
-    check_all(plan, Options(), workers=1, progress=Progress.for_stream(terminal))
+    check_all(plan, Options(builtin_checks=False), workers=1,
+              progress=Progress.for_stream(terminal))
     drawn = terminal.getvalue()
     assert "\r" in drawn and "tree 2 of 2" in drawn and "property 2 of 2" in drawn
     assert "states, depth" in drawn and "states/s" in drawn

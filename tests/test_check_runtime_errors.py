@@ -168,7 +168,7 @@ def test_the_report_says_which_tick_loop_was_verified(tmp_path, capsys):
     tree = tmp_path / "tree.xml"
     assert main(["check", str(tree), "--spec", str(tmp_path / "spec.toml"),
                  "--format", "json"]) == 1
-    data = json.loads(capsys.readouterr().out)
+    (data,) = json.loads(capsys.readouterr().out)["trees"]
     assert data["tick_mode"] == "tickExactlyOnce"
     assert [c["name"] for c in data["builtin_checks"]] == ["never_throws", "stays_in_range"]
     assert [p["name"] for p in data["properties"]] == ["bounded"]

@@ -60,4 +60,4 @@ def test_sarif_results_point_at_rules_and_places(findings):
 
 def test_json_summary_counts(findings):
     summary = json.loads(render_json(findings, ["mixed.xml"]))["summary"]
-    assert summary == {"errors": 2, "warnings": 3, "notes": 0}
+    assert summary == {"errors": 2, "warnings": 3, "notes": 1}

@@ -35,7 +35,8 @@ def run(tmp_path_factory) -> RunReport:
     decided = verify(str(TREE), str(SPEC), Options(
         properties=("keeps_moving", "stops_when_blocked"), trace_dir=str(traces)))
     undecided = verify(str(TREE), str(SPEC), Options(properties=("stops_eventually",),
-                                                     max_states=2, builtin_checks=False))
+                                                     max_states=2, builtin_checks=False,
+                                                     engine="explicit"))
     return RunReport((decided, undecided))
 
 
