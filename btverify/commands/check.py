@@ -97,9 +97,10 @@ def run(args: argparse.Namespace) -> int:
     from btverify.errors import InputError
     from btverify.progress import Progress
     from btverify.report.sarif import repository_root
-    from btverify.userfile import check_output_dir
+    from btverify.userfile import check_output_dir, check_output_file
 
     if args.output:
+        check_output_file(args.output, "--output")
         reports.check_output(args.output)
     options = Options(properties=tuple(args.properties), engine=args.engine,
                       max_states=args.max_states, timeout_s=args.timeout,

@@ -12,6 +12,7 @@ import json
 
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.formats import render_sarif
+from btverify.report.sarif import repository_root
 from btverify.mutate import TreeCampaign
 
 MARKER = "btverify mutate report"
@@ -104,8 +105,9 @@ def render_json(campaigns: list[TreeCampaign]) -> str:
 
 
 def render_sarif_report(campaigns: list[TreeCampaign]) -> str:
+    """SARIF 2.1.0 with URIs relative to the repository root (as `check` and `lint`)."""
     files = sorted({f for c in campaigns for f in [c.tree]})
-    return render_sarif(findings(campaigns), files, {RULE.id: RULE})
+    return render_sarif(findings(campaigns), files, {RULE.id: RULE}, repository_root())
 
 
 RENDERERS = {"text": render_text, "json": render_json, "sarif": render_sarif_report}
