@@ -14,6 +14,9 @@ tests/test_smt_differential.py` (then with a random seed, `--hypothesis-seed=N`)
 
 from __future__ import annotations
 
+import dataclasses
+from pathlib import Path
+
 import os
 
 from hypothesis import HealthCheck, event, given, settings, strategies as st
@@ -23,6 +26,7 @@ from btverify.compiler.context import STATUS
 from btverify.trace.build import build_trace
 from btverify.trace.replay import replay
 from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, Verdict, check
+from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.ir.expr import BOOL
 from btverify.ir.system import StateVar
@@ -84,9 +88,14 @@ def _drawn(comp, shape: str, picks: list[int]):
 
 
 def _replays(comp, env, tree_path: str, result, query, kind) -> None:
+    """The counterexample replays on the executor. The drawn spec exists only in memory:
+    the trace records a file standing for it (traces carry copies of their sources)."""
+    spec = Path(tree_path).with_suffix(".generated.toml")
+    spec.write_text("# the drawn environment of tests/test_smt_differential.py\n")
+    comp.env = dataclasses.replace(comp.env, path=str(spec), files=())
     translation = Translation(kind, query, None, tuple(v.name for v in query.monitor))
     trace = build_trace(comp, result, translation, [], property_name="drawn",
-                        formula="drawn", tree_path=tree_path, spec_path="<generated>")
+                        formula="drawn", tree_path=tree_path, spec_path=str(spec))
     outcome = replay(trace, comp.tree, env)
     assert outcome.reproduced, (result.engine, outcome.tick, outcome.difference)
 
@@ -99,7 +108,12 @@ def _replays(comp, env, tree_path: str, result, query, kind) -> None:
 def test_engines_agree_and_their_counterexamples_replay(case, shape, picks, tmp_path):
     path = tmp_path / "tree.xml"
     path.write_text(case.xml)
-    comp = compile_tree(expand(load(str(path))), case.env)
+    try:
+        comp = compile_tree(expand(load(str(path))), case.env)
+    except InputError as refused:  # a literal BT.CPP refuses at creation: no system
+        assert "can not be converted" in refused.message, refused
+        event("refused at creation")
+        return
     query, kind = _query(comp, shape, picks)
     results = {engine: check(query, Limits(timeout_s=TIMEOUT_S), engine=engine)
                for engine in ("explicit", "smt")}
