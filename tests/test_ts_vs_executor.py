@@ -31,6 +31,7 @@ from btverify.compiler.domains import OTHER, domain_sort
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
 from btverify.executor.errors import CreationError
+from btverify.executor.observer import EventObserver
 from btverify.expand import expand
 from btverify.ir.expr import BoolSort, EnumSort, Op, free_vars, postorder
 from btverify.ir.system import default_value
@@ -155,40 +156,6 @@ class StrictOracle:
         return values[k]
 
 
-class Instrumented:
-    """Records, per executor step, what each node did: ticked, started (ticked while
-    IDLE), halted while RUNNING, and what it returned last."""
-
-    def __init__(self, executor: Executor):
-        self.ticked: set[int] = set()
-        self.started: set[int] = set()
-        self.halted: set[int] = set()
-        self.returned: dict[int, str] = {}
-        for node in executor.nodes:
-            self._wrap(node)
-
-    def clear(self) -> None:
-        self.ticked, self.started, self.halted, self.returned = set(), set(), set(), {}
-
-    def _wrap(self, node) -> None:
-        execute_tick, halt_node = node.execute_tick, node.halt_node
-
-        def ticked():
-            self.ticked.add(node.uid)
-            if node.status.name == "IDLE":
-                self.started.add(node.uid)
-            result = execute_tick()
-            self.returned[node.uid] = result.name
-            return result
-
-        def halted():
-            if node.status.name == "RUNNING":
-                self.halted.add(node.uid)
-            halt_node()
-
-        node.execute_tick, node.halt_node = ticked, halted
-
-
 def same_value(sort, ts_value, actual) -> bool:
     if isinstance(sort, EnumSort):
         if ts_value == OTHER:
@@ -243,7 +210,7 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
                 for name, s in env.sensors.items()}
     oracle = StrictOracle(comp, defaults)
     executor = Executor(tree, model_leaves(env, world, oracle, custom_ids), blackboard=board)
-    record_of = Instrumented(executor)
+    record_of = EventObserver(executor)
 
     state = concrete.initial()
     for tick, pick in enumerate(picks, start=1):

@@ -31,6 +31,7 @@ from btverify.compiler.scripts import domain_sort
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
+from btverify.executor.observer import EventObserver
 from btverify.executor.errors import CreationError
 from btverify.expand import expand
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
@@ -134,7 +135,7 @@ class ExecutorRun:
     oracle: "_AuditedOracle"
     world: dict
     board: Blackboard
-    observer: "_Observer"
+    observer: EventObserver
     steps: list
     period_ms: float
 
@@ -162,7 +163,7 @@ def start_run(trace: Trace, tree, env) -> ExecutorRun:
         raise InputError(f"the trace does not match its tree: the executor cannot build "
                          f"it ({error})", Location(trace.tree, 1, 1),
                          hint="was the tree changed since the trace was written?") from None
-    return ExecutorRun(executor, oracle, world, board, _Observer(executor), steps,
+    return ExecutorRun(executor, oracle, world, board, EventObserver(executor), steps,
                        env.tick_period_ms)
 
 
@@ -254,45 +255,11 @@ class _AuditedOracle(ScriptedOracle):
         return super().outcome(instance, allowed)
 
 
-class _Observer:
-    """Records, per tick, which nodes were ticked, started (ticked while IDLE), halted
-    while RUNNING, and what each returned last."""
-
-    def __init__(self, executor: Executor):
-        self.ticked: set[int] = set()
-        self.started: set[int] = set()
-        self.halted: set[int] = set()
-        self.returned: dict[int, str] = {}
-        for node in executor.nodes:
-            self._wrap(node)
-
-    def clear(self) -> None:
-        self.ticked, self.started, self.halted, self.returned = set(), set(), set(), {}
-
-    def _wrap(self, node) -> None:
-        execute_tick, halt_node = node.execute_tick, node.halt_node
-
-        def ticked():
-            self.ticked.add(node.uid)
-            if node.status.name == "IDLE":
-                self.started.add(node.uid)
-            result = execute_tick()
-            self.returned[node.uid] = result.name
-            return result
-
-        def halted():
-            if node.status.name == "RUNNING":
-                self.halted.add(node.uid)
-            halt_node()
-
-        node.execute_tick, node.halt_node = ticked, halted
-
-
 @dataclass(frozen=True)
 class _ExecutorView:
     executor: Executor
     world: Mapping[str, Any]
-    observer: _Observer
+    observer: EventObserver
     oracle: ScriptedOracle
 
     def value(self, name: StateName) -> tuple[bool, Any]:
