@@ -310,6 +310,16 @@ def test_copying_a_long_into_an_int_entry_is_a_type_error(tmp_path):
     assert run_case(tree, env, [0, 1]) == "error"
 
 
+def test_a_string_assigned_to_the_any_entry_set_blackboard_left_is_a_type_error(tmp_path):
+    """SetBlackboard of a string into an untyped entry leaves a `BT::Any` entry without a
+    value; a script then assigning a string to it throws in BT.CPP (no converter): the
+    system must raise in the same tick."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document(
+        '<SetBlackboard output_key="s1" value="{s0}" _onSuccess="s1 := \'a\'"/>'))
+    assert run_case(expand(load(str(path))), environment({}), [0]) == "error"
+
+
 def _fixed_cases():
     yield DATA / "reactive_goto.xml", DATA / "reactive_goto.toml"
     yield DATA / "patrol_n3_k2.xml", DATA / "patrol_k2.toml"

@@ -90,6 +90,8 @@ class Stores:
                      where: Location | None, key: str) -> None:
         m, e = self.m, self.e
         held = held if held is not None else self.held("double")
+        if self.s.is_string(value):
+            g = self._string_into_empty_any(entry, g, where, key)
         has_value = m.and_(g, e.is_(entry, "set"))
         plain = g
         if self.s.is_string(value) and self.numeric_entry(entry, where):
@@ -98,6 +100,19 @@ class Stores:
             return
         self.s.assign(entry, value, plain, where)
         e.set_types(entry, held, m.and_(plain, m.not_(has_value)))
+
+    def _string_into_empty_any(self, entry: EntryKey, g: Expr, where: Location | None,
+                               key: str) -> Expr:
+        """A string assigned to a `BT::Any` entry without a value (what SetBlackboard
+        leaves after a string): no converter, no value to convert to, so `assign`
+        throws. The guard under which the assignment goes on."""
+        m = self.m
+        refused = m.and_(g, self.declared_is(entry, ANY), m.not_(self.e.is_(entry, "set")))
+        if refused.is_false:
+            return g
+        self.c.error(f"Error assigning a value to entry [{key}] with type [BT::Any]. The "
+                     "right operand is a string, can't convert to BT::Any", refused, where)
+        return m.and_(g, m.not_(refused))
 
     def string_into_number(self, entry: EntryKey, value, g: Expr, where: Location | None,
                            key: str) -> None:
