@@ -5,7 +5,8 @@ well-sliced tree are decided within it, and forking a solver for them would only
 them down. Then, with two cores or more, the SMT engine runs in a forked child process
 while the explicit engine goes on in this one (so the `Session`'s explored states stay
 here for the next query, and the states explored in the head start are not explored
-again); with one core, the explicit engine runs first within `_SOLO_STATES` states (or
+again); with one core, or in a daemonic process (a worker of a process pool or of a Dask
+cluster, which may not fork), the explicit engine runs first within `_SOLO_STATES` states (or
 half the time limit) and the SMT engine then gets what is left. The first conclusive
 answer (HOLDS or VIOLATED) wins and the result names the engine that gave it: the other
 is stopped (the explicit engine is polled about once a second, through its progress
@@ -42,7 +43,7 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     if first.verdict is not Verdict.UNKNOWN or _exhausted(limits, started):
         return first
     rest = _remaining(limits, started)
-    if _cores() < 2:
+    if _cores() < 2 or multiprocessing.current_process().daemon:
         return _one_after_the_other(query, rest, progress, session)
     return _side_by_side(query, rest, progress, session)
 
