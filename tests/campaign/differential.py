@@ -40,10 +40,7 @@ ENGINE_RUNS = 12
 MAX_LAYER = 200
 """Most distinct executor states kept per tick; beyond it the search stops there and
 the case counts as searched to that depth (never as searched to DEPTH)."""
-HAVOC_IDS = ("Free", "Mystery")
-CHECK_TIMEOUT_S = 30.0
-"""The time limit of one case's `check` (all its properties): what it leaves UNKNOWN is
-not judged, and counted apart."""
+HAVOC_IDS = ("Free",)
 
 
 @dataclass
@@ -81,7 +78,7 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     with open(spec_path, "w") as out:
         out.write(case.spec)
     try:
-        report = verify(tree_path, spec_path, Options(max_states=200_000, timeout_s=CHECK_TIMEOUT_S))
+        report = verify(tree_path, spec_path, Options(max_states=200_000))
     except InputError as error:
         outcome.refused = str(error).splitlines()[0]
         return outcome

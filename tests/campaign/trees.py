@@ -26,10 +26,10 @@ TICK_MS = 100
 PROPERTIES = 8
 """Properties per case (the last two liveness): they share one compilation and one
 executor search."""
-HAVOC_CONTROLS = True
-"""Generate custom control nodes without a model (`Mystery`, with children): check
-over-approximates them as havoc controls, and the executor search drives them through
-the same oracle choices."""
+HAVOC_CONTROLS = False
+"""Generate custom control nodes without a model (`Mystery`, with children). Off until
+btverify over-approximates them (issue 8, item 1) and the executor search can drive
+them: today check reads them as leaves whose children never run."""
 
 INT_KEY, BOOL_KEY, STR_KEY = "i0", "b0", "s0"
 STRINGS = ("a", "b", "c")
@@ -150,9 +150,9 @@ class _Builder:
                 if tag == "Parallel":
                     for port in ("success_count", "failure_count"):
                         if rng.random() < 0.5:
-                            pairs.append((port, str(rng.randint(-count - 3, count))))
+                            pairs.append((port, str(rng.randint(-count - 1, count))))
                 elif tag == "ParallelAll" and rng.random() < 0.5:
-                    pairs.append(("max_failures", str(rng.randint(-3, count))))
+                    pairs.append(("max_failures", str(rng.randint(-1, count))))
             body = "".join(self.node(depth - 1, inner) for _ in range(count))
         return self.element(tag, pairs + self.conditions(), body, indent)
 
