@@ -22,6 +22,7 @@ import re
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -97,7 +98,9 @@ def _listing(directory: Path) -> frozenset[str]:
 
 
 def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
-    log = directory.parent / f"{directory.name}.{len(list(directory.parent.iterdir()))}.log"
+    handle, named = tempfile.mkstemp(prefix=f"{directory.name}.", suffix=".log", dir=directory.parent)
+    os.close(handle)
+    log = Path(named)
     env = {"PATH": os.environ.get("PATH", ""), "HOME": str(directory),
            "BTVERIFY_AUDIT_LOG": str(log), "PYTHONPATH": str(ROOT), "LANG": "C.UTF-8",
            "PYTHONDONTWRITEBYTECODE": "1"}
