@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from btverify.compiler.context import ErrorSite
+from btverify.compiler.variables import Entry, Variable, World
 from btverify.document import Location
 from btverify.engines import SafetyQuery
 from btverify.ir.expr import IntSort, evaluate
@@ -88,16 +89,18 @@ def location_of(record: Mapping[str, Any]) -> Location | None:
     return Location(record["file"], record.get("line", 0), record.get("column", 0))
 
 
-def check_ending(record: Mapping[str, Any], error, board, world: Mapping[str, Any]) -> str:
+def check_ending(record: Mapping[str, Any], error, board, world: Mapping[str, Any],
+                 variable: Variable | None) -> str:
     """How the executor's last tick differs from the trace's `ends_with` record ("" when
     it agrees): `error` is what the executor raised in that tick (or None), `board` its
-    root blackboard, `world` the world variables."""
+    root blackboard, `world` the world variables, `variable` what the record's
+    `variable` stands for (from the compilation's `VariableTable`)."""
     if record.get("kind") == "runtime":
         if error is None:
             return f"the trace ends with the error \"{record.get('message')}\"; " \
                    "the executor raised none"
         return ""
-    value = _value(record.get("variable") or "", board, world)
+    value = _value(variable, board, world)
     if value is _UNKNOWN:
         return ""
     if "range" in record:
@@ -114,13 +117,12 @@ def check_ending(record: Mapping[str, Any], error, board, world: Mapping[str, An
 _UNKNOWN = object()
 
 
-def _value(variable: str, board, world: Mapping[str, Any]):
-    """The executor's value of a compiled variable `bb.<key>` (root entries) or
-    `world.<name>`; `_UNKNOWN` for entries of SubTree scopes."""
-    head, _, rest = variable.partition(".")
-    if head == "world":
-        return world.get(rest, _UNKNOWN)
-    if head == "bb" and rest and not rest.split(".")[0].isdigit():
-        entry = board.get_entry(rest)
+def _value(variable: Variable | None, board, world: Mapping[str, Any]):
+    """The executor's value of a world variable or a root blackboard entry; `_UNKNOWN`
+    for entries of SubTree scopes and anything else."""
+    if isinstance(variable, World):
+        return world.get(variable.world, _UNKNOWN)
+    if isinstance(variable, Entry) and variable.scope == 0:
+        entry = board.get_entry(variable.key)
         return _UNKNOWN if entry is None else entry.value
     return _UNKNOWN

@@ -3,7 +3,9 @@
 1. find and load the spec (`btverify.spec`), load and expand the tree, refuse it where
    BT.CPP could not build it (`btverify.creation`), compile it;
 2. parse every selected property and its assumptions, and compile their atoms, before
-   any search starts (so a typo in the last property fails at once);
+   any search starts (so a typo in the last property fails at once); the compilation
+   checked is then the one `observing` every observation those atoms (and the vacuity
+   probes) read, made once and frozen;
 3. translate every property to a safety or Büchi query over the one compiled system
    (`btverify.properties.translate`); the queries share an `engines.Session`, so the
    slice of the tree they read is compiled and explored once for all of them;
@@ -42,7 +44,7 @@ from btverify.expand import expand
 from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
 from btverify.properties import ast
-from btverify.properties.atoms import AtomCompiler
+from btverify.compiler.atoms import AtomCompiler
 from btverify.properties.parser import parse_formula
 from btverify.properties.translate import Translation, query_for
 from btverify.report.model import PropertyResult, Report, ReportNote
@@ -127,6 +129,9 @@ def verify(tree_path: str, spec_path: str | None = None,
                            + [check.name for check in builtins])
     probes = [vacuity.Probes(compilation, plan.spec.formula, plan.formula)
               for plan in plans if options.vacuity]
+    compilation = compilation.observing(compilation.needed_by(
+        [e for plan in plans for e in plan.atoms.values()]
+        + [e for probe in probes for e in probe.atoms.values()]))
     alive = compilation.manager.not_(compilation.error())
     with budget.stage("building the property automata"):
         translations = [query_for(compilation.system, plan.formula,
@@ -136,7 +141,8 @@ def verify(tree_path: str, spec_path: str | None = None,
         checked = [builtin_checks.translation(compilation, check) for check in builtins]
         ranges = _range_query(compilation, builtins)
     session = engines.Session([t.query for t in translations + checked] + ranges
-                              + [q for probe in probes for q in probe.queries()])
+                              + [q for probe in probes
+                                 for q in probe.queries(compilation.system)])
     run = _Run(compilation, env, options, tree_path, spec_file, session, budget)
     subjects = [(_Subject.of(plan), t) for plan, t in zip(plans, translations)] + \
         [(_Subject.of_check(check, tree_path), t) for check, t in zip(builtins, checked)]

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 from btverify import engines
 from btverify.compiler.context import RETURNED, STATUS
+from btverify.compiler.variables import Entry, EntryPresence, NodeEvent, NodeReturned
 from btverify.document import Location, NodeKind
 from btverify.errors import InternalError
 from btverify.ir.expr import BOOL, Expr, evaluate
@@ -69,6 +70,11 @@ class Coverage:
 
 
 def coverage(compilation, limits: engines.Limits = engines.Limits()) -> Coverage:
+    events = compilation.context.events
+    compilation = compilation.observing(
+        [NodeEvent(inst.uid, "ticked") for inst in compilation.tree.nodes
+         if inst.uid in events]
+        + [NodeReturned(inst.uid) for inst in compilation.tree.nodes if inst.uid in events])
     goals = _goals(compilation)
     system = compilation.system
     full = _query(system, goals)
@@ -94,8 +100,7 @@ def coverage(compilation, limits: engines.Limits = engines.Limits()) -> Coverage
 # --------------------------------------------------------------------------- goals
 
 def _goals(compilation) -> list[_Goal]:
-    """Every goal of the tree. The observation variables are added first, so that the
-    compilation's system is built once, with all of them."""
+    """Every goal of the tree (`compilation` observes the events they read)."""
     m = compilation.manager
     tree = compilation.tree
     events = compilation.context.events
@@ -136,10 +141,11 @@ def _entry_goals(compilation) -> list[_Goal]:
     declared = {v.name: v for v in system.state_vars}
     goals = []
     for var in system.state_vars:
-        if not var.name.startswith("bb."):
+        entry = compilation.variables[var.name]
+        if not isinstance(entry, Entry):
             continue
         changes = []
-        for name in (var.name, f"presence.{var.name[3:]}"):
+        for name in (var.name, EntryPresence(entry.scope, entry.key).name):
             here = m.var(name, declared[name].sort) if name in declared else None
             if (here is not None and name in system.init
                     and system.next[name] is not here):

@@ -13,9 +13,9 @@ each a query on the same compiled system (answered in the same `engines.Session`
   variable of the tree, so the verdict does not depend on the tree at all.
 
 Only a probe that HOLDS makes the property vacuous; a probe stopped by a limit proves
-nothing and is not reported. The probes' atoms are compiled when `Probes` is made,
-which must be before the compilation's system is first built (a new observation
-variable rebuilds it).
+nothing and is not reported. The probes' atoms are compiled when `Probes` is made; their
+queries are over a system that declares the observations they read
+(`Compilation.observing`).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from btverify import engines
 from btverify.ir.coi import cone_of_influence
 from btverify.properties import ast
-from btverify.properties.atoms import AtomCompiler
+from btverify.compiler.atoms import AtomCompiler
 from btverify.properties.translate import query_for
 from btverify.report.model import PropertyResult
 from btverify.script import ast as script
@@ -69,7 +69,6 @@ class Probes:
     """The vacuity probes of one property (`formula`, written at `source`)."""
 
     def __init__(self, compilation, source: Source, formula: ast.Formula):
-        self.compilation = compilation
         compiler = AtomCompiler(compilation, source)
         self.atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
         nevers = [_Never(f"its trigger `{ast.to_text(p)}` never happens "
@@ -83,10 +82,10 @@ class Probes:
         self.nevers = tuple(nevers)
         self._queries: list | None = None
 
-    def queries(self) -> list:
-        """The probes' queries over the compilation's system."""
+    def queries(self, system) -> list:
+        """The probes' queries over `system`, which declares the observations of
+        `atoms`; made on the first call."""
         if self._queries is None:
-            system = self.compilation.system
             self._queries = [query_for(system, never.formula, [], self.atoms.__getitem__).query
                              for never in self.nevers]
         return self._queries
@@ -100,7 +99,7 @@ class Probes:
         if not cone_of_influence(query.system, _targets(query)).system.state_vars:
             reasons.append("its slice keeps no state variable: it holds whatever the "
                            "tree does")
-        for never, probe in zip(self.nevers, self.queries()):
+        for never, probe in zip(self.nevers, self.queries(query.system)):
             answer = engines.check(probe, limits, engine="explicit", session=session)
             if answer.verdict is engines.Verdict.HOLDS:
                 reasons.append(never.reason)

@@ -12,6 +12,7 @@ import random
 import pytest
 
 from btverify.compiler import compile_tree
+from btverify.compiler.variables import NodeReturned
 from btverify.errors import InputError
 from btverify.spec.model import EnumDomain
 from test_compiler_entries import returned, run, tree_of
@@ -88,9 +89,7 @@ def run_with_strings(tmp_path, main: str, strings: tuple[str, ...], ticks: int =
     env = dataclasses.replace(
         base, blackboard={**base.blackboard, "s0": strings[0]},
         blackboard_domains={**base.blackboard_domains, "s0": EnumDomain(strings, open=False)})
-    comp = compile_tree(tree, env)
-    for inst in tree.nodes:
-        comp.returned(inst)
+    comp = compile_tree(tree, env, [NodeReturned(inst.uid) for inst in tree.nodes])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     state, states = concrete.initial(), []
     for _ in range(ticks):

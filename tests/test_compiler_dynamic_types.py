@@ -13,6 +13,7 @@ import random
 import pytest
 
 from btverify.compiler import compile_tree
+from btverify.compiler.variables import NodeReturned
 from btverify.errors import InputError
 from btverify.spec.model import EnumDomain
 from test_compiler_entries import returned, tree_of
@@ -30,9 +31,7 @@ def run_env(tmp_path, main: str, s0: str, *subtrees: str, ticks: int = 1):
     env = dataclasses.replace(
         base, blackboard={**base.blackboard, "s0": s0},
         blackboard_domains={**base.blackboard_domains, "s0": EnumDomain(STRINGS, open=False)})
-    comp = compile_tree(tree, env)
-    for inst in tree.nodes:
-        comp.returned(inst)
+    comp = compile_tree(tree, env, [NodeReturned(inst.uid) for inst in tree.nodes])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     state, states = concrete.initial(), []
     for _ in range(ticks):

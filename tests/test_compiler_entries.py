@@ -10,6 +10,7 @@ import random
 import pytest
 
 from btverify.compiler import compile_tree
+from btverify.compiler.variables import NodeReturned
 from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.loader import load
@@ -31,9 +32,7 @@ def run(tmp_path, main: str, *subtrees: str, ticks: int = 3, leaves=None):
     along each of a few paths ended (all of them agreeing)."""
     tree = tree_of(tmp_path, main, *subtrees)
     env = environment(leaves or {})
-    comp = compile_tree(tree, env)
-    for inst in tree.nodes:
-        comp.returned(inst)
+    comp = compile_tree(tree, env, [NodeReturned(inst.uid) for inst in tree.nodes])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     state, states = concrete.initial(), []
     rng = random.Random(0)

@@ -11,6 +11,7 @@ import random
 import pytest
 
 from btverify.compiler import compile_tree
+from btverify.compiler.variables import NodeReturned
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
 from btverify.expand import expand
@@ -38,8 +39,7 @@ def tree_of(tmp_path, main: str, *subtrees: str):
 
 def root_results(tree, env, seeds=range(12)) -> set[str]:
     """What the root returns in the first tick, over paths drawn with `seeds`."""
-    comp = compile_tree(tree, env)
-    comp.returned(tree.root)
+    comp = compile_tree(tree, env, [NodeReturned(tree.root.uid)])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     return {concrete.step(concrete.initial(), random.Random(seed))[0]
             [f"obs.returned.{tree.root.uid}"] for seed in seeds}
@@ -285,8 +285,7 @@ def test_other_into_a_closed_domain_may_leave_it(tmp_path):
     env = with_domains(environment({}), s0=EnumDomain(("a",)),
                        s1=EnumDomain(("a", "b"), open=False))
     assert range_errors(tree, env)
-    comp = compile_tree(tree, env)
-    comp.returned(tree.root)
+    comp = compile_tree(tree, env, [NodeReturned(tree.root.uid)])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     site = next(e for e in comp.error_sites if e.kind == "range")
     outcomes = set()

@@ -17,7 +17,7 @@ from btverify.expand import expand
 from btverify.leafmodels import initial_world, model_leaves
 from btverify.loader import load
 from btverify.properties import ast, parse_formula
-from btverify.properties.atoms import AtomCompiler
+from btverify.compiler.atoms import AtomCompiler
 from btverify.spec.model import EnumDomain, PropertySpec, Source
 from test_ts_vs_executor import ConcreteSystem, run_case, values_of
 from ts_strategies import document, environment

@@ -23,6 +23,7 @@ from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
 from btverify.compiler.context import STATUS
+from btverify.compiler.variables import NodeEvent
 from btverify.trace.build import build_trace
 from btverify.trace.replay import replay
 from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, Verdict, check
@@ -92,7 +93,7 @@ def _replays(comp, env, tree_path: str, result, query, kind) -> None:
     the trace records a file standing for it (traces carry copies of their sources)."""
     spec = Path(tree_path).with_suffix(".generated.toml")
     spec.write_text("# the drawn environment of tests/test_smt_differential.py\n")
-    comp.env = dataclasses.replace(comp.env, path=str(spec), files=())
+    comp = dataclasses.replace(comp, env=dataclasses.replace(comp.env, path=str(spec), files=()))
     translation = Translation(kind, query, None, tuple(v.name for v in query.monitor))
     trace = build_trace(comp, result, translation, [], property_name="drawn",
                         formula="drawn", tree_path=tree_path, spec_path=str(spec))
@@ -110,6 +111,7 @@ def test_engines_agree_and_their_counterexamples_replay(case, shape, picks, tmp_
     path.write_text(case.xml)
     try:
         comp = compile_tree(expand(load(str(path))), case.env)
+        comp = comp.observing(NodeEvent(inst.uid, "started") for inst in comp.tree.nodes)
     except InputError as refused:  # a literal BT.CPP refuses at creation: no system
         assert "can not be converted" in refused.message, refused
         event("refused at creation")

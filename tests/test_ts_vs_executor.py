@@ -27,6 +27,7 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
+from btverify.compiler.variables import EVENT_KINDS, NodeEvent, NodeReturned
 from btverify.compiler.domains import OTHER, domain_sort
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
@@ -193,10 +194,9 @@ def run_case(tree, env, picks, custom_ids=()) -> str:
             Executor(tree, model_leaves(env, initial_world(env), None, custom_ids))
         assert refused.value.message == error.message
         return "create"
-    for inst in tree.nodes:
-        for kind in ("ticked", "started", "halted"):
-            comp.event(kind, inst)
-        comp.returned(inst)
+    comp = comp.observing([NodeEvent(inst.uid, kind) for inst in tree.nodes
+                           for kind in EVENT_KINDS]
+                          + [NodeReturned(inst.uid) for inst in tree.nodes])
     system = comp.system
     concrete = ConcreteSystem(system, comp.context.constraints)
     runtime_sites = [e for e in comp.error_sites if e.kind == "runtime"]

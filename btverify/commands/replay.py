@@ -29,8 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from btverify.trace.jsonio import read_trace
     from btverify.trace.replay import replay_files
+    from btverify.trace.variables import variables_of
 
-    trace = read_trace(args.trace)
+    trace = read_trace(args.trace, variables_of)
     outcome = replay_files(trace, recorded=args.recorded, engine=args.engine)
     if outcome.changed:
         print(f"CHANGED: {outcome.difference}; the trace says nothing about the files as "

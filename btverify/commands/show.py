@@ -22,8 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from btverify.trace.jsonio import read_trace
     from btverify.trace.timeline import describe
+    from btverify.trace.variables import variables_of
 
-    trace = read_trace(args.trace)
+    trace = read_trace(args.trace, variables_of)
     print(f"tree {trace.tree} (main tree {trace.main_tree}), spec {trace.spec}")
     print(f"property {trace.property}: {trace.formula}")
     print(describe(trace))

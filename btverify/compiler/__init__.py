@@ -25,14 +25,22 @@ output ports (`write.<uid>.<port>`).
 The string domains of entries that the spec's properties compare with each other are
 first widened to share their listed strings (`btverify.compiler.compared`).
 
-`Compilation` is what consumers use: the system (`system`, rebuilt as observation
-variables are added), the atoms of the property language as expressions over state
-variables, and decoding of engine states and inputs into readable views.
+`Compilation` is what consumers use, frozen once made: the system (`system`), the
+descriptor of each of its variables (`variables`, `btverify.compiler.variables`), the
+atoms of the property language as expressions over state variables, and the inputs of a
+tick as a readable view. Observation variables (a node's events and result, a sensor's
+sample) are part of the system only when asked for up front: `compile_tree(tree, env,
+observations)`, or `compilation.observing(observations)`, which returns another
+compilation of the same symbolic tick whose system also declares them. An atom that
+reads an observation (`event`, `returned`, `sensor`) is an expression over its
+variable; `needed_by(expressions)` lists the observations a set of expressions reads.
 """
 
 from __future__ import annotations
 
-from typing import Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Iterable, Mapping
 
 from btverify import nodes
 from btverify.compiler.actions.models import ModelLeaf, havoc_model
@@ -44,21 +52,20 @@ from btverify.compiler.controls.havoc import HAVOC_CONTROL
 from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.scripts import ScriptCompiler
+from btverify.compiler.variables import (
+    EVENT_KINDS, Choice, Entry, ErrorFlag, FirstTick, NodeEvent, NodeReturned, NodeStatus,
+    PortWrite, PreviousSample, SensorObserved, SensorSample, Variable, VariableTable, World,
+)
 from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
-from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
+from btverify.ir.expr import BOOL, Expr, ExprManager, Sort, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.spec.model import Environment
 
 
-EVENT_KINDS = ("ticked", "started", "halted")
-ERROR = "error"
-
-
-def error_of_kind(kind: str) -> str:
-    """The state variable saying that the last tick raised an error of `kind`."""
-    return f"{ERROR}.{kind}"
+OBSERVATIONS = (NodeEvent, NodeReturned, SensorObserved)
+"""The kinds of variable a compilation declares only when asked (`observing`)."""
 
 
 def has_semantics(node_id: str, document: Document) -> bool:
@@ -69,14 +76,15 @@ def has_semantics(node_id: str, document: Document) -> bool:
     return node_type is not None and node_type.compiler is not None
 
 
-def compile_tree(tree: InstanceTree, env: Environment) -> "Compilation":
-    """The transition system of `tree` in `env`; InputError for what cannot be compiled."""
-    return Compilation(tree, env)
+def compile_tree(tree: InstanceTree, env: Environment,
+                 observations: Iterable[Variable] = ()) -> "Compilation":
+    """The transition system of `tree` in `env`, declaring `observations` (see the module
+    docstring); InputError for what cannot be compiled."""
+    return _Tick(tree, env).compilation(tuple(observations))
 
 
-class Compilation:
-    """A compiled tree. Atom constructors return expressions over state variables of
-    `system`; the observation variables they need are added on first use."""
+class _Tick:
+    """The symbolic tick of a tree, built by the constructor and only read afterwards."""
 
     def __init__(self, tree: InstanceTree, env: Environment):
         self.tree = tree
@@ -89,12 +97,18 @@ class Compilation:
         self.context = c
         self.scripts = ScriptCompiler(c, tree, env)
         c.scripts = self.scripts
-        self._observations: dict[str, tuple[StateVar, Expr, Expr]] = {}
-        self._observed_sensors: set[str] = set()
-        self._system: TransitionSystem | None = None
         self._declare_environment()
         c.declare_tree(tree.root)
         self._tick()
+
+    def compilation(self, observations: tuple[Variable, ...]) -> "Compilation":
+        observations = tuple(dict.fromkeys(observations))
+        for observation in observations:
+            if not isinstance(observation, OBSERVATIONS):
+                raise ValueError(f"{observation} is not an observation")
+        system, meanings = self._system(observations)
+        return Compilation(self.tree, self.env, self.manager, tuple(self.havoc_nodes),
+                           observations, system, VariableTable.of(meanings), self)
 
     # ---- building
     def _model(self, inst: Instance) -> NodeCompiler:
@@ -164,19 +178,22 @@ class Compilation:
     def _declare_environment(self) -> None:
         c = self.context
         for name, var in self.env.world.items():
-            sort = domain_sort(f"world.{name}", var.domain)
-            c.state(f"world.{name}", sort, f"world variable {name}",
+            sort = domain_sort(World(name).name, var.domain)
+            c.state(World(name), sort, f"world variable {name}",
                     value_of(sort, var.initial), var.location)
-        self._sensors_constrained = {name for name, s in self.env.sensors.items()
-                                     if s.constraint is not None or s.initial is not None}
-        if self._sensors_constrained:
-            c.state("first_tick", BOOL, "no tick has happened yet", True)
-        for name in sorted(self._sensors_constrained):
+        self.sensors_constrained = {name for name, s in self.env.sensors.items()
+                                    if s.constraint is not None or s.initial is not None}
+        if self.sensors_constrained:
+            c.state(FirstTick(), BOOL, "no tick has happened yet", True)
+        for name in sorted(self.sensors_constrained):
             sensor = self.env.sensors[name]
             if sensor.constraint is not None:
-                sort = domain_sort(f"sensor.{name}", sensor.domain)
-                c.state(f"prev.sensor.{name}", sort, f"previous sample of sensor {name}",
+                sort = self.sensor_sort(name)
+                c.state(PreviousSample(name), sort, f"previous sample of sensor {name}",
                         sort.values()[0], sensor.location)
+
+    def sensor_sort(self, name: str) -> Sort:
+        return domain_sort(SensorSample(name).name, self.env.sensors[name].domain)
 
     def _tick(self) -> None:
         c, m = self.context, self.manager
@@ -187,91 +204,111 @@ class Compilation:
         root = self.tree.root
         result = c.tick(root, m.TRUE)
         c.set_status(root, c.S("IDLE"), c.is_(result, "SUCCESS", "FAILURE"))
-        self._root_result = result
         self._sensor_constraints()
 
     def _sensor_constraints(self) -> None:
         c, m = self.context, self.manager
         s = self.scripts
-        for name in sorted(self._sensors_constrained):
+        first_tick = FirstTick().name
+        for name in sorted(self.sensors_constrained):
             sensor = self.env.sensors[name]
             sample = s.read_sensor(name, m.TRUE, sensor.location)
             if sensor.initial is not None:
                 initial = m.const(value_of(sample.sort, sensor.initial), sample.sort)
-                c.require(m.implies(c.get("first_tick"), m.eq(sample, initial)))
+                c.require(m.implies(c.get(first_tick), m.eq(sample, initial)))
             if sensor.constraint is not None:
                 s.previous = self._previous_sample
                 holds = s.condition(0, sensor.constraint.text, m.TRUE, sensor.constraint.location)
                 s.previous = None
-                c.require(m.implies(m.not_(c.get("first_tick")), holds))
-                c.cur[f"prev.sensor.{name}"] = sample
-        if self._sensors_constrained:
-            c.cur["first_tick"] = m.FALSE
+                c.require(m.implies(m.not_(c.get(first_tick)), holds))
+                c.cur[PreviousSample(name).name] = sample
+        if self.sensors_constrained:
+            c.cur[first_tick] = m.FALSE
 
     def _previous_sample(self, name: str, where: Location | None) -> Expr:
-        var = f"prev.sensor.{name}"
+        var = PreviousSample(name).name
         if var not in self.context.state_vars:
             raise InputError(f"prev(sensor.{name}): sensor {name} has no constraint of its own",
                              where, hint="put the constraint on that sensor")
         return self.context.get(var)
 
     # ---- the system
-    @property
-    def system(self) -> TransitionSystem:
-        if self._system is None:
-            self._system = self._build()
-        return self._system
-
-    def _build(self) -> TransitionSystem:
+    def _system(self, observations: tuple[Variable, ...]
+                ) -> tuple[TransitionSystem, list[Variable]]:
+        """The system declaring `observations`, and the descriptors of its variables."""
         c, m = self.context, self.manager
         state_vars = list(c.state_vars.values())
+        meanings = [c.meanings[v.name] for v in state_vars]
         next_state = {v.name: c.cur[v.name] for v in state_vars}
         init = dict(c.init)
         constraints = list(c.constraints)
         if c.errors:
-            state_vars.append(StateVar(ERROR, BOOL, "the last tick raised an error"))
-            next_state[ERROR] = m.or_(*(site.condition for site in c.errors))
-            init[ERROR] = m.FALSE
-            for kind in self._error_kinds():
-                name = error_of_kind(kind)
-                state_vars.append(StateVar(name, BOOL, f"the last tick raised a {kind} error"))
-                next_state[name] = m.ite_chain(
-                    [(site.condition, m.const(site.kind == kind)) for site in c.errors],
-                    m.FALSE)
-                init[name] = m.FALSE
-            constraints.append(m.not_(m.var(ERROR, BOOL)))
-        for var, next_expr, init_expr in self._observations.values():
-            state_vars.append(var)
-            next_state[var.name] = next_expr
-            init[var.name] = init_expr
-        inputs = self._ordered_inputs()
-        return TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
-                                m.and_(*constraints))
+            flags = [(ErrorFlag(), "the last tick raised an error",
+                      m.or_(*(site.condition for site in c.errors)))]
+            for kind in self.error_kinds():
+                flags.append((ErrorFlag(kind), f"the last tick raised a {kind} error",
+                              m.ite_chain([(site.condition, m.const(site.kind == kind))
+                                           for site in c.errors], m.FALSE)))
+            for flag, label, next_expr in flags:
+                state_vars.append(StateVar(flag.name, BOOL, label))
+                meanings.append(flag)
+                next_state[flag.name] = next_expr
+                init[flag.name] = m.FALSE
+            constraints.append(m.not_(m.var(ErrorFlag().name, BOOL)))
+        for observation in observations:
+            sort, label, next_expr, initial = self._observation(observation)
+            state_vars.append(StateVar(observation.name, sort, label))
+            meanings.append(observation)
+            next_state[observation.name] = next_expr
+            init[observation.name] = m.const(initial, sort)
+        inputs = self._ordered_inputs({o.sensor for o in observations
+                                       if isinstance(o, SensorObserved)})
+        samples = {SensorSample(name).name: SensorSample(name) for name in self.env.sensors}
+        meanings += [c.meanings.get(i.name) or samples[i.name] for i in inputs]
+        system = TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
+                                  m.and_(*constraints))
+        return system, meanings
 
-    def _error_kinds(self) -> list[str]:
+    def _observation(self, observation: Variable) -> tuple[Sort, str, Expr, object]:
+        """(sort, label, next-state expression, initial value) of an observation."""
+        m = self.manager
+        if isinstance(observation, SensorObserved):
+            sort = self.sensor_sort(observation.sensor)
+            return (sort, f"sample of sensor {observation.sensor}",
+                    m.var(observation.sample.name, sort), sort.values()[0])
+        inst = self.tree.by_uid(observation.uid)
+        ev = self.context.events[observation.uid]
+        if isinstance(observation, NodeEvent):
+            return BOOL, f"{inst.path} {observation.kind}", getattr(ev, observation.kind), False
+        value = m.ite_chain([(m.eq(ev.returned, m.const(s, STATUS)), m.const(s, RETURNED))
+                             for s in ("RUNNING", "SUCCESS", "FAILURE")],
+                            m.const("SKIPPED", RETURNED))
+        return (RETURNED, f"{inst.path} returned",
+                m.ite(ev.ticked, value, m.const("NONE", RETURNED)), "NONE")
+
+    def error_kinds(self) -> list[str]:
         """The kinds of the error sites, each once, when there are two or more (with one
         kind, `error` says it)."""
         kinds = list(dict.fromkeys(site.kind for site in self.context.errors))
         return kinds if len(kinds) > 1 else []
 
-    def _ordered_inputs(self) -> list[InputVar]:
+    def _ordered_inputs(self, observed: set[str]) -> list[InputVar]:
         """Leaf inputs in creation order, each sensor input right after the last input its
         guard reads (the guard: some leaf reading it is ticked). The guard is TRUE when the
-        sensor is observed by a property or constrained, and when no such place exists: the
-        guard reads the sample itself (a second read of the sensor is ticked only after a
-        first one saw it), an earlier input's guard reads the sample, or sensors' guards
-        read each other's samples in a cycle."""
+        sensor is observed by a property (`observed`) or constrained, and when no such
+        place exists: the guard reads the sample itself (a second read of the sensor is
+        ticked only after a first one saw it), an earlier input's guard reads the sample,
+        or sensors' guards read each other's samples in a cycle."""
         m = self.manager
         inputs = list(self.context.inputs)
         pending = {}
-        for name in sorted(self.scripts.sensor_reads):
-            sensor = self.env.sensors[name]
-            var = f"sensor.{name}"
-            guard = self.scripts.sensor_reads[name]
-            if name in self._observed_sensors or name in self._sensors_constrained:
+        for name in sorted(set(self.scripts.sensor_reads) | observed):
+            sample = SensorSample(name)
+            guard = self.scripts.sensor_reads.get(name, m.FALSE)
+            if name in observed or name in self.sensors_constrained:
                 guard = m.TRUE
-            pending[var] = (InputVar(var, domain_sort(var, sensor.domain),
-                                     f"sample of sensor {name}", guard))
+            pending[sample.name] = InputVar(sample.name, self.sensor_sort(name),
+                                            f"sample of sensor {name}", guard)
         while pending:
             placed = next((var for var, sample in pending.items()
                            if not {v.value for v in free_vars(sample.guard)} & set(pending)),
@@ -283,44 +320,77 @@ class Compilation:
             inputs = _insert_after_guard(inputs, pending.pop(placed), m)
         return inputs
 
-    def _observe(self, name: str, sort, label: str, next_expr: Expr, init) -> Expr:
-        if name not in self._observations:
-            var = StateVar(name, sort, label)
-            self._observations[name] = (var, next_expr, self.manager.const(init, sort))
-            self._system = None
-        return self.manager.var(name, sort)
+
+@dataclass(frozen=True)
+class Compilation:
+    """A compiled tree, frozen: `system` declares the state variables of the tree, the
+    error flags and `observations`; `variables` says what each of its variables stands
+    for. Atom constructors return expressions over its state variables (an observation's
+    variable is in the system of a compilation `observing` it)."""
+
+    tree: InstanceTree
+    env: Environment
+    manager: ExprManager
+    havoc_nodes: tuple[Instance, ...]
+    observations: tuple[Variable, ...]
+    system: TransitionSystem
+    variables: VariableTable
+    _tick: _Tick = field(repr=False, compare=False)
+
+    @property
+    def context(self) -> TickContext:
+        """The symbolic tick (events, constraints, declarations), read only."""
+        return self._tick.context
+
+    def observing(self, observations: Iterable[Variable]) -> "Compilation":
+        """This compilation's tick with a system that also declares `observations`."""
+        more = tuple(o for o in observations if o not in self.observations)
+        return self._tick.compilation(self.observations + more) if more else self
+
+    @cached_property
+    def possible(self) -> VariableTable:
+        """`variables` with every observation a property could ask for."""
+        possible = [NodeEvent(inst.uid, kind) for inst in self.tree.nodes
+                    for kind in EVENT_KINDS]
+        possible += [NodeReturned(inst.uid) for inst in self.tree.nodes]
+        possible += [SensorObserved(name) for name in self.env.sensors]
+        return VariableTable.of(self.variables, possible)
+
+    def needed_by(self, expressions: Iterable[Expr]) -> tuple[Variable, ...]:
+        """The observations `expressions` read that this system does not declare."""
+        names = {v.value for e in expressions for v in free_vars(e)}
+        table = self.possible
+        return tuple(table.possible[name] for name in sorted(names)
+                     if name in table.possible)
+
+    def observation(self, observation: Variable) -> Expr:
+        """The variable of an observation (`NodeEvent`, `NodeReturned`, `SensorObserved`)."""
+        sort = self._tick._observation(observation)[0]
+        return self.manager.var(observation.name, sort)
 
     # ---- atoms
     def status(self, inst: Instance) -> Expr:
         """The status of `inst` after the tick (IDLE, RUNNING, SUCCESS, FAILURE)."""
-        return self.manager.var(f"status.{inst.uid}", STATUS)
+        return self.manager.var(NodeStatus(inst.uid).name, STATUS)
 
     def event(self, kind: str, inst: Instance) -> Expr:
         """Bool: `inst` was ticked / started (ticked while IDLE) / halted while RUNNING,
-        in the last tick."""
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"unknown event {kind!r}; events: {', '.join(EVENT_KINDS)}")
-        ev = self.context.events[inst.uid]
-        return self._observe(f"obs.{kind}.{inst.uid}", BOOL, f"{inst.path} {kind}",
-                             getattr(ev, kind), False)
+        in the last tick (the observation `NodeEvent`)."""
+        return self.manager.var(NodeEvent(inst.uid, kind).name, BOOL)
 
     def returned(self, inst: Instance) -> Expr:
-        """What `inst` returned in the last tick (sort RETURNED: NONE if not ticked)."""
-        m = self.manager
-        ev = self.context.events[inst.uid]
-        value = m.ite_chain([(m.eq(ev.returned, m.const(s, STATUS)), m.const(s, RETURNED))
-                             for s in ("RUNNING", "SUCCESS", "FAILURE")],
-                            m.const("SKIPPED", RETURNED))
-        return self._observe(f"obs.returned.{inst.uid}", RETURNED, f"{inst.path} returned",
-                             m.ite(ev.ticked, value, m.const("NONE", RETURNED)), "NONE")
+        """What `inst` returned in the last tick (sort RETURNED: NONE if not ticked; the
+        observation `NodeReturned`)."""
+        return self.manager.var(NodeReturned(inst.uid).name, RETURNED)
 
     def blackboard(self, key: str, scope: int = 0, location: Location | None = None) -> Expr:
-        target = self.scripts.resolve(scope, key.lstrip("@"), key.startswith("@"), location)
+        target = self._tick.scripts.resolve(scope, key.lstrip("@"), key.startswith("@"),
+                                            location)
         if not isinstance(target, tuple):
             raise InputError(f"\"{key}\" is a literal in scope {scope}", location)
-        var = f"bb.{target[1]}" if target[0] == 0 else f"bb.{target[0]}.{target[1]}"
+        var = Entry(*target).name
         if var not in self.context.state_vars:
-            unused = self._unused_entry(target, key)
+            unused = self._unused_entry(target)
             if unused is not None:
                 return unused
             raise InputError(f"no node of the tree uses the blackboard entry \"{key}\"",
@@ -328,7 +398,7 @@ class Compilation:
                                             "or that the spec's [blackboard] gives a value")
         return self.manager.var(var, self.context.state_vars[var].sort)
 
-    def _unused_entry(self, target: tuple, key: str) -> Expr | None:
+    def _unused_entry(self, target: tuple) -> Expr | None:
         """A root entry the spec sets before the first tick and no node of the tree
         touches keeps that value forever: the property reads it as a constant."""
         scope, name = target
@@ -337,24 +407,19 @@ class Compilation:
         domain = self.env.blackboard_domains.get(name)
         if domain is None:
             return None
-        sort = domain_sort(f"bb.{name}", domain)
+        sort = domain_sort(Entry(0, name).name, domain)
         return self.manager.const(value_of(sort, self.env.blackboard[name]), sort)
 
     def world(self, name: str, location: Location | None = None) -> Expr:
-        var = self.scripts.world(name, location)
+        var = self._tick.scripts.world(name, location)
         return self.manager.var(var, self.context.state_vars[var].sort)
 
     def sensor(self, name: str, location: Location | None = None) -> Expr:
-        """The sample of sensor `name` in the last tick."""
-        sensor = self.env.sensors.get(name)
-        if sensor is None:
+        """The sample of sensor `name` in the last tick (the observation `SensorObserved`)."""
+        if name not in self.env.sensors:
             raise InputError(f"unknown sensor \"{name}\"", location,
                              hint=f"declared: {', '.join(sorted(self.env.sensors)) or 'none'}")
-        sort = domain_sort(f"sensor.{name}", sensor.domain)
-        self.scripts.read_sensor(name, self.manager.FALSE, location)
-        self._observed_sensors.add(name)
-        return self._observe(f"obs.sensor.{name}", sort, f"sample of sensor {name}",
-                             self.manager.var(f"sensor.{name}", sort), sort.values()[0])
+        return self.observation(SensorObserved(name))
 
     def error(self, kinds: tuple[str, ...] = ERROR_KINDS) -> Expr:
         """Bool: the last tick raised an error of one of `kinds` (FALSE when none can).
@@ -363,9 +428,9 @@ class Compilation:
             return self.manager.FALSE
         present = {site.kind for site in self.context.errors}
         if present <= set(kinds):
-            return self.manager.var(ERROR, BOOL)
-        return self.manager.or_(*(self.manager.var(error_of_kind(kind), BOOL)
-                                  for kind in self._error_kinds() if kind in kinds))
+            return self.manager.var(ErrorFlag().name, BOOL)
+        return self.manager.or_(*(self.manager.var(ErrorFlag(kind).name, BOOL)
+                                  for kind in self._tick.error_kinds() if kind in kinds))
 
     @property
     def error_sites(self) -> list[ErrorSite]:
@@ -392,42 +457,42 @@ class Compilation:
 
     # ---- decoding
     def decode(self, state: Mapping[str, object]) -> dict:
-        """A readable view of one state: statuses by uid, blackboard, world, sensors
-        observed, events, the error flag."""
+        """A readable view of one state: statuses by uid, blackboard (by key, or
+        "scope.key"), world, sensors observed, events and results by uid, the error flag."""
         view = {"status": {}, "blackboard": {}, "world": {}, "sensors": {}, "events": {}}
         for name, value in state.items():
-            head, _, rest = name.partition(".")
-            if head == "status":
-                view["status"][int(rest)] = value
-            elif head == "bb":
-                view["blackboard"][rest] = value
-            elif head == "world":
-                view["world"][rest] = value
-            elif head == "obs":
-                kind, _, what = rest.partition(".")
-                if kind == "sensor":
-                    view["sensors"][what] = value
-                else:
-                    view["events"].setdefault(int(what), {})[kind] = value
-            elif name == "error":
+            meaning = self.variables.meaning(name)
+            if isinstance(meaning, NodeStatus):
+                view["status"][meaning.uid] = value
+            elif isinstance(meaning, Entry):
+                view["blackboard"][meaning.suffix] = value
+            elif isinstance(meaning, World):
+                view["world"][meaning.world] = value
+            elif isinstance(meaning, SensorObserved):
+                view["sensors"][meaning.sensor] = value
+            elif isinstance(meaning, NodeEvent):
+                view["events"].setdefault(meaning.uid, {})[meaning.kind] = value
+            elif isinstance(meaning, NodeReturned):
+                view["events"].setdefault(meaning.uid, {})["returned"] = value
+            elif meaning == ErrorFlag():
                 view["error"] = value
         return view
 
     def choices(self, state: Mapping[str, object], inputs: Mapping[str, object]) -> dict:
         """The inputs of one tick, readable: sensor samples, the outcome chosen by each
         leaf instance (uid -> list, one per tick of that leaf in the tick, and the choices
-        of a havoc control), havoc writes; each list in the order the inputs were
-        created, which is the order the executor asks for them."""
+        of a havoc control), havoc writes ("uid.port" -> value); each list in the order
+        the inputs were created, which is the order the executor asks for them."""
         view = {"sensors": {}, "outcomes": {}, "writes": {}}
         order = {i.name: k for k, i in enumerate(self.system.inputs)}
         for name, value in sorted(inputs.items(), key=lambda item: order.get(item[0], -1)):
-            head, _, rest = name.partition(".")
-            if head == "sensor":
-                view["sensors"][rest] = value
-            elif head == "choice":
-                view["outcomes"].setdefault(int(rest.split("#")[0]), []).append(value)
-            elif head == "write":
-                view["writes"][rest.split("#")[0]] = value
+            meaning = self.variables.meaning(name)
+            if isinstance(meaning, SensorSample):
+                view["sensors"][meaning.sensor] = value
+            elif isinstance(meaning, Choice):
+                view["outcomes"].setdefault(meaning.uid, []).append(value)
+            elif isinstance(meaning, PortWrite):
+                view["writes"][f"{meaning.uid}.{meaning.port}"] = value
         return view
 
 

@@ -10,7 +10,7 @@ case is removed by construction: an entry with an open domain compared (directly
 through a chain of comparisons) with others lists the strings all of them list, its
 own first. A closed domain is never widened (that would change which strings leave it).
 What remains undecided, two open domains both holding `<other>`, is refused by the atom
-compiler (`btverify.properties.atoms`) with a hint to close one of the domains.
+compiler (`btverify.compiler.atoms`) with a hint to close one of the domains.
 """
 
 from __future__ import annotations

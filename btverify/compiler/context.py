@@ -20,7 +20,7 @@ property asks for them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 from btverify import catalogue
@@ -30,6 +30,7 @@ from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr, ExprManager, IntSort, Sort
 from btverify.ir.system import InputVar, StateVar
+from btverify.compiler.variables import Internal, NodeMemory, NodeStatus, Variable
 
 STATUS = EnumSort("status", ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED"))
 """Status held by a node (never SKIPPED) and result of a tick (never IDLE): one sort, so
@@ -90,7 +91,8 @@ class NodeCompiler:
 
 class TickContext:
     """Declarations (state variables, inputs, constraints) and the symbolic store of one
-    tick. `models(inst)` gives the `NodeCompiler` of an instance."""
+    tick. `models(inst)` gives the `NodeCompiler` of an instance; `meanings` holds the
+    descriptor (`btverify.compiler.variables`) of every variable declared, by name."""
 
     def __init__(self, manager: ExprManager, models: Callable[[Instance], NodeCompiler]):
         self.m = manager
@@ -102,16 +104,21 @@ class TickContext:
         self.constraints: list[Expr] = []
         self.events: dict[int, Events] = {}
         self.errors: list[ErrorSite] = []
-        self.input_sites: dict[str, list[str]] = {}
+        self.meanings: dict[str, Variable] = {}
         self.scripts: "object | None" = None  # a ScriptCompiler factory, set by the compiler
         self._statuses = {v: manager.const(v, STATUS) for v in STATUS.values()}
 
     # ---- declarations
-    def state(self, name: str, sort: Sort, label: str, init=None,
+    def state(self, meaning: Variable | str, sort: Sort, label: str, init=None,
               location: Location | None = None) -> Expr:
-        """Declare a state variable (`init` a Python value, or None for any value)."""
+        """Declare the state variable `meaning` stands for (a bare name: an `Internal`
+        one); `init` a Python value, or None for any value."""
+        if isinstance(meaning, str):
+            meaning = Internal(meaning)
+        name = meaning.name
         if name in self.state_vars:
             raise ValueError(f"state variable {name} declared twice")
+        self.meanings[name] = meaning
         self.state_vars[name] = StateVar(name, sort, label, location)
         var = self.m.var(name, sort)
         if init is not None:
@@ -119,16 +126,17 @@ class TickContext:
         self.cur[name] = var
         return var
 
-    def input(self, name: str, sort: Sort, label: str, guard: Expr, site: str = "") -> Expr:
-        """A new input variable, read under `guard`; inputs of the same `site` (a leaf
-        instance, a sensor) are listed in `input_sites` for decoding."""
-        stem, k = name, 1
-        while self.m.lookup(name) is not None:
-            k += 1
-            name = f"{stem}#{k}"
+    def input(self, meaning: Variable | str, sort: Sort, label: str, guard: Expr) -> Expr:
+        """A new input variable, read under `guard`: the first of `meaning` (a bare name:
+        an `Internal` one) not yet declared, numbered by `index`."""
+        if isinstance(meaning, str):
+            meaning = Internal(meaning)
+        while self.m.lookup(meaning.name) is not None:
+            meaning = replace(meaning, index=meaning.index + 1)
+        name = meaning.name
         var = self.m.var(name, sort)
+        self.meanings[name] = meaning
         self.inputs.append(InputVar(name, sort, label, guard))
-        self.input_sites.setdefault(site or stem, []).append(name)
         return var
 
     def require(self, constraint: Expr) -> None:
@@ -160,28 +168,30 @@ class TickContext:
         return self.m.or_(*(self.m.eq(value, self._statuses[s]) for s in statuses))
 
     def status(self, inst: Instance) -> Expr:
-        return self.cur[f"status.{inst.uid}"]
+        return self.cur[NodeStatus(inst.uid).name]
 
     def set_status(self, inst: Instance, status: Expr, g: Expr) -> None:
-        self.set(f"status.{inst.uid}", status, g)
+        self.set(NodeStatus(inst.uid).name, status, g)
 
     def int_state(self, inst: Instance, what: str, high: int, label: str) -> str:
-        """Declare a per-instance counter `what.uid` in 0..high, initially 0."""
-        name = f"{what}.{inst.uid}"
-        self.state(name, IntSort(0, max(high, 0)), f"{label} of {inst.path}", 0,
-                   inst.node.location)
+        """Declare a per-instance counter (`NodeMemory` `what`) in 0..high, initially 0;
+        its name."""
+        name = NodeMemory(inst.uid, what).name
+        self.state(NodeMemory(inst.uid, what), IntSort(0, max(high, 0)),
+                   f"{label} of {inst.path}", 0, inst.node.location)
         return name
 
     def bool_state(self, inst: Instance, what: str, label: str, init: bool = False) -> str:
-        """Declare a per-instance flag `what.uid`, initially `init`."""
-        name = f"{what}.{inst.uid}"
-        self.state(name, BOOL, f"{label} of {inst.path}", init, inst.node.location)
+        """Declare a per-instance flag (`NodeMemory` `what`), initially `init`; its name."""
+        name = NodeMemory(inst.uid, what).name
+        self.state(NodeMemory(inst.uid, what), BOOL, f"{label} of {inst.path}", init,
+                   inst.node.location)
         return name
 
     # ---- ticking, resetting, halting
     def declare_tree(self, root: Instance) -> None:
         for inst in root.walk():
-            self.state(f"status.{inst.uid}", STATUS, f"status of {inst.path}", "IDLE",
+            self.state(NodeStatus(inst.uid), STATUS, f"status of {inst.path}", "IDLE",
                        inst.node.location)
             f = self.m.FALSE
             self.events[inst.uid] = Events(f, f, f, self.S("IDLE"))

@@ -93,7 +93,7 @@ def _equals(m, x: Expr, value: int) -> Expr:
 def lost_input(c: TickContext, what: str, g: Expr, where: Location | None) -> Expr:
     """A BOOL input, read under `g`, for what the abstraction does not know."""
     line = f" at line {where.line}" if where is not None else ""
-    return c.input("unknown", BOOL, f"{what}{line}", g, site="unknown")
+    return c.input("unknown", BOOL, f"{what}{line}", g)
 
 
 def string_number_compared(c: TickContext, op: str, cases, number: Expr,

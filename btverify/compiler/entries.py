@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 from btverify.compiler.context import TickContext
 from btverify.compiler.domains import domain_sort, value_of
+from btverify.compiler.variables import Entry, EntryDeclared, EntryHeld, EntryPresence
 from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance
@@ -79,8 +80,7 @@ EntryKey = tuple[int, str]
 
 
 def variable_name(entry: EntryKey) -> str:
-    scope, key = entry
-    return f"bb.{key}" if scope == 0 else f"bb.{scope}.{key}"
+    return Entry(*entry).name
 
 
 def pointer_key(text: str) -> str | None:
@@ -144,25 +144,24 @@ class Entries:
             initial = sort.values()[0]
             presence = "empty" if entry in self.port_entries else "absent"
             held, declared = "none", declared_of(self.port_entries.get(entry))
-        var = c.state(name, sort, label, initial)
+        var = c.state(Entry(*entry), sort, label, initial)
         if presence != "set" or entry in self.removable or entry in self.clearable:
-            c.state(self.presence_name(entry), PRESENCE, f"whether {label} exists and "
+            c.state(EntryPresence(*entry), PRESENCE, f"whether {label} exists and "
                     "holds a value", presence)
-        suffix = variable_name(entry)[len("bb."):]
-        c.state(f"held.{suffix}", HELD, f"C++ type of the value of {label}", held)
-        c.state(f"declared.{suffix}", self.declared_sort, f"declared type of {label}",
+        c.state(EntryHeld(*entry), HELD, f"C++ type of the value of {label}", held)
+        c.state(EntryDeclared(*entry), self.declared_sort, f"declared type of {label}",
                 declared)
         return var
 
     def held(self, entry: EntryKey) -> Expr:
         """The C++ type (sort `HELD`) of the value `entry` holds now."""
         self.variable(entry, None)
-        return self.c.get("held." + variable_name(entry)[len("bb."):])
+        return self.c.get(EntryHeld(*entry).name)
 
     def declared(self, entry: EntryKey) -> Expr:
         """The type `entry` is declared with now (sort `declared_sort`)."""
         self.variable(entry, None)
-        return self.c.get("declared." + variable_name(entry)[len("bb."):])
+        return self.c.get(EntryDeclared(*entry).name)
 
     def held_is(self, entry: EntryKey, *types: str) -> Expr:
         m = self.c.m
@@ -186,15 +185,14 @@ class Entries:
                   declared: Expr | None = None) -> None:
         """Under `g`: `entry` now holds a value of C++ type `held` (and is declared
         `declared`, when given)."""
-        suffix = variable_name(entry)[len("bb."):]
         self.variable(entry, None)
-        self.c.set(f"held.{suffix}", held, g)
+        self.c.set(EntryHeld(*entry).name, held, g)
         if declared is not None:
-            self.c.set(f"declared.{suffix}", declared, g)
+            self.c.set(EntryDeclared(*entry).name, declared, g)
 
     @staticmethod
     def presence_name(entry: EntryKey) -> str:
-        return "presence." + variable_name(entry)[len("bb."):]
+        return EntryPresence(*entry).name
 
     def presence(self, entry: EntryKey) -> Expr:
         """The presence of `entry` now (the constant "set" when it is always set)."""

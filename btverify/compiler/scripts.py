@@ -365,7 +365,7 @@ class ScriptCompiler:
                 choice_sort = sort if tuple(candidates) == sort.values_ else \
                     EnumSort(f"{sort.name} (a string stored from <other>)", candidates)
                 var = self.c.input("unknown", choice_sort, "which string the <other> "
-                                   f"stored into {sort.name} is", guard, site="unknown")
+                                   f"stored into {sort.name} is", guard)
                 if choice_sort == sort:
                     value, fit = var, m.TRUE
                 else:
@@ -624,8 +624,7 @@ class ScriptCompiler:
                     equal.append(m.and_(both, m.const(known)))
                 else:
                     unknown = self.c.input("unknown", BOOL, "whether a string the "
-                                           f"abstraction lost is equal{line}", m.and_(g, both),
-                                           site="unknown")
+                                           f"abstraction lost is equal{line}", m.and_(g, both))
                     equal.append(m.and_(both, unknown))
         return m.or_(*equal)
 
@@ -639,7 +638,7 @@ class ScriptCompiler:
             return m.FALSE
         line = f" at line {where.line}" if where is not None else ""
         unknown = self.c.input("unknown", BOOL, f"whether the <other> string equals {what}{line}",
-                               m.and_(g, other), site="unknown")
+                               m.and_(g, other))
         return m.and_(other, unknown)
 
     def assignment(self, scope: int, node: ast.Assign, g: Expr, text: str,

@@ -28,6 +28,7 @@ from __future__ import annotations
 from collections import Counter, deque
 from dataclasses import dataclass
 
+from btverify.compiler.variables import Entry
 from btverify.document import NodeKind
 from btverify.ir.codegen import compile_system, decode
 from btverify.ir.coi import cone_of_influence
@@ -48,8 +49,8 @@ class Graph:
 
 
 def observations(compilation) -> dict[tuple, object]:
-    """key -> expression of every observation; call before the system is first built
-    (each adds an observation variable)."""
+    """key -> expression of every observation (over the system of a compilation
+    observing what they read, `Compilation.needed_by`)."""
     leaves = [i for i in compilation.tree.nodes
               if i.kind in (NodeKind.ACTION, NodeKind.CONDITION)
               and i.uid in compilation.context.events]
@@ -62,8 +63,9 @@ def observations(compilation) -> dict[tuple, object]:
     for name in compilation.env.world:
         found[("world", name)] = compilation.world(name)
     for var in compilation.system.state_vars:
-        if var.name.startswith("bb.") and var.name.count(".") == 1:
-            found[("blackboard", var.name[3:])] = compilation.manager.var(var.name, var.sort)
+        entry = compilation.variables[var.name]
+        if isinstance(entry, Entry) and entry.scope == 0:
+            found[("blackboard", entry.key)] = compilation.manager.var(var.name, var.sort)
     return found
 
 
@@ -71,7 +73,7 @@ def graph(compilation, max_states: int = MAX_STATES) -> Graph | None:
     """The observed reachable graph of a compiled tree, None beyond `max_states`."""
     observed = observations(compilation)
     keys = tuple(sorted(observed, key=repr))
-    system = compilation.system
+    system = compilation.observing(compilation.needed_by(observed.values())).system
     cut = cone_of_influence(system, [observed[k] for k in keys]).system
     compiled = compile_system(cut)
     position = {v.name: k for k, v in enumerate(cut.state_vars)}

@@ -17,7 +17,7 @@ the states before the throw only; a Büchi run cannot pass a state without succe
 and `alive` is also given as a fairness condition (true on every state of such a run),
 so that the engine's cone of influence keeps what makes those states dead ends.
 
-`atom(a)` is the IR expression of an atom (`btverify.properties.atoms` builds it from a
+`atom(a)` is the IR expression of an atom (`btverify.compiler.atoms` builds it from a
 compiled tree); the translation itself knows nothing about trees.
 """
 

@@ -30,7 +30,7 @@ from btverify.engines import Verdict
 from btverify.report.formats import FORMATS, RenderOptions, Renderer
 from btverify.report.model import PropertyResult, Report, RunReport
 from btverify.trace.model import Trace
-from btverify.trace.variables import parse_state_name
+from btverify.compiler.variables import NodeStatus
 
 SARIF_SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 BASE_ID = "SRCROOT"
@@ -171,12 +171,11 @@ def _message(result: PropertyResult) -> str:
 def code_flow(trace: Trace) -> tuple[FlowStep, ...]:
     """Per tick, each node whose status is not IDLE or changed, at its XML element."""
     steps = []
-    instances = {instance.uid: instance for instance in trace.instances}
+    instances = {NodeStatus(instance.uid).name: instance for instance in trace.instances}
     before = dict(trace.initial)
     for step in trace.steps:
         for name, status in step.state.items():
-            parsed = parse_state_name(name)
-            instance = instances.get(parsed.uid) if parsed.kind == "status" else None
+            instance = instances.get(name)
             if instance is None or (status == "IDLE" and before.get(name) == "IDLE"):
                 continue
             steps.append(FlowStep(instance.location,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from btverify.compiler.variables import NodeStatus, SensorObserved
 from btverify.document import Location
 from btverify.ir.expr import evaluate
 from btverify.ir.system import default_value
@@ -9,28 +10,6 @@ from btverify.trace.model import (
     InstanceRef, NodeRef, SourceFile, Trace, TraceStep, Variable, sha256,
 )
 from btverify.userfile import read_bytes
-
-_EVENT_KINDS = ("ticked", "started", "halted")
-
-
-def _group(name: str) -> str | None:
-    """The timeline group of a state variable of a compiled tree (None: internal)."""
-    head, _, rest = name.partition(".")
-    if head == "status":
-        return "status"
-    if head == "bb":
-        return "blackboard"
-    if head == "world":
-        return "world"
-    if name == "error":
-        return "error"
-    if head == "obs":
-        kind = rest.partition(".")[0]
-        if kind == "sensor":
-            return "sensor"
-        return "event" if kind in _EVENT_KINDS else "status"
-    return None
-
 
 def build_trace(compilation, result, translation, nodes, *, property_name: str,
                 formula: str, tree_path: str, spec_path: str) -> Trace:
@@ -73,7 +52,14 @@ def build_trace(compilation, result, translation, nodes, *, property_name: str,
         replay={"choices": choices,
                 "havoc": sorted({inst.id for inst in compilation.havoc_nodes})},
         sources=sources_of(compilation.tree.document, compilation.env),
-        instances=instances_of(compilation.tree))
+        instances=instances_of(compilation.tree), meanings=_meanings(compilation, steps))
+
+
+def _meanings(compilation, steps) -> dict:
+    """name -> descriptor of every state name the trace records."""
+    table = compilation.possible
+    return {name: table.meaning(name) for step in steps for name in step.state
+            if table.meaning(name) is not None}
 
 
 def instances_of(tree) -> tuple[InstanceRef, ...]:
@@ -90,21 +76,24 @@ def instances_of(tree) -> tuple[InstanceRef, ...]:
 
 
 def _shown(compilation, system, hidden, initial, steps, nodes) -> list[Variable]:
-    relevant = {f"status.{inst.uid}" for inst in nodes}
-    leaves = {f"status.{inst.uid}" for inst in compilation.tree.nodes if not inst.children}
-    variables = []
+    relevant = {NodeStatus(inst.uid) for inst in nodes}
+    leaves = {NodeStatus(inst.uid) for inst in compilation.tree.nodes if not inst.children}
+    observations = set(compilation.observations)
+    variables, observed = [], set()
     for var in system.state_vars:
-        group = _group(var.name)
+        meaning = compilation.variables.meaning(var.name)
+        group = meaning.group if meaning is not None else None
         if group is None or var.name in hidden:
             continue
         changes = any(s.state.get(var.name) != initial.get(var.name) for s in steps)
-        if (var.name in relevant or var.name.startswith("obs.")
+        if (meaning in relevant or meaning in observations
                 or (changes and (group in ("world", "blackboard", "error")
-                                 or var.name in leaves))):
+                                 or meaning in leaves))):
             variables.append(Variable(var.name, var.label or var.name, group))
-    observed = {v.name for v in variables}
+            if isinstance(meaning, SensorObserved):
+                observed.add(meaning.sample.name)
     for var in system.inputs:
-        if f"obs.{var.name}" in observed:  # a sensor sample the property reads: shown once
+        if var.name in observed:  # a sensor sample the property reads: shown once
             continue
         if any(s.inputs.get(var.name) is not None for s in steps):
             variables.append(Variable(var.name, var.label or var.name, "input"))

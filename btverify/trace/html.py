@@ -18,7 +18,7 @@ import os
 
 from btverify.outputfile import write_output
 from btverify.trace.model import Trace
-from btverify.trace.variables import parse_state_name
+from btverify.compiler.variables import Entry, World
 
 MARKER = '<meta name="generator" content="btverify timeline">'
 
@@ -96,9 +96,9 @@ def _data(trace: Trace) -> dict:
     names = {name for step in trace.steps for name in step.state}
     shown = {v["name"] for g in groups.values() for v in g}
     for name in sorted(names - shown):
-        kind = parse_state_name(name).kind
-        if kind in ("entry", "world"):
-            groups["blackboard" if kind == "entry" else "world"].append(
+        meaning = trace.meanings.get(name)
+        if isinstance(meaning, (Entry, World)):
+            groups["blackboard" if isinstance(meaning, Entry) else "world"].append(
                 {"name": name, "label": name})
     return {"steps": [{"tick": s.tick, "inputs": dict(s.inputs), "state": dict(s.state)}
                       for s in trace.steps],

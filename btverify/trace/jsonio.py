@@ -5,11 +5,15 @@ the directory `relative_to` (the trace file's directory), so that a trace moved 
 files it names, or read from another working directory, still finds them; each source
 carries its content (`text`, or `base64` when it is not UTF-8) and its SHA-256.
 
-`read_trace(path)` reads a trace file and validates every field it uses: a file that is
-not a trace, a field of the wrong type, a status or outcome that is not one, a state key
-that names no variable (`status.²`), a source whose content does not match its hash, or
-more ticks than `MAX_TRACE_TICKS`: each is an InputError at the file:line:col of the
-offending text. The relative paths are resolved against the trace file.
+`read_trace(path, variables)` reads a trace file and validates every field it uses: a
+file that is not a trace, a field of the wrong type, an outcome that is not one, a source
+whose content does not match its hash, or more ticks than `MAX_TRACE_TICKS`; given
+`variables` (trace -> the `VariableTable` of its compiled tree,
+`btverify.trace.variables.variables_of`), also a state key that names no variable of the
+tree (`status.²`) or a value its variable cannot take (a status that is not one). Each is
+an InputError at the file:line:col of the offending text; the trace returned then
+carries the table's meanings (`Trace.meanings`). The relative paths are resolved against
+the trace file.
 """
 
 from __future__ import annotations
@@ -19,9 +23,12 @@ import binascii
 import json
 import os
 import re
-from dataclasses import dataclass
-from typing import Any, Mapping
+from dataclasses import dataclass, replace
+from typing import Any, Callable, Mapping
 
+from btverify.compiler.variables import (
+    EntryPresence, ErrorFlag, NodeEvent, NodeReturned, NodeStatus, Variable, VariableTable,
+)
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.trace.model import (
@@ -41,7 +48,6 @@ STATUSES = ("IDLE", "RUNNING", "SUCCESS", "FAILURE")
 OUTCOMES = ("RUNNING", "SUCCESS", "FAILURE")
 RETURNED = ("NONE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
 PRESENCE = ("absent", "empty", "set")
-EVENTS = ("ticked", "started", "halted")
 _UID = re.compile(r"[1-9][0-9]{0,8}\Z")
 _HINT = "traces are written by `btverify check --trace-dir DIR`; write it again rather " \
         "than editing it"
@@ -160,33 +166,36 @@ _JSON_TYPES = {str: "a string", int: "an integer", dict: "an object", list: "an 
 
 
 def _check_state(state: Mapping[str, Any], where: _Field, key: str) -> None:
-    """Every entry of a state is a variable btverify writes, with a value of its kind."""
+    """Every value of a state is a string, a number, a boolean or null."""
     for name, value in state.items():
-        problem = _state_problem(name, value)
+        if value is not None and not isinstance(value, (str, int, float, bool)):
+            raise where.error(key, f"has `{name}` = {json.dumps(value)}: a value is a "
+                              "string, a number or a boolean", name)
+
+
+def _check_meanings(state: Mapping[str, Any], table: VariableTable, where: _Field,
+                    key: str) -> None:
+    """Every name of a state is a variable of the compiled tree, with a value it takes."""
+    for name, value in state.items():
+        meaning = table.meaning(name)
+        problem = ("it names no variable of the trace's tree (no node of the tree has "
+                   "that uid, or no entry, world variable or sensor has that name)"
+                   if meaning is None else _value_problem(meaning, value))
         if problem:
             raise where.error(key, f"has `{name}` = {json.dumps(value)}: {problem}", name)
 
 
-def _state_problem(name: str, value: Any) -> str:
-    head, _, rest = name.partition(".")
-    if head == "status":
-        if not _UID.match(rest):
-            return "a status must be keyed by a node uid"
-        return "" if value in STATUSES else f"a status is one of {', '.join(STATUSES)}"
-    if head == "obs":
-        kind, _, uid = rest.partition(".")
-        if kind in EVENTS and not isinstance(value, bool):
-            return "an event is true or false"
-        if kind == "returned" and value not in RETURNED:
-            return f"a result is one of {', '.join(RETURNED)}"
-        if kind in EVENTS + ("returned",) and not _UID.match(uid):
-            return "an event must be keyed by a node uid"
-    if head == "presence" and value not in PRESENCE:
+def _value_problem(meaning: Variable, value: Any) -> str:
+    if isinstance(meaning, NodeStatus) and value not in STATUSES:
+        return f"a status is one of {', '.join(STATUSES)}"
+    if isinstance(meaning, NodeEvent) and not isinstance(value, bool):
+        return "an event is true or false"
+    if isinstance(meaning, NodeReturned) and value not in RETURNED:
+        return f"a result is one of {', '.join(RETURNED)}"
+    if isinstance(meaning, EntryPresence) and value not in PRESENCE:
         return f"a presence is one of {', '.join(PRESENCE)}"
-    if name == "error" and not isinstance(value, bool):
+    if meaning == ErrorFlag() and not isinstance(value, bool):
         return "the error flag is true or false"
-    if value is not None and not isinstance(value, (str, int, float, bool)):
-        return "a value is a string, a number or a boolean"
     return ""
 
 
@@ -241,8 +250,10 @@ def _resolved(path: str, base: str) -> str:
     return os.path.normpath(os.path.join(base, path)) if path else path
 
 
-def from_json(data: Any, path: str, raw: str = "") -> Trace:
-    """Read a trace object of the file `path` (whose text is `raw`)."""
+def from_json(data: Any, path: str, raw: str = "",
+              variables: Callable[[Trace], VariableTable] | None = None) -> Trace:
+    """Read a trace object of the file `path` (whose text is `raw`); `variables`: see
+    the module docstring."""
     text = _Text(path, raw)
     where = Location(path, 1, 1)
     if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
@@ -283,7 +294,7 @@ def from_json(data: Any, path: str, raw: str = "") -> Trace:
     havoc = replay.get("havoc", list, optional=True) or []
     if not all(isinstance(node_id, str) for node_id in havoc):
         raise replay.error("havoc", "must list node IDs")
-    return Trace(
+    trace = Trace(
         property=top.get("property", str), formula=top.get("formula", str),
         tree=_resolved(top.get("tree", str), base), spec=_resolved(top.get("spec", str), base),
         main_tree=top.get("main_tree", str), kind=top.get("kind", str),
@@ -296,6 +307,17 @@ def from_json(data: Any, path: str, raw: str = "") -> Trace:
                     for n in top.items("nodes")),
         loop_start=loop_start, replay=replay.value, sources=_sources(top, base),
         instances=_instances(top, base))
+    return trace if variables is None else _bound(trace, variables(trace), top, raw_steps)
+
+
+def _bound(trace: Trace, table: VariableTable, top: _Field, raw_steps: list[_Field]
+           ) -> Trace:
+    """`trace` with the meanings of its state names, each checked against `table`."""
+    _check_meanings(trace.initial, table, top, "initial")
+    for step, raw in zip(trace.steps, raw_steps):
+        _check_meanings(step.state, table, raw, "state")
+    names = {name for step in trace.steps for name in step.state} | set(trace.initial)
+    return replace(trace, meanings={name: table.meaning(name) for name in names})
 
 
 def _instances(top: _Field, base: str) -> tuple[InstanceRef, ...]:
@@ -331,7 +353,8 @@ class _Duplicate(ValueError):
         self.key = key
 
 
-def read_trace(path: str) -> Trace:
+def read_trace(path: str, variables: Callable[[Trace], VariableTable] | None = None
+               ) -> Trace:
     raw = read_bytes(path, "trace", limit=MAX_TRACE_BYTES,
                      hint="traces are written by `btverify check --trace-dir DIR`")
     try:
@@ -352,7 +375,7 @@ def read_trace(path: str) -> Trace:
                          Location(path, 1, 1)) from None
     except ValueError as error:  # a number of more digits than Python converts
         raise InputError(f"not a JSON trace file: {error}", Location(path, 1, 1)) from None
-    return from_json(data, path, text)
+    return from_json(data, path, text, variables)
 
 
 def is_trace_file(path: str) -> bool:

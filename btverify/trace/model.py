@@ -100,6 +100,10 @@ class Trace:
     """What the executor needs to re-run the trace (per-tick oracle answers)."""
     sources: tuple[SourceFile, ...] = ()
     instances: tuple[InstanceRef, ...] = ()
+    meanings: Mapping[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    """What each state name stands for (`btverify.compiler.variables`, from the
+    compilation's table); not written to files: empty for a trace read without its
+    compiled tree (`btverify.trace.variables`)."""
 
     @property
     def is_lasso(self) -> bool:

@@ -2,7 +2,7 @@
 
 The spec's leaf models (`btverify.leafmodels`) answer from the trace's choices; every
 tick, every state variable the trace records whose meaning the executor can observe is
-compared (`btverify.trace.variables`): node statuses, the events ticked / started /
+compared, by what it stands for (`btverify.trace.variables`): node statuses, the events ticked / started /
 halted and what each node returned, blackboard entries (presence and value), world
 variables, sensor samples and the run-time error flag; a trace that ends with an error
 (`ends_with`, `btverify.builtin_checks`) is compared on its last tick by that error. A choice the models refuse (an
@@ -28,6 +28,10 @@ from typing import Any, Mapping, Sequence
 from btverify.builtin_checks import check_ending
 from btverify.compiler.domains import OTHER
 from btverify.compiler.scripts import domain_sort
+from btverify.compiler.variables import (
+    Entry, EntryPresence, NodeEvent, NodeReturned, NodeStatus, SensorObserved, SensorSample,
+    Variable, VariableTable, World,
+)
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
@@ -40,7 +44,7 @@ from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
 from btverify.trace.model import SourceFile, Trace, sha256
 from btverify.trace.timeline import show_value
-from btverify.trace.variables import StateName, parse_state_name
+from btverify.trace.variables import compiled_variables
 
 
 @dataclass(frozen=True)
@@ -149,7 +153,7 @@ def start_run(trace: Trace, tree, env) -> ExecutorRun:
     if trace.is_lasso:
         steps += steps[trace.loop_start:]
         choices += choices[trace.loop_start:]
-    defaults = {name: domain_sort(f"sensor.{name}", sensor.domain).values()[0]
+    defaults = {name: domain_sort(SensorSample(name).name, sensor.domain).values()[0]
                 for name, sensor in env.sensors.items()}
     oracle = _AuditedOracle(choices, defaults)
     world = initial_world(env)
@@ -190,12 +194,12 @@ def records(trace: Trace, tree, env) -> list[tuple[float, Any]]:
 
 def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     """Re-run `trace` on `tree` with the spec `env` (both default to the trace's files,
-    as `replay_files`), comparing every tick with what the trace records."""
+    as `replay_files`), comparing every tick with what the trace records; the meanings
+    of its names are the trace's own, else those of `tree` compiled in `env`."""
     if tree is None or env is None:
         return replay_files(trace)
-    names = _names(trace)
+    names = _names(trace, trace.meanings or compiled_variables(trace, tree, env))
     run = start_run(trace, tree, env)
-    _check_nodes(trace, names, {node.uid for node in run.executor.nodes})
     for index, step in enumerate(run.steps):
         record = tick_run(run, index)
         tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
@@ -203,7 +207,8 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
             return ReplayOutcome(False, tick, run.oracle.refused)
         ending = trace.replay.get("ends_with") if index == len(run.steps) - 1 else None
         if ending is not None:
-            difference = check_ending(ending, record.error, run.board, run.world)
+            variable = names.get(ending.get("variable") or "")
+            difference = check_ending(ending, record.error, run.board, run.world, variable)
             return ReplayOutcome(not difference, tick, difference)
         expected_error = step.state.get("error")
         if record.error is not None:
@@ -220,23 +225,23 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     return ReplayOutcome(True)
 
 
-def _names(trace: Trace) -> dict[str, StateName]:
+def _names(trace: Trace, table: Mapping[str, Variable] | VariableTable
+           ) -> dict[str, Variable]:
+    """What each state name of the trace (and its `ends_with` variable) stands for; an
+    InputError for a name that is no variable of the tree."""
+    meaning = table.meaning if isinstance(table, VariableTable) else table.get
     names = {}
-    for step in trace.steps:
-        for name in step.state:
-            if name not in names:
-                names[name] = parse_state_name(name)
+    ending = (trace.replay.get("ends_with") or {}).get("variable")
+    for name in [n for step in trace.steps for n in step.state] + ([ending] if ending else []):
+        if name not in names:
+            names[name] = meaning(name)
+            if names[name] is None:
+                raise InputError(f"the trace does not match its tree: it shows `{name}`, "
+                                 "which is no variable of the tree (no node of the tree "
+                                 "has that uid, or no entry, world variable or sensor has "
+                                 "that name)", Location(trace.tree, 1, 1),
+                                 hint="was the tree changed since the trace was written?")
     return names
-
-
-def _check_nodes(trace: Trace, names: Mapping[str, StateName], uids: set[int]) -> None:
-    """Every node the trace's state names is a node of the tree."""
-    for name, parsed in names.items():
-        if parsed.uid is not None and parsed.uid not in uids:
-            raise InputError(f"the trace does not match its tree: it shows `{name}`, "
-                             "and no node of the tree has that uid",
-                             Location(trace.tree, 1, 1),
-                             hint="was the tree changed since the trace was written?")
 
 
 class _AuditedOracle(ScriptedOracle):
@@ -262,36 +267,36 @@ class _ExecutorView:
     observer: EventObserver
     oracle: ScriptedOracle
 
-    def value(self, name: StateName) -> tuple[bool, Any]:
+    def value(self, meaning: Variable) -> tuple[bool, Any]:
         """(whether the executor has a counterpart, its value) of a state variable."""
-        kind = name.kind
-        if kind == "status":
-            return True, self.executor.status(name.uid).name
-        if kind in ("ticked", "started", "halted"):
-            return True, name.uid in getattr(self.observer, kind)
-        if kind == "returned":
-            return True, self.observer.returned.get(name.uid, "NONE")
-        if kind == "world":
-            return True, self.world.get(name.key)
-        if kind == "sensor":
-            return True, self.oracle.sensor(name.key)
-        if kind in ("entry", "presence"):
-            entry = self.executor.blackboard(name.scope).storage.get(name.key)
+        if isinstance(meaning, NodeStatus):
+            return True, self.executor.status(meaning.uid).name
+        if isinstance(meaning, NodeEvent):
+            return True, meaning.uid in getattr(self.observer, meaning.kind)
+        if isinstance(meaning, NodeReturned):
+            return True, self.observer.returned.get(meaning.uid, "NONE")
+        if isinstance(meaning, World):
+            return True, self.world.get(meaning.world)
+        if isinstance(meaning, SensorObserved):
+            return True, self.oracle.sensor(meaning.sensor)
+        if isinstance(meaning, (Entry, EntryPresence)):
+            entry = self.executor.blackboard(meaning.scope).storage.get(meaning.key)
             presence = ("absent" if entry is None else
                         "empty" if entry.value is EMPTY else "set")
-            if kind == "presence":
+            if isinstance(meaning, EntryPresence):
                 return True, presence
             return presence == "set", None if entry is None else entry.value
         return False, None
 
 
-def _difference(state: Mapping[str, Any], names: Mapping[str, StateName],
+def _difference(state: Mapping[str, Any], names: Mapping[str, Variable],
                 view: _ExecutorView) -> str:
     for name, expected in state.items():
-        parsed = names[name]
-        if parsed.kind == "entry" and state.get(f"presence.{parsed.suffix}", "set") != "set":
+        meaning = names[name]
+        if isinstance(meaning, Entry) and state.get(
+                EntryPresence(meaning.scope, meaning.key).name, "set") != "set":
             continue
-        comparable, actual = view.value(parsed)
+        comparable, actual = view.value(meaning)
         if comparable and not same_value(expected, actual):
             return (f"{name} is {show_value(actual)} on the executor, "
                     f"{show_value(expected)} in the trace")

@@ -1,51 +1,37 @@
-"""What a state variable of a trace stands for, read from its name.
+"""What the state names of a trace stand for: the compiled tree's `VariableTable`.
 
-The compiler names its state variables `status.<uid>`, `obs.<event>.<uid>` (event:
-ticked, started, halted, returned), `obs.sensor.<name>`, `world.<name>`,
-`bb.[<scope>.]<key>` and `presence.[<scope>.]<key>` (scope: the uid of the SubTree
-instance, absent for the root blackboard) and `error`; anything else is internal to the
-model (node memories, monitors). This is the one place a trace's names are read."""
+A trace names its variables as the compiler does (`btverify.compiler.variables`); their
+meaning is never read back from the names. A trace built by `check` carries the table of
+the compilation it was found on (`Trace.meanings`); a trace read from a file gets the
+table of its tree compiled again from the recorded copies (`variables_of`), with every
+observation a property could have declared (`Compilation.possible`).
+"""
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass
+import tempfile
 
-_UID = re.compile(r"[1-9][0-9]{0,8}\Z")
-_NODE_EVENTS = ("ticked", "started", "halted", "returned")
-
-
-@dataclass(frozen=True)
-class StateName:
-    """`kind`: status, ticked, started, halted, returned, sensor, world, entry, presence,
-    error or internal. `uid` for node variables, `scope`/`key` for entries, `key` for
-    world variables and sensors; `suffix` is the name after its first dot."""
-
-    kind: str
-    uid: int | None = None
-    scope: int = 0
-    key: str = ""
-    suffix: str = ""
+from btverify.compiler import compile_tree
+from btverify.compiler.variables import VariableTable
+from btverify.document import Location
+from btverify.errors import InputError
 
 
-def parse_state_name(name: str) -> StateName:
-    head, _, rest = name.partition(".")
-    if head == "status" and _UID.match(rest):
-        return StateName("status", uid=int(rest), suffix=rest)
-    if head == "obs":
-        kind, _, tail = rest.partition(".")
-        if kind in _NODE_EVENTS and _UID.match(tail):
-            return StateName(kind, uid=int(tail), suffix=rest)
-        if kind == "sensor" and tail:
-            return StateName("sensor", key=tail, suffix=rest)
-    if head == "world" and rest:
-        return StateName("world", key=rest, suffix=rest)
-    if head in ("bb", "presence") and rest:
-        scope, _, key = rest.partition(".")
-        kind = "entry" if head == "bb" else "presence"
-        if _UID.match(scope) and key:
-            return StateName(kind, scope=int(scope), key=key, suffix=rest)
-        return StateName(kind, key=rest, suffix=rest)
-    if name == "error":
-        return StateName("error")
-    return StateName("internal", suffix=rest)
+def compiled_variables(trace, tree, env) -> VariableTable:
+    """The variables of `tree` compiled in `env`, with every possible observation; an
+    InputError at `trace`'s tree when it no longer compiles."""
+    try:
+        return compile_tree(tree, env).possible
+    except InputError as error:
+        raise InputError(f"the trace does not match its tree: {error.message}",
+                         Location(trace.tree, 1, 1),
+                         hint="was the tree changed since the trace was written?") from None
+
+
+def variables_of(trace) -> VariableTable:
+    """The variables of the tree `trace` was found on, compiled from its recorded
+    copies (`Trace.sources`)."""
+    from btverify.trace.replay import loaded_from_copies
+    with tempfile.TemporaryDirectory(prefix="btverify-trace-") as directory:
+        tree, env = loaded_from_copies(trace, directory)
+        return compiled_variables(trace, tree, env)

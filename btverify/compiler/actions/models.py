@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
 from btverify.compiler.exclusive import never_both
+from btverify.compiler.variables import Choice, PortWrite
 from btverify.instance import Instance
 from btverify.ir.expr import EnumSort, Expr
 from btverify.spec.model import Duration, LeafModel, Outcome
@@ -100,9 +101,8 @@ class ModelLeaf(NodeCompiler):
                 continue
             if value is None:
                 sort = c.scripts.entries.variable(entry, inst.node.location).sort
-                written = c.input(f"write.{inst.uid}.{port}", sort,
-                                  f"value {inst.path} writes to {port}", g,
-                                  site=f"write.{inst.uid}.{port}")
+                written = c.input(PortWrite(inst.uid, port), sort,
+                                  f"value {inst.path} writes to {port}", g)
             else:
                 with c.scripts.leaf_ports(inst):
                     written = c.scripts.value(inst.scope, value.text, g, value.location)
@@ -122,8 +122,7 @@ class ModelLeaf(NodeCompiler):
         possible = [v for v in sort.values_ if not allowed.get(v, m.FALSE).is_false]
         if len(possible) == 1 and allowed[possible[0]].is_true:
             return m.const(possible[0], sort)
-        choice = c.input(f"choice.{inst.uid}", sort, f"outcome of {inst.path}", g,
-                         site=f"choice.{inst.uid}")
+        choice = c.input(Choice(inst.uid), sort, f"outcome of {inst.path}", g)
         c.require(m.implies(g, m.and_(*(
             m.implies(m.eq(choice, m.const(v, sort)), allowed.get(v, m.FALSE))
             for v in sort.values_))))

@@ -22,6 +22,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.variables import Choice
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr
 
@@ -49,12 +50,12 @@ class HavocControlCompiler(NodeCompiler):
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
         sort = havoc_order(len(inst.children))
-        site = f"choice.{inst.uid}"
+        site = Choice(inst.uid)
         active = g
         chosen: list[list[Expr]] = [[] for _ in inst.children]
         for k in range(len(inst.children)):
             position = c.input(site, sort, f"child ticked {k + 1}. by {inst.path} (havoc)",
-                               active, site=site)
+                               active)
             for i, child in enumerate(inst.children):
                 picked = m.and_(active, m.eq(position, m.const(tick_name(i), sort)))
                 c.require(m.implies(picked, m.not_(m.or_(*chosen[i]))))
@@ -64,7 +65,7 @@ class HavocControlCompiler(NodeCompiler):
             active = m.and_(active, m.not_(m.eq(position, m.const(NOTHING, sort))))
         for child in inst.children:
             self._may_halt(c, inst, child, g, "at the end")
-        result = c.input(site, HAVOC_RESULT, f"result of {inst.path} (havoc)", g, site=site)
+        result = c.input(site, HAVOC_RESULT, f"result of {inst.path} (havoc)", g)
         return m.ite_chain([(m.eq(result, m.const(s, HAVOC_RESULT)), c.S(s))
                             for s in RESULTS[:-1]], c.S(RESULTS[-1]))
 
@@ -75,9 +76,8 @@ class HavocControlCompiler(NodeCompiler):
         asked = m.and_(g, m.not_(c.is_(c.status(child), "IDLE")))
         if asked.is_false:
             return
-        site = f"choice.{inst.uid}"
-        halts = c.input(site, BOOL, f"{inst.path} halts {child.path} {when} (havoc)",
-                        asked, site=site)
+        halts = c.input(Choice(inst.uid), BOOL,
+                        f"{inst.path} halts {child.path} {when} (havoc)", asked)
         c.reset(child, m.and_(asked, halts))
 
 

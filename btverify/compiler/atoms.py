@@ -1,7 +1,9 @@
 """Atoms of the property language as IR expressions over a compiled tree.
 
 `AtomCompiler(compilation, source)(atom)` turns one `Atom` of a formula written at
-`source` into a boolean `Expr` over the state variables of `compilation.system`:
+`source` into a boolean `Expr` over the state variables of the compiled tree; the
+observations the atoms read (`Compilation.needed_by`) are declared by a compilation
+`observing` them, made once every atom of a run is compiled:
 
     running(n)  ticked(n)  started(n)  halted(n)    status(n)  returned(n)  returned(n, S)
     sensor.x    world.x    key / @key (blackboard, root scope)
@@ -28,6 +30,7 @@ from dataclasses import dataclass
 
 from btverify.compiler.context import RETURNED, STATUS
 from btverify.compiler.strings import cases_of, equal_texts, is_open, listed
+from btverify.compiler.variables import EVENT_KINDS, Entry
 from btverify.errors import InputError
 from btverify.ir.expr import BoolSort, EnumSort, Expr, IntSort
 from btverify.properties import ast
@@ -35,8 +38,7 @@ from btverify.script import ast as script
 from btverify.script.errors import location_at
 from btverify.spec.model import Source
 
-EVENTS = ("ticked", "started", "halted")
-FUNCTIONS = ("running", "status", "returned") + EVENTS
+FUNCTIONS = ("running", "status", "returned") + EVENT_KINDS
 
 
 @dataclass(frozen=True)
@@ -157,7 +159,7 @@ class AtomCompiler:
             return m.eq(c.status(inst), m.const("RUNNING", STATUS))
         if node.name == "status":
             return c.status(inst)
-        if node.name in EVENTS:
+        if node.name in EVENT_KINDS:
             return c.event(node.name, inst)
         returned = c.returned(inst)
         if len(node.args) == 1:
@@ -252,7 +254,7 @@ class AtomCompiler:
         return m.or_(*equal)
 
     def _undecided(self, a: Expr, b: Expr, node: script.Expr) -> InputError:
-        names = [_display(v) for v in (a, b)]
+        names = [self.display(v) for v in (a, b)]
         union = list(listed(a.sort)) + [v for v in listed(b.sort) if v not in listed(a.sort)]
         values = "values = [" + ", ".join(f'"{v}"' for v in union) + "]"
         if is_open(a.sort) and is_open(b.sort):
@@ -268,6 +270,13 @@ class AtomCompiler:
             hint = f"list the same strings in both domains: {values}"
         return self.error(node, f"cannot compare {names[0]} with {names[1]} exactly: "
                                 f"{why}", hint=hint)
+
+    def display(self, value: Expr) -> str:
+        """The spec's name of a string value: its entry's (`username`) when its sort is
+        an entry's domain, else the name of its sort (`world.mode`)."""
+        entries = [Entry(0, key) for key in self.compilation.env.blackboard_domains]
+        entries += [v for v in self.compilation.variables if isinstance(v, Entry)]
+        return {e.name: e.suffix for e in entries}.get(value.sort.name, value.sort.name)
 
     def compare(self, op: str, left: script.Expr, right: script.Expr) -> Expr:
         a, b = self.resolve(self.value(left), self.value(right), left)
@@ -288,12 +297,6 @@ class AtomCompiler:
 def _two_string_domains(a: Expr, b: Expr) -> bool:
     return a.sort != b.sort and all(isinstance(v.sort, EnumSort)
                                     and v.sort not in (STATUS, RETURNED) for v in (a, b))
-
-
-def _display(value: Expr) -> str:
-    """The spec's name of a string variable (`bb.username` -> `username`)."""
-    name = value.sort.name
-    return name[len("bb."):] if name.startswith("bb.") else name
 
 
 def _both(a: Expr, b: Expr, kind: type) -> bool:
