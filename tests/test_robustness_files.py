@@ -298,7 +298,7 @@ def test_a_trace_naming_a_node_the_tree_lacks(tmp_path, capsys, traces):
     path.write_text(json.dumps(with_state(traces["keeps_moving"], "status.99", "IDLE")),
                     encoding="utf-8")
     assert "no node of the tree has that uid" in refused(capsys, ["replay", str(path)],
-                                                         TREE)
+                                                         path)
 
 
 def recorded_tree_replaced(trace: dict, old: str, new: str) -> dict:

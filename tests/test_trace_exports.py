@@ -21,7 +21,8 @@ from btverify.trace.btcpp import portless_copies
 from btverify.trace.btlog import decode, write_btlog
 from btverify.trace.jsonio import read_trace
 from btverify.trace.replay import loaded_from_copies
-from btverify.trace.variables import parse_state_name
+from btverify.compiler.variables import NodeStatus
+from btverify.trace.variables import variables_of
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "trees" / "paper" / "look_for_user.xml"
@@ -60,7 +61,7 @@ def statuses_after_each_tick(log, ticks: int, period_us: int) -> list[dict[int, 
 
 def test_check_writes_a_btlog_that_reads_back_as_the_trace(traces):
     for path in trace_paths(traces):
-        trace = read_trace(str(path))
+        trace = read_trace(str(path), variables_of)
         log = decode(path.with_suffix(".btlog").read_bytes())
         assert log.first_usec == 0
         uids = {int(e.get("_uid")) for e in etree.fromstring(log.xml).iter() if e.get("_uid")}
@@ -70,9 +71,9 @@ def test_check_writes_a_btlog_that_reads_back_as_the_trace(traces):
         after = statuses_after_each_tick(log, len(trace.steps), step_us)
         for step, shown in zip(trace.steps, after):
             for name, status in step.state.items():
-                parsed = parse_state_name(name)
-                if parsed.kind == "status":
-                    assert shown.get(parsed.uid, "IDLE") == status, (path.name, step.tick, name)
+                meaning = trace.meanings[name]
+                if isinstance(meaning, NodeStatus):
+                    assert shown.get(meaning.uid, "IDLE") == status, (path.name, step.tick, name)
 
 
 def btcpp_log(trace, ticks: int):

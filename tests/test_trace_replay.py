@@ -18,7 +18,10 @@ from btverify.errors import InputError
 from btverify.trace.files import write_trace
 from btverify.trace.jsonio import read_trace
 from btverify.trace.replay import replay_files
-from btverify.trace.variables import parse_state_name
+from btverify.compiler.variables import (
+    Entry, EntryPresence, NodeEvent, NodeReturned, NodeStatus, World,
+)
+from btverify.trace.variables import variables_of
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data" / "robustness"
@@ -66,18 +69,29 @@ def tampered_copies(path: Path):
     """(kind, copy) for one variable of each comparable kind the trace records: the
     copy changes its value at the last tick."""
     data = json.loads(path.read_text(encoding="utf-8"))
+    meanings = read_trace(str(path), variables_of).meanings
     last = data["steps"][-1]["state"]
     seen = set()
     for name, value in last.items():
-        kind = parse_state_name(name).kind
-        if kind in seen or kind in ("internal", "error", "sensor") or value == "<other>":
+        meaning = meanings[name]
+        kind = kind_of(meaning)
+        if kind in seen or not isinstance(meaning, COMPARED) or value == "<other>":
             continue
-        if kind == "entry" and last.get("presence." + name[len("bb."):], "set") != "set":
+        if isinstance(meaning, Entry) and last.get(
+                EntryPresence(meaning.scope, meaning.key).name, "set") != "set":
             continue
         seen.add(kind)
         copy = json.loads(json.dumps(data))
         copy["steps"][-1]["state"][name] = altered(value)
         yield kind, name, copy
+
+
+COMPARED = (NodeStatus, NodeEvent, NodeReturned, World, Entry, EntryPresence)
+"""What the executor has a counterpart of (sensor samples are the trace's own choices)."""
+
+
+def kind_of(meaning) -> str:
+    return meaning.kind if isinstance(meaning, NodeEvent) else type(meaning).__name__
 
 
 def test_each_recorded_kind_of_state_is_compared(project, tmp_path):
@@ -92,7 +106,7 @@ def test_each_recorded_kind_of_state_is_compared(project, tmp_path):
             assert not outcome.reproduced, f"{path.name}: {name} changed, still reproduced"
             assert name in outcome.difference
             kinds.add(kind)
-    assert {"status", "started", "world", "entry", "presence"} <= kinds, kinds
+    assert {"NodeStatus", "started", "World", "Entry", "EntryPresence"} <= kinds, kinds
 
 
 def test_replay_from_another_folder_reads_the_files_next_to_the_trace(project, tmp_path,
