@@ -25,6 +25,8 @@ import math
 import re
 from fractions import Fraction
 
+from btverify.status import Status
+
 INT64 = (-(2**63), 2**63 - 1)
 UINT64 = (0, 2**64 - 1)
 BOUNDED_TYPES = {
@@ -161,8 +163,7 @@ def bool_from_string(text: str) -> bool:
 
 
 def status_from_string(text: str):
-    """`convertFromString<NodeStatus>`: a `btverify.executor.status.Status`."""
-    from btverify.executor.status import Status
+    """`convertFromString<NodeStatus>`: a `btverify.status.Status`."""
     try:
         return Status.parse(text)
     except ValueError:

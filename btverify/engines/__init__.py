@@ -59,8 +59,9 @@ import enum
 from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
 
-from btverify.ir.expr import Expr
-from btverify.ir.system import StateVar, TransitionSystem
+from btverify.ir.query import Automaton, BuchiQuery, Query, SafetyQuery
+
+__all__ = ["Automaton", "BuchiQuery", "Query", "SafetyQuery"]
 
 
 class Verdict(enum.Enum):
@@ -69,37 +70,6 @@ class Verdict(enum.Enum):
     UNKNOWN = "UNKNOWN"
 
 
-@dataclass(frozen=True)
-class SafetyQuery:
-    system: TransitionSystem
-    bad: Expr
-    monitor: tuple[StateVar, ...] = ()
-    monitor_init: Mapping[str, Expr] = field(default_factory=dict)
-    monitor_next: Mapping[str, Expr] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Automaton:
-    """A generalized Büchi automaton whose edge guards are expressions over the state
-    variables of the system it is composed with. States are any hashable labels."""
-
-    states: tuple
-    initial: tuple
-    edges: tuple[tuple[object, Expr, object], ...]
-    accepting: tuple[frozenset, ...] = ()
-
-
-@dataclass(frozen=True)
-class BuchiQuery:
-    system: TransitionSystem
-    automaton: Automaton
-    fairness: tuple[Expr, ...] = ()
-    monitor: tuple[StateVar, ...] = ()
-    monitor_init: Mapping[str, Expr] = field(default_factory=dict)
-    monitor_next: Mapping[str, Expr] = field(default_factory=dict)
-
-
-Query = SafetyQuery | BuchiQuery
 
 
 @dataclass(frozen=True, slots=True)

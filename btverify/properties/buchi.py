@@ -1,7 +1,7 @@
 """LTL to generalized Büchi automata: the tableau of Gerth, Peled, Vardi and Wolper
 ("Simple on-the-fly automatic verification of linear temporal logic", PSTV 1995).
 
-`automaton(formula, literal)` builds an `btverify.engines.Automaton` accepting exactly
+`automaton(formula, literal)` builds an `btverify.ir.query.Automaton` accepting exactly
 the runs on which `formula` holds at position 0. The formula is first put in negation
 normal form over `U`, `R`, `X`, `&&`, `||` and *literals*: maximal subformulas without
 future operators (state predicates and past formulas), which `literal` turns into IR
@@ -23,7 +23,7 @@ from typing import Callable
 
 import networkx as nx
 
-from btverify.engines import Automaton
+from btverify.ir.query import Automaton
 from btverify.ir.expr import Expr, ExprManager
 from btverify.properties import ast
 

@@ -13,7 +13,7 @@ the value the recurrences need "before position 0":
     (H φ)_i = φ_i && (H φ)_{i-1}             V starts true
     (φ S ψ)_i = ψ_i || (φ_i && (φ S ψ)_{i-1})   V starts false
 
-Two readings of a formula come out, matching `btverify.engines.SafetyQuery`:
+Two readings of a formula come out, matching `btverify.ir.query.SafetyQuery`:
 
 * `now(f)`: f at the current position, over the state after the tick and the monitor
   variables' *new* values (what `bad` and automaton guards read);

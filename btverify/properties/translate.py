@@ -26,7 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-from btverify.engines import BuchiQuery, Query, SafetyQuery
+from btverify.ir.query import BuchiQuery, Query, SafetyQuery
 from btverify.ir.expr import Expr
 from btverify.ir.system import TransitionSystem
 from btverify.properties import ast

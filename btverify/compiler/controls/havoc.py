@@ -19,26 +19,11 @@ havoc`) asks the same questions.
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from btverify.compiler.context import NodeCompiler, TickContext
 from btverify.compiler.variables import Choice
+from btverify.havoc import NOTHING, RESULTS, havoc_order, tick_name
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr
-
-RESULTS = ("RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
-NOTHING = "none"
-
-
-def tick_name(index: int) -> str:
-    return f"tick {index}"
-
-
-@lru_cache(maxsize=None)
-def havoc_order(n: int) -> EnumSort:
-    """The sort of one position of the selection of a havoc control with `n` children
-    ("none" first: the value of a position that does not matter)."""
-    return EnumSort(f"havoc_order_{n}", (NOTHING,) + tuple(tick_name(i) for i in range(n)))
 
 
 HAVOC_RESULT = EnumSort("havoc_result", RESULTS)

@@ -9,7 +9,7 @@ order, which it halts (`haltChild`), and the status it returns. Halting it is
 
 from __future__ import annotations
 
-from btverify.compiler.controls.havoc import NOTHING, RESULTS, havoc_order, tick_name
+from btverify.havoc import NOTHING, RESULTS, havoc_order, tick_name
 from btverify.document import NodeKind
 from btverify.executor.node import ControlNode, DecoratorNode, TreeNode
 from btverify.executor.status import Status
