@@ -90,5 +90,5 @@ def queries(comp, n: int, k: int) -> dict:
     gated = m.or_(*(m.and_(started[j], m.not_(reads[i]))
                     for j, sensors in steps.items() for i in sensors))
     deep = m.and_(started[n], *(reads[i] for i in steps[n]))
-    system = comp.system
+    system = comp.observing(comp.needed_by([gated, deep])).system
     return {"gated": SafetyQuery(system, gated), "deep": SafetyQuery(system, deep)}

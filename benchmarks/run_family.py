@@ -44,7 +44,8 @@ def safety_query(comp) -> SafetyQuery:
     nav, face = comp.world("navigating"), comp.sensor("face")
     was = m.var("monitor.premise", BOOL)
     monitor = (StateVar("monitor.premise", BOOL, "navigating in the previous tick"),)
-    return SafetyQuery(comp.system, m.and_(was, face, nav), monitor,
+    bad = m.and_(was, face, nav)
+    return SafetyQuery(comp.observing(comp.needed_by([bad])).system, bad, monitor,
                        {"monitor.premise": m.FALSE}, {"monitor.premise": nav})
 
 

@@ -81,6 +81,7 @@ def _regenerated(manifest: dict, system: str):
         raise Rejected(f"{spec_path} has no property {name} any more")
     compilation = compile_tree(expand(load_tree(tree_path), env.main_tree), env)
     plan = _plan(compilation, env, env.properties[name])
+    compilation = compilation.observing(compilation.needed_by(plan.atoms.values()))
     translation = query_for(compilation.system, plan.formula,
                             [f for _, f in plan.assumptions], plan.atoms.__getitem__)
     sym = symbolic(translation.query, ENCODING)

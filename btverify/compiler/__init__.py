@@ -357,11 +357,14 @@ class Compilation:
         return VariableTable.of(self.variables, possible)
 
     def needed_by(self, expressions: Iterable[Expr]) -> tuple[Variable, ...]:
-        """The observations `expressions` read that this system does not declare."""
-        names = {v.value for e in expressions for v in free_vars(e)}
+        """The observations `expressions` read that this system does not declare, in
+        the order their variables were first made (the order the atoms asked for them)."""
+        mask = 0
+        for expression in expressions:
+            mask |= expression.support
         table = self.possible
-        return tuple(table.possible[name] for name in sorted(names)
-                     if name in table.possible)
+        return tuple(table.possible[v.value] for v in self.manager.variables_of(mask)
+                     if v.value in table.possible)
 
     def observation(self, observation: Variable) -> Expr:
         """The variable of an observation (`NodeEvent`, `NodeReturned`, `SensorObserved`)."""
