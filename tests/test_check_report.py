@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import re
+from pathlib import Path
 
 import pytest
 
@@ -85,12 +87,20 @@ def test_a_file_that_is_not_a_trace_is_bad_input(tmp_path):
 
 
 def test_show_prints_the_timeline(tmp_path, capsys):
+    data = Path(__file__).resolve().parent / "data" / "robustness"
+    assert main(["check", str(data / "patrol.xml"), "--spec", str(data / "patrol.toml"),
+                 "--property", "keeps_moving", "--trace-dir", str(tmp_path)]) == 1
+    capsys.readouterr()
+    assert main(["show", str(tmp_path / "keeps_moving.json")]) == 0
+    out = capsys.readouterr().out
+    assert "property keeps_moving: G (started(Move) -> G[<=2] world.moving)" in out
+    assert re.search(rf"{re.escape(str(data))}/patrol.xml:\d+:\d+: <\w+ name=\"Move\"", out), out
+
+
+def test_show_refuses_a_trace_whose_recorded_tree_does_not_load(tmp_path, capsys):
     path = tmp_path / "docks.json"
     write_trace(lasso_trace(str(tmp_path) + "/"), str(path))
-    assert main(["show", str(path)]) == 0
-    out = capsys.readouterr().out
-    assert "property docks: G F world.docked" in out
-    assert f"{tmp_path}/t.xml:4:7: <GoTo name=\"Go\"/>" in out
+    assert main(["show", str(path)]) == 2
 
 
 def result(name: str, verdict: Verdict, trace: Trace | None = None) -> PropertyResult:
