@@ -10,6 +10,7 @@ result resets all children. The node does not set itself RUNNING before its chil
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.variables import NodeMemory
 from btverify.instance import Instance
 from btverify.ir.expr import Expr, IntSort
 
@@ -21,7 +22,7 @@ class SwitchCompiler(NodeCompiler):
         self.cases = cases
 
     def declare(self, c: TickContext, inst: Instance) -> None:
-        c.state(f"running_child.{inst.uid}", IntSort(-1, self.cases),
+        c.state(NodeMemory(inst.uid, "running_child"), IntSort(-1, self.cases),
                 f"running child of {inst.path}", -1, inst.node.location)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:

@@ -8,6 +8,7 @@ survives root restarts and halts.
 from __future__ import annotations
 
 from btverify.compiler.context import STATUS, NodeCompiler, TickContext
+from btverify.compiler.variables import NodeMemory
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 
@@ -22,8 +23,8 @@ class RunOnceCompiler(NodeCompiler):
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.bool_state(inst, "already_ticked", "child completed once")
         if not then_skip(inst):
-            c.state(f"returned_status.{inst.uid}", STATUS, f"stored result of {inst.path}",
-                    "IDLE", inst.node.location)
+            c.state(NodeMemory(inst.uid, "returned_status"), STATUS,
+                    f"stored result of {inst.path}", "IDLE", inst.node.location)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
