@@ -1,2 +1,3 @@
 """The intermediate representation: expressions (`expr`), transition systems (`system`),
-cone-of-influence reduction (`coi`) and compilation to Python (`codegen`)."""
+the queries engines answer about them (`query`), cone-of-influence reduction (`coi`) and
+compilation to Python (`codegen`)."""
