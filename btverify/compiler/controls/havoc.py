@@ -19,25 +19,11 @@ havoc`) asks the same questions.
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.variables import Choice
+from btverify.havoc import NOTHING, RESULTS, havoc_order, tick_name
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr
-
-RESULTS = ("RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
-NOTHING = "none"
-
-
-def tick_name(index: int) -> str:
-    return f"tick {index}"
-
-
-@lru_cache(maxsize=None)
-def havoc_order(n: int) -> EnumSort:
-    """The sort of one position of the selection of a havoc control with `n` children
-    ("none" first: the value of a position that does not matter)."""
-    return EnumSort(f"havoc_order_{n}", (NOTHING,) + tuple(tick_name(i) for i in range(n)))
 
 
 HAVOC_RESULT = EnumSort("havoc_result", RESULTS)
@@ -49,12 +35,12 @@ class HavocControlCompiler(NodeCompiler):
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
         sort = havoc_order(len(inst.children))
-        site = f"choice.{inst.uid}"
+        site = Choice(inst.uid)
         active = g
         chosen: list[list[Expr]] = [[] for _ in inst.children]
         for k in range(len(inst.children)):
             position = c.input(site, sort, f"child ticked {k + 1}. by {inst.path} (havoc)",
-                               active, site=site)
+                               active)
             for i, child in enumerate(inst.children):
                 picked = m.and_(active, m.eq(position, m.const(tick_name(i), sort)))
                 c.require(m.implies(picked, m.not_(m.or_(*chosen[i]))))
@@ -64,7 +50,7 @@ class HavocControlCompiler(NodeCompiler):
             active = m.and_(active, m.not_(m.eq(position, m.const(NOTHING, sort))))
         for child in inst.children:
             self._may_halt(c, inst, child, g, "at the end")
-        result = c.input(site, HAVOC_RESULT, f"result of {inst.path} (havoc)", g, site=site)
+        result = c.input(site, HAVOC_RESULT, f"result of {inst.path} (havoc)", g)
         return m.ite_chain([(m.eq(result, m.const(s, HAVOC_RESULT)), c.S(s))
                             for s in RESULTS[:-1]], c.S(RESULTS[-1]))
 
@@ -75,9 +61,8 @@ class HavocControlCompiler(NodeCompiler):
         asked = m.and_(g, m.not_(c.is_(c.status(child), "IDLE")))
         if asked.is_false:
             return
-        site = f"choice.{inst.uid}"
-        halts = c.input(site, BOOL, f"{inst.path} halts {child.path} {when} (havoc)",
-                        asked, site=site)
+        halts = c.input(Choice(inst.uid), BOOL,
+                        f"{inst.path} halts {child.path} {when} (havoc)", asked)
         c.reset(child, m.and_(asked, halts))
 
 
