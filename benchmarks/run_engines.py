@@ -10,7 +10,8 @@ Timeout at 20 Hz around the patrol), `shapes` (the SHAPES trees, every property,
 child from loading the XML to the verdict (counterexamples rebuilt and, for `shapes`,
 replayed), with `--timeout` seconds per engine and query; the table gives the verdict,
 what the engine counted (states for explicit; depth, k, diameter or PDR frames for smt),
-the wall time and the child's peak RSS (imports included, about 60 MiB). `--readme`
+the wall time, the CPU time of the engine's process (the smt child of `auto` not
+counted) and the child's peak RSS (imports included, about 60 MiB). `--readme`
 writes the table into benchmarks/README.md.
 """
 
@@ -70,11 +71,13 @@ def _verify_cell(tree: Path, spec: Path, engine: str, timeout: float) -> dict:
 
 def _child(connection, job) -> None:
     started = time.perf_counter()
+    cpu = time.process_time()
     try:
         row = job()
     except Exception as error:  # reported in the table
         row = {"verdict": "ERROR", "how": f"{type(error).__name__}: {error}"[:80]}
     row["seconds"] = time.perf_counter() - started
+    row["cpu"] = time.process_time() - cpu
     connection.send(row)
     connection.close()
 
@@ -94,7 +97,8 @@ def measure(job, hard_limit: float) -> dict:
     _, status, usage = os.wait4(child.pid, 0)
     child.returncode = status
     if row is None:
-        row = {"verdict": "KILLED", "how": f"past {hard_limit:.0f} s", "seconds": hard_limit}
+        row = {"verdict": "KILLED", "how": f"past {hard_limit:.0f} s", "seconds": hard_limit,
+               "cpu": float("nan")}
     row["mib"] = usage.ru_maxrss / 1024
     return row
 
@@ -131,7 +135,8 @@ def cells(timeout: float, sets: set[str], tmp: Path):
 
 
 def run(timeout: float, sets: set[str], engines, cases: list[str] = ()) -> list[str]:
-    lines = ["| set | case | engine | verdict | how | s | MiB |", "|---|---|---|---|---|---|---|"]
+    lines = ["| set | case | engine | verdict | how | s | CPU s | MiB |",
+             "|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines), flush=True)
     hard = 2 * timeout + 60
     with tempfile.TemporaryDirectory() as folder:
@@ -160,7 +165,7 @@ def run(timeout: float, sets: set[str], engines, cases: list[str] = ()) -> list[
 
 def _line(set_name: str, case: str, engine: str, row: dict) -> str:
     return (f"| {set_name} | {case} | {engine} | {row['verdict']} | {row['how']} | "
-            f"{row['seconds']:.2f} | {row['mib']:.0f} |")
+            f"{row['seconds']:.2f} | {row['cpu']:.2f} | {row['mib']:.0f} |")
 
 
 def write_readme(command: str, table: str) -> None:

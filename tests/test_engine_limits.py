@@ -11,8 +11,9 @@ from btverify.ir.system import InputVar, StateVar, TransitionSystem
 
 
 def many_inputs(count: int):
-    """`x` becomes the conjunction of `count` free boolean inputs, `seen_k` records input
-    k: 2^count valuations per state."""
+    """`x` becomes the conjunction of `count` free boolean inputs or stays true while one
+    `seen_k` is, `seen_k` records input k: 2^count valuations per state, each to its own
+    successor (no reading of inputs on demand can spare one)."""
     m = ExprManager()
     ins = [m.var(f"in{k}", BOOL) for k in range(count)]
     x = m.var("x", BOOL)
@@ -21,7 +22,8 @@ def many_inputs(count: int):
     state = (StateVar("x", BOOL),) + tuple(StateVar(f"seen{k}", BOOL) for k in range(count))
     system = TransitionSystem(m, state, inputs,
                               {v.name: m.FALSE for v in state},
-                              {"x": m.and_(*ins), **{f"seen{k}": i for k, i in enumerate(ins)}},
+                              {"x": m.or_(m.and_(*ins), m.and_(x, m.or_(*seen))),
+                               **{f"seen{k}": i for k, i in enumerate(ins)}},
                               m.TRUE)
     return m, system, x, seen
 

@@ -1,6 +1,5 @@
-"""Variables of more than 256 values: the explicit engine (one byte per variable) says
-UNKNOWN and why, the smt engine decides, and `auto` answers through it; a huge but legal
-model is never a crash."""
+"""Variables of more than 256 values: every engine decides (the explicit engine encodes
+such a variable in two bytes); a huge but legal model is never a crash."""
 
 from pathlib import Path
 
@@ -30,14 +29,8 @@ def _check(spec, engine, capsys):
     return code, capsys.readouterr().out
 
 
-def test_the_explicit_engine_is_unknown_on_a_variable_wider_than_a_byte(wide_spec, capsys):
-    code, out = _check(wide_spec, "explicit", capsys)
-    assert code == 3
-    assert "world variable odometer takes 60001 values" in out
-
-
-@pytest.mark.parametrize("engine", ["smt", "auto"])
-def test_the_smt_engine_decides_it(wide_spec, engine, capsys):
+@pytest.mark.parametrize("engine", ["explicit", "smt", "auto"])
+def test_every_engine_decides_a_variable_wider_than_a_byte(wide_spec, engine, capsys):
     code, out = _check(wide_spec, engine, capsys)
     assert code == 0
-    assert "HOLDS     odometer_small  (safety, smt" in out
+    assert "HOLDS     odometer_small  (safety, " in out

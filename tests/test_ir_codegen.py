@@ -15,8 +15,10 @@ import itertools
 
 from hypothesis import given, settings, strategies as st
 
-from btverify.ir.codegen import compile_system, decode, encode
-from btverify.ir.expr import BOOL, EnumSort, ExprManager, IntSort, evaluate, sort_size
+from btverify.ir.codegen import compile_on_demand, compile_system, decode, encode, pack, width
+from btverify.ir.expr import (
+    BOOL, EnumSort, ExprManager, IntSort, evaluate, sort_size, substitute_all,
+)
 from btverify.ir.system import InputVar, StateVar, TransitionSystem, default_value
 
 COLOUR = EnumSort("colour", ("red", "green", "blue"))
@@ -143,3 +145,59 @@ def test_deep_chains_compile_without_recursion():
         expected = sorted((bytes([evaluate(value, {"x": x0, "y": y0, "u": b}), y0]), 0)
                           for b in (False, True))
         assert got == expected
+
+
+def _witness_step(system, labels_before, values, codes):
+    """The successor and label bits of one transition given the input codes (inputs
+    whose guard is false at their first value), or None when the constraint fails."""
+    env = dict(values)
+    for i, code in zip(system.inputs, codes):
+        env[i.name] = decode(i.sort, code) if evaluate(i.guard, env) else default_value(i.sort)
+    if not evaluate(system.input_constraint, env):
+        return None
+    new = {v.name: evaluate(system.next[v.name], env) for v in system.state_vars}
+    bits = sum(1 << j for j, label in enumerate(labels_before) if evaluate(label, env))
+    return pack([v.sort for v in system.state_vars],
+                [encode(v.sort, new[v.name]) for v in system.state_vars]), bits
+
+
+@settings(max_examples=150, deadline=None)
+@given(drawn=systems())
+def test_on_demand_successors_are_the_distinct_successors(drawn):
+    """Reading inputs on demand finds each distinct (successor, labels) once, with
+    input codes that lead to it."""
+    system, labels = drawn
+    after = {v.name: system.next[v.name] for v in system.state_vars}
+    before = substitute_all(labels, after)
+    compiled = compile_on_demand(system, before)
+    sizes = [range(sort_size(v.sort)) for v in system.state_vars]
+    for codes in itertools.product(*sizes):
+        state = bytes(codes)
+        values = {v.name: decode(v.sort, c) for v, c in zip(system.state_vars, codes)}
+        expected = sorted({(t, bits) for t, bits, _ in _reference(system, labels, values)})
+        got = compiled.successors(state, compiled.limits)
+        assert sorted((t, bits) for t, bits, _ in got) == expected
+        for t, bits, witness in got:
+            assert _witness_step(system, before, values, witness) == (t, bits)
+
+
+def test_wide_variables_take_several_bytes():
+    """A counter of 70,000 values takes three bytes of the state, little-endian."""
+    m = ExprManager()
+    wide = IntSort(-5, 69_994)
+    x = m.var("x", wide)
+    u = m.var("u", BOOL)
+    step = m.ite(u, m.ite(m.lt(x, m.const(wide.high)), m.add(x, m.const(1)), x), x)
+    system = TransitionSystem(m, (StateVar("x", wide), StateVar("b", BOOL)),
+                              (InputVar("u", BOOL, "u", m.TRUE),),
+                              {"x": m.const(-5, wide), "b": m.FALSE},
+                              {"x": step, "b": m.lt(m.const(300), x)}, m.TRUE)
+    assert width(wide) == 3
+    for make in (compile_system, compile_on_demand):
+        compiled = make(system)
+        state = compiled.encode_state({"x": 1000, "b": False})
+        assert len(state) == 4
+        got = {compiled.decode_state(item[0])["x"]
+               for item in compiled.successors(state, compiled.limits)}
+        assert got == {1000, 1001}
+        assert compiled.decode_state(compiled.initial_states()[0]) == {"x": -5, "b": False}

@@ -1,19 +1,17 @@
 """The explicit-state engine: exhaustive exploration of the reachable states.
 
-A query is explored as the product of three parts, each a generated Python function
-(`btverify.ir.codegen`):
-
-* the *core*: the cone of influence (`btverify.ir.coi`) of the query's labels and
-  monitor updates in the system. Its successor function is the costly part; it depends
-  on the system and the kept variables only, so a `Session` keeps it, and the distinct
-  successors (with the input codes of one transition to each) of every core state it
-  expanded, for the next query over the same slice;
-* the *observer*: a system without inputs over the core variables (fixed) and the
-  monitor variables, whose one successor of `new core state + monitors before` is
-  `new core state + monitors after`, with the labels evaluated on it: `bad` for safety,
-  the automaton's edge guards then the fairness expressions for Büchi;
-* for Büchi, the automaton: one byte appended to the state, starting in a pre-initial
-  state, paired with every edge out of the automaton state whose guard label is set.
+A query is explored on the cone of influence (`btverify.ir.coi`) of its labels and
+monitor updates. Its state variables are split (`_Core`) into *drivers*, which the
+next tick reads, and *outputs* (observations of the tick that only the labels and
+monitors read); a search state is the drivers and the monitors (for Büchi, followed by
+the fairness bits and one byte of automaton state, starting in a pre-initial state and
+paired with every edge out of it whose guard label is set). One generated function
+(`btverify.ir.codegen.compile_on_demand`) gives the distinct successors of a search
+state, the label bits of each (`bad` for safety; the automaton's edge guards then the
+fairness expressions for Büchi) and the input codes of one transition to it; it reads
+the inputs on demand, so an input the query does not need in a state (a sensor sample
+no label reads there) is not enumerated. Nothing is kept across the queries of a
+`Session`.
 
 Safety: breadth-first search gives a shortest path to a `bad` state. Büchi: a product
 state's *marks* are the accepting sets of its automaton state and the fairness
@@ -23,11 +21,11 @@ that is non-trivial and carries every mark yields a lasso: a shortest path to it
 a cycle through each mark.
 
 Counterexamples are rebuilt on the full system (`btverify.engines.rebuild`), so traces
-show every variable and every input that mattered. States are `bytes`, one byte per kept
-variable (a query over a variable of more than 256 values, or an automaton of more than
-255 states, is UNKNOWN here, for the smt engine). Reaching `Limits` gives UNKNOWN; the
-deadline is also checked inside the enumeration of a state's inputs and while a
-counterexample is rebuilt.
+show every variable and every input that mattered. States are `bytes`, each kept
+variable in as many bytes as its values need (`btverify.ir.codegen`), the automaton
+state in one byte (an automaton of more than 255 states is UNKNOWN here, for the smt
+engine). Reaching `Limits` gives UNKNOWN; the deadline is also checked inside the
+enumeration of a state's inputs and while a counterexample is rebuilt.
 """
 
 from __future__ import annotations
@@ -44,19 +42,16 @@ from btverify.engines import (
 from btverify.engines.rebuild import RebuildTimeout, SliceMove, rebuild
 from btverify.errors import InternalError
 from btverify.ir.codegen import (
-    BYTE_VALUES, CompiledSystem, DeadlineReached, compile_system, decode, fits_in_bytes,
+    DeadlineReached, compile_on_demand, compile_system, decode, state_bytes, unpack,
 )
 from btverify.ir.coi import Slice, cone_of_influence
-from btverify.ir.expr import Expr, sort_size
+from btverify.ir.expr import Expr, evaluate_all, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
 _PROGRESS_EVERY_S = 1.0
 
 _METHOD = {True: "breadth-first search", False: "strongly connected components"}
 
-_CACHED_TRANSITIONS = 2_000_000
-"""At most this many core transitions are kept in a session (beyond, successors are
-computed again when needed)."""
 
 
 class _Budget:
@@ -96,9 +91,11 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     else:
         raise TypeError(f"not a query: {query!r}")
     budget = _Budget(limits, progress)
-    session = session or Session()
     updates = [query.monitor_next[v.name] for v in query.monitor]
-    cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+    cut = cone_of_influence(query.system, labels + updates)
+    on_demand = _free_choices(cut.system) > _ON_DEMAND_FROM
+    if not on_demand:
+        cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
     result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
                           slice=SliceSummary.of(cut))
     too_large = _too_large(cut, query, product, limits)
@@ -106,10 +103,17 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
         result.verdict, result.reason = Verdict.UNKNOWN, too_large
         result.seconds = budget.seconds
         return result
-    core = _core(session, query.system, cut)
-    core.deadline = budget.deadline
-    observer = _observer(cut, core, query.monitor, query.monitor_init, len(labels))
-    search = _Search(core, observer, budget)
+    targets = list(cut.targets)
+    if on_demand:
+        core = _Core(cut.system)
+        successors = _OnDemand(core, query.monitor, query.monitor_init,
+                               targets[len(labels):], targets[:len(labels)], budget.deadline)
+    else:
+        core = _core(session or Session(), query.system, cut)
+        core.deadline = budget.deadline
+        successors = _Enumerated(core, query.monitor, query.monitor_init,
+                                 targets[len(labels):], targets[:len(labels)])
+    search = _Search(core, successors, budget)
     try:
         _search(query, core, search, product, budget, result)
     except (DeadlineReached, RebuildTimeout):
@@ -138,27 +142,21 @@ def _search(query: Query, core: "_Core", search: "_Search", product, budget: _Bu
     if path is not None:
         result.trace_init, result.trace, result.loop_start = rebuild(
             query.system, core.system, core.decode(path[0][:core.width]),
-            _slice_moves(core, steps), loop_start, budget.deadline)
+            steps, loop_start, budget.deadline)
         result.verdict = Verdict.VIOLATED
 
 
 _MAX_INITIAL_STATES = 1_000_000
+_AUTOMATON_STATES = 255
+"""Most automaton states: one byte holds them and the pre-initial state."""
 
 
 def _too_large(cut: Slice, query: Query, product, limits: Limits) -> str:
-    """Why the explicit engine cannot take this query ("" when it can): it encodes a
-    state in one byte per variable (and the automaton state in one byte), and it
-    enumerates the initial states."""
-    wide = fits_in_bytes(cut.system)
-    if wide is None:
-        wide = next((v for v in query.monitor if sort_size(v.sort) > BYTE_VALUES), None)
-    if wide is not None:
-        return (f"{wide.label or wide.name} takes {sort_size(wide.sort)} values; the "
-                f"explicit engine encodes each variable in one byte (at most {BYTE_VALUES} "
-                "values): the smt engine can check this property")
-    if product is not None and product.pre >= BYTE_VALUES:
+    """Why the explicit engine cannot take this query ("" when it can): it encodes the
+    automaton state in one byte, and it enumerates the initial states."""
+    if product is not None and product.pre > _AUTOMATON_STATES:
         return (f"the property's automaton has {product.pre} states; the explicit engine "
-                f"encodes the automaton state in one byte (at most {BYTE_VALUES - 1})")
+                f"encodes the automaton state in one byte (at most {_AUTOMATON_STATES})")
     initial = 1
     for v in cut.system.state_vars:
         if v.name not in cut.system.init:
@@ -172,16 +170,11 @@ def _too_large(cut: Slice, query: Query, product, limits: Limits) -> str:
 # --------------------------------------------------------------------------- parts
 
 class _Core:
-    """The generated successor function of a slice, and the distinct successors of the
-    states expanded so far.
-
-    The slice's state variables are split into *drivers*, read by some next-state
+    """The slice's state variables split into *drivers*, read by some next-state
     function, guard or constraint of the slice, and *outputs*, read only by the
-    queries' labels and monitors (observations of the tick: a sensor sample, a node
-    started). A core state holds the drivers only: two states that differ in outputs
-    alone have the same successors. `successors(state)` lists (next drivers and
-    outputs, input codes, active inputs) of one transition to each distinct successor;
-    `system` orders the drivers first."""
+    query's labels and monitors (observations of the tick: a sensor sample, a node
+    started). A search state holds the drivers only: two states that differ in outputs
+    alone have the same successors. `system` is the slice with the drivers first."""
 
     def __init__(self, cut: TransitionSystem):
         read = cut.input_constraint.support
@@ -193,37 +186,112 @@ class _Core:
         outputs = tuple(v for v in cut.state_vars if v not in drivers)
         self.system = TransitionSystem(cut.manager, drivers + outputs, cut.inputs, cut.init,
                                        cut.next, cut.input_constraint)
-        self.drivers = TransitionSystem(
-            cut.manager, drivers, cut.inputs, {k: e for k, e in cut.init.items()
-                                               if self.system.declaration(k) in drivers},
-            {v.name: cut.var(v.name) for v in drivers}, cut.manager.TRUE)
-        self.width = len(drivers)
+        self.drivers = drivers
+        self.width = state_bytes([v.sort for v in drivers])
+
+    def decode(self, state: bytes) -> dict:
+        """The drivers of a search state, by name."""
+        return {v.name: decode(v.sort, c)
+                for v, c in zip(self.drivers, unpack([v.sort for v in self.drivers], state))}
+
+    def move(self, state: bytes, codes: tuple) -> SliceMove:
+        """The transition of the slice from a search state with these input codes (an
+        input whose guard is false at code 0, its first value)."""
+        values = self.decode(state)
+        chosen = {i.name: decode(i.sort, c) for i, c in zip(self.system.inputs, codes)}
+        values.update(chosen)
+        variables = self.system.state_vars
+        after = evaluate_all([self.system.next[v.name] for v in variables], values)
+        return SliceMove(chosen, {v.name: a for v, a in zip(variables, after)})
+
+
+_ON_DEMAND_FROM = 64
+"""Queries whose always-active inputs (guard true) take more valuations than this are
+searched with inputs read on demand (`_OnDemand`); the others enumerate their inputs
+(`_Enumerated`), whose evaluation reuses what the earlier inputs computed and whose
+core successors a `Session` shares between queries."""
+
+
+def _free_choices(cut: TransitionSystem) -> int:
+    """The valuations of the inputs of `cut` whose guard is true."""
+    count = 1
+    for i in cut.inputs:
+        if i.guard.is_true:
+            count *= sort_size(i.sort)
+    return count
+
+
+class _OnDemand:
+    """Successors of search states (drivers then monitors) by one on-demand function
+    (`compile_on_demand`): each distinct successor with the bits of `labels` (over
+    the slice's variables and the monitors after the tick) and the input codes of one
+    transition to it."""
+
+    def __init__(self, core: _Core, monitor: tuple[StateVar, ...], monitor_init,
+                 updates: list[Expr], labels: list[Expr], deadline: float | None):
+        system = core.system
+        m = system.manager
+        after = {v.name: system.next[v.name] for v in system.state_vars}
+        monitors_after = substitute_all(updates, after)
+        after.update((v.name, e) for v, e in zip(monitor, monitors_after))
+        nexts = {v.name: system.next[v.name] for v in core.drivers}
+        nexts.update((v.name, e) for v, e in zip(monitor, monitors_after))
+        init = {v.name: system.init[v.name] for v in core.drivers if v.name in system.init}
+        search = TransitionSystem(m, core.drivers + tuple(monitor), system.inputs,
+                                  {**init, **monitor_init}, nexts, system.input_constraint)
+        self.compiled = compile_on_demand(search, substitute_all(labels, after))
+        self.core = core
+        self.deadline = deadline
+
+    def initial_states(self) -> list[bytes]:
+        return self.compiled.initial_states()
+
+    def observed(self, state: bytes) -> list[tuple[bytes, int]]:
+        compiled = self.compiled
+        return [(u, bits) for u, bits, _ in
+                compiled.successors(state, compiled.limits, self.deadline)]
+
+    def moves(self, here: bytes, there: bytes):
+        """The (move of the slice, label bits) of transitions from `here` to `there`."""
+        compiled = self.compiled
+        for u, bits, codes in compiled.successors(here, compiled.limits, self.deadline):
+            if u == there:
+                yield self.core.move(here[:self.core.width], codes), bits
+
+
+class _CoreSuccessors(_Core):
+    """A `_Core` with the generated enumeration of its slice's successors, and the
+    distinct successors (next drivers and outputs, input codes) of the states expanded
+    so far, kept for the session's next query over the same slice."""
+
+    def __init__(self, cut: TransitionSystem):
+        super().__init__(cut)
         self.compiled = compile_system(self.system)
-        self._pad = bytes(len(outputs))
-        self.known: dict[bytes, list[tuple[bytes, tuple, tuple]]] = {}
+        self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
+        self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
         self.cached = 0
         self.deadline: float | None = None
 
-    def successors(self, state: bytes) -> list[tuple[bytes, tuple, tuple]]:
+    def successors(self, state: bytes) -> list[tuple[bytes, tuple]]:
         known = self.known.get(state)
         if known is not None:
             return known
-        distinct: dict[bytes, tuple[bytes, tuple, tuple]] = {}
+        distinct: dict[bytes, tuple[bytes, tuple]] = {}
         compiled = self.compiled
-        for t, _bits, codes, active in compiled.successors(state + self._pad, compiled.limits,
-                                                           self.deadline):
+        for t, _bits, codes, _active in compiled.successors(
+                state + self._pad, compiled.limits, self.deadline):
             if t not in distinct:
-                distinct[t] = (t, codes, active)
+                distinct[t] = (t, codes)
         known = list(distinct.values())
         if self.cached < _CACHED_TRANSITIONS:
             self.known[state] = known
             self.cached += len(known)
         return known
 
-    def decode(self, state: bytes) -> dict:
-        """The drivers of a core state, by name."""
-        return {v.name: decode(v.sort, c)
-                for v, c in zip(self.drivers.state_vars, state)}
+
+_CACHED_TRANSITIONS = 2_000_000
+"""At most this many core transitions are kept in a session (beyond, successors are
+computed again when needed)."""
 
 
 def _targets(query: Query) -> list[Expr]:
@@ -235,37 +303,68 @@ def _targets(query: Query) -> list[Expr]:
     return labels + list(query.monitor_next.values())
 
 
-def _shared(session: Session, query: Query) -> list[Expr]:
+def _shared(session: Session | None, query: Query) -> list[Expr]:
     """The targets of the session's queries over the system of `query`."""
+    if session is None:
+        return []
     return [t for other in session.queries if other.system is query.system
             for t in _targets(other)]
 
 
-def _core(session: Session, system: TransitionSystem, cut: Slice) -> _Core:
+def _core(session: Session, system: TransitionSystem, cut: Slice) -> _CoreSuccessors:
     """The session's core of `cut` (a slice of `system`), made on first use."""
     cores = session.store.setdefault("explicit cores", {})
     key = (id(system), tuple(v.name for v in cut.system.state_vars),
            tuple(i.name for i in cut.system.inputs))
     entry = cores.get(key)
     if entry is None or entry[0] is not system:
-        entry = cores[key] = (system, _Core(cut.system))
+        entry = cores[key] = (system, _CoreSuccessors(cut.system))
     return entry[1]
 
 
-def _observer(cut: Slice, core: _Core, monitor: tuple[StateVar, ...], monitor_init,
-              labels: int) -> CompiledSystem:
-    """The observer of a query (see the module docstring): `cut.targets` holds its
-    `labels` label expressions, then the monitor updates, over the slice's variables
-    after the tick and the monitors before it. Its states are the core's drivers and
-    outputs, then the monitors."""
-    core = core.system
-    m = core.manager
-    nexts = {v.name: m.var(v.name, v.sort) for v in core.state_vars}
-    for v, update in zip(monitor, cut.targets[labels:]):
-        nexts[v.name] = update
-    system = TransitionSystem(m, core.state_vars + tuple(monitor), (),
-                              {**core.init, **monitor_init}, nexts, m.TRUE)
-    return compile_system(system, cut.targets[:labels])
+class _Enumerated:
+    """Successors of search states by the core's enumeration, each core successor
+    passed through the *observer*: a system without inputs over the core variables
+    (fixed) and the monitors, whose one successor of `new core state + monitors
+    before` is `new core state + monitors after`, with the labels evaluated on it."""
+
+    def __init__(self, core: _CoreSuccessors, monitor: tuple[StateVar, ...], monitor_init,
+                 updates: list[Expr], labels: list[Expr]):
+        system = core.system
+        m = system.manager
+        nexts = {v.name: m.var(v.name, v.sort) for v in system.state_vars}
+        nexts.update((v.name, update) for v, update in zip(monitor, updates))
+        observer = TransitionSystem(m, system.state_vars + tuple(monitor), (),
+                                    {**system.init, **monitor_init}, nexts, m.TRUE)
+        self.observer = compile_system(observer, labels)
+        self.core = core
+        self.outputs = state_bytes([v.sort for v in system.state_vars])
+
+    def initial_states(self) -> list[bytes]:
+        width, outputs = self.core.width, self.outputs
+        return list(dict.fromkeys(s[:width] + s[outputs:]
+                                  for s in self.observer.initial_states()))
+
+    def observed(self, state: bytes) -> list[tuple[bytes, int]]:
+        width, outputs, observe = self.core.width, self.outputs, self.observer.successors
+        monitors = state[width:]
+        out = []
+        for t, _codes in self.core.successors(state[:width]):
+            u, bits, _, _ = observe(t + monitors, ())[0]
+            out.append((u[:width] + u[outputs:], bits))
+        return out
+
+    def moves(self, here: bytes, there: bytes):
+        """The (move of the slice, label bits) of transitions from `here` to `there`."""
+        width, outputs, observe = self.core.width, self.outputs, self.observer.successors
+        monitors = here[width:]
+        decode_state = self.core.compiled.decode_state
+        inputs = self.core.system.inputs
+        for t, codes in self.core.successors(here[:width]):
+            u, bits, _, _ = observe(t + monitors, ())[0]
+            if u[:width] + u[outputs:] == there:
+                yield SliceMove({i.name: decode(i.sort, c) for i, c in zip(inputs, codes)},
+                                decode_state(t)), bits
 
 
 @dataclass(frozen=True)
@@ -311,14 +410,13 @@ def _product(automaton: Automaton, fairness: int) -> _Product:
 # --------------------------------------------------------------------------- search
 
 class _Search:
-    """One query's exploration: product states are core state + monitors (+ automaton
-    state), successors the core's, each passed through the observer."""
+    """One query's exploration: search states are drivers + monitors (+ for Büchi the
+    fairness bits and the automaton state), successors those of `successors`."""
 
-    def __init__(self, core: _Core, observer: CompiledSystem, budget: _Budget):
+    def __init__(self, core: _Core, successors, budget: _Budget):
         self.core = core
-        self.observer = observer
+        self.successors = successors
         self.width = core.width
-        self.outputs = len(core.system.state_vars)
         self.budget = budget
         self.all_labels = 1
         self.states = 0
@@ -330,36 +428,23 @@ class _Search:
         return float(sys.getsizeof(self.sample)) if self.sample is not None else 0.0
 
     def _observed(self, state: bytes) -> list[tuple[bytes, int]]:
-        """The successors of a state (core drivers + monitors): each core successor's
-        drivers with the monitors updated, and its label bits."""
-        width, outputs, observe = self.width, self.outputs, self.observer.successors
-        monitors = state[width:]
-        out = []
-        for t, _codes, _active in self.core.successors(state[:width]):
-            u, bits, _, _ = observe(t + monitors, ())[0]
-            out.append((u[:width] + u[outputs:], bits))
-        return out
+        """The distinct successors of a search state (drivers + monitors), each with
+        its label bits."""
+        return self.successors.observed(state)
 
     def _moves(self, here: bytes, there: bytes):
-        """The core transitions (next drivers and outputs, codes, active) from observed
-        state `here` to observed state `there`, each with its label bits."""
-        width, outputs, observe = self.width, self.outputs, self.observer.successors
-        monitors = here[width:]
-        for move in self.core.successors(here[:width]):
-            u, bits, _, _ = observe(move[0] + monitors, ())[0]
-            if u[:width] + u[outputs:] == there:
-                yield move, bits
+        return self.successors.moves(here, there)
 
-    def safety_steps(self, path: list[bytes]) -> list[tuple]:
-        """A core transition for each step of a path found by `reach_bad`, the last
+    def safety_steps(self, path: list[bytes]) -> list[SliceMove]:
+        """A move of the slice for each step of a path found by `reach_bad`, the last
         one labelled."""
         last = len(path) - 2
         return [next(move for move, bits in self._moves(here, there) if bits or k < last)
                 for k, (here, there) in enumerate(zip(path, path[1:]))]
 
-    def lasso_steps(self, path: list[bytes], product: _Product) -> list[tuple]:
-        """A core transition for each step of a lasso found by `fair_lasso`: to the
-        next product state's observed state and fairness bits, along an automaton edge
+    def lasso_steps(self, path: list[bytes], product: _Product) -> list[SliceMove]:
+        """A move of the slice for each step of a lasso found by `fair_lasso`: to the
+        next product state's search state and fairness bits, along an automaton edge
         whose guard it sets."""
         guard_count = len(product.guards)
         fair_width = (product.fairness + 7) // 8
@@ -375,9 +460,7 @@ class _Search:
         return steps
 
     def _initial(self) -> list[bytes]:
-        outputs = self.outputs
-        return list(dict.fromkeys(s[:self.width] + s[outputs:]
-                                  for s in self.observer.initial_states()))
+        return self.successors.initial_states()
 
     def reach_bad(self) -> list[bytes] | None:
         """Breadth-first: a shortest path (initial state first) whose last transition
@@ -577,13 +660,3 @@ def _tarjan(edges: list[list[int]]):
                     if w == v:
                         break
                 yield component
-
-
-# --------------------------------------------------------------------------- traces
-
-def _slice_moves(core: _Core, moves: list[tuple]) -> list[SliceMove]:
-    """The core transitions of a path as moves of the slice."""
-    compiled = core.compiled
-    inputs = compiled.system.inputs
-    return [SliceMove({i.name: decode(i.sort, c) for i, c in zip(inputs, codes)},
-                      compiled.decode_state(t)) for t, codes, _active in moves]

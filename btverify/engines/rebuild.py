@@ -27,8 +27,8 @@ from typing import Mapping
 
 from btverify.engines import Step
 from btverify.errors import InternalError
-from btverify.ir.codegen import CompiledSystem, compile_system, fits_in_bytes
-from btverify.ir.expr import BOOL, Expr, Op, evaluate_all
+from btverify.ir.codegen import CompiledSystem, compile_system
+from btverify.ir.expr import BOOL, Expr, Op
 from btverify.ir.system import StateVar, TransitionSystem, default_value
 
 _CHECK = "rebuild check"
@@ -103,25 +103,16 @@ class _Follower:
         conjuncts = constraint.args if constraint.op is Op.AND else (constraint,)
         self.checks = [c for c in conjuncts if c.support & ~inside]
         exprs = [i.guard for i in self.inputs] + self.checks
-        self.wide = fits_in_bytes(full) is not None
-        self.completion = None if self.wide else _completion(full, self.outside, exprs)
-        self.exprs = [full.next[v.name] for v in self.outside] + exprs
+        self.completion = _completion(full, self.outside, exprs)
         self.held = {i.name: default_value(i.sort) for i in self.dropped}
         self.held.update((f"{_CHECK} {k}", False) for k in range(len(exprs)))
         self.enumeration = _FullSteps(full, kept)
 
     def _results(self, assignment: dict) -> dict:
-        """The completion's values (see `_completion`) on a state and inputs: generated
-        code, or for a system wider than one byte per variable the reference
-        evaluator."""
-        if not self.wide:
-            completion = self.completion
-            return completion.decode_state(completion.successors(
-                completion.encode_state(assignment), ())[0][0])
-        values = evaluate_all(self.exprs, assignment)
-        names = [v.name for v in self.outside] + \
-            [f"{_CHECK} {k}" for k in range(len(self.exprs) - len(self.outside))]
-        return dict(zip(names, values))
+        """The completion's values (see `_completion`) on a state and inputs."""
+        completion = self.completion
+        return completion.decode_state(completion.successors(
+            completion.encode_state(assignment), ())[0][0])
 
     def __call__(self, values: dict, move: SliceMove) -> tuple[dict, dict]:
         chosen = {i.name: move.chosen[i.name] for i in self.kept.inputs}
@@ -164,9 +155,6 @@ class _FullSteps:
         self.compiled: CompiledSystem | None = None
 
     def follow(self, values: dict, wanted: Mapping[str, object]) -> tuple[dict, dict]:
-        if fits_in_bytes(self.full) is not None:
-            raise InternalError("counterexample: a dropped constraint fails on a system "
-                                "too wide to enumerate")
         if self.compiled is None:
             self.compiled = compile_system(self.full, lazy=True)
         compiled = self.compiled

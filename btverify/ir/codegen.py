@@ -6,10 +6,10 @@ turned into one generated function instead of being interpreted node by node:
     successors(state: bytes, limits: list[int], deadline: float | None = None)
         -> list[tuple[bytes, int, tuple[int, ...], tuple[bool, ...]]]
 
-A state is a `bytes` object, one byte per state variable: a Bool is 0/1, an Int its
-value minus its lower bound, an Enum the index of its value. The caller makes sure every
-sort has at most `BYTE_VALUES` values (`fits_in_bytes`); the explicit engine owns that
-rule. `deadline` (a `time.perf_counter()` value) bounds the enumeration of the inputs:
+A state is a `bytes` object: a Bool is 0/1, an Int its value minus its lower bound, an
+Enum the index of its value, each *code* in `width(sort)` bytes, little-endian (one byte
+for a sort of at most 256 values, the common case, two up to 65,536, and so on), the
+variables one after the other. `deadline` (a `time.perf_counter()` value) bounds the enumeration of the inputs:
 past it, `DeadlineReached` is raised (checked every `_CHECK_EVERY` valuations). The function returns each successor with a bit mask of `labels`
 (boolean expressions over the state variables, evaluated on the successor), the code of
 every input in the transition, and for every input whether it was active (its guard
@@ -84,6 +84,31 @@ def encode(sort: Sort, value) -> int:
     return sort.index(value)
 
 
+def width(sort: Sort) -> int:
+    """The bytes of one code of `sort` in a state."""
+    return max(1, ((sort_size(sort) - 1).bit_length() + 7) // 8)
+
+
+def pack(sorts: Sequence[Sort], codes: Sequence[int]) -> bytes:
+    """The state of these codes."""
+    return b"".join(c.to_bytes(width(s), "little") for s, c in zip(sorts, codes))
+
+
+def unpack(sorts: Sequence[Sort], state: bytes) -> list[int]:
+    """The codes of a state (or of its first variables, for a longer `state`)."""
+    codes, at = [], 0
+    for s in sorts:
+        w = width(s)
+        codes.append(int.from_bytes(state[at:at + w], "little"))
+        at += w
+    return codes
+
+
+def state_bytes(sorts: Sequence[Sort]) -> int:
+    """The bytes of a state of variables of these sorts."""
+    return sum(width(s) for s in sorts)
+
+
 def decode(sort: Sort, code: int):
     if isinstance(sort, BoolSort):
         return bool(code)
@@ -115,15 +140,20 @@ class CompiledSystem:
         for v in self.system.state_vars:
             init = self.system.init.get(v.name)
             codes = [encode(v.sort, init.value)] if init is not None else \
-                list(range(sort_size(v.sort)))
-            states = [s + bytes([c]) for s in states for c in codes]
+                range(sort_size(v.sort))
+            w = width(v.sort)
+            states = [s + c.to_bytes(w, "little") for s in states for c in codes]
         return states
 
     def encode_state(self, values) -> bytes:
-        return bytes(encode(v.sort, values[v.name]) for v in self.system.state_vars)
+        variables = self.system.state_vars
+        return pack([v.sort for v in variables],
+                    [encode(v.sort, values[v.name]) for v in variables])
 
     def decode_state(self, state: bytes) -> dict:
-        return {v.name: decode(v.sort, c) for v, c in zip(self.system.state_vars, state)}
+        variables = self.system.state_vars
+        return {v.name: decode(v.sort, c)
+                for v, c in zip(variables, unpack([v.sort for v in variables], state))}
 
     def decode_inputs(self, codes: Sequence[int], active: Sequence[bool]) -> dict:
         """The active inputs of one transition, by name."""
@@ -131,20 +161,11 @@ class CompiledSystem:
                 for i, code, on in zip(self.system.inputs, codes, active) if on}
 
 
-BYTE_VALUES = 256
 _CHECK_EVERY = 1024
 
 
 class DeadlineReached(Exception):
     """The deadline given to a successor function passed during its enumeration."""
-
-
-def fits_in_bytes(system: TransitionSystem):
-    """The first variable of `system` with more than `BYTE_VALUES` values, or None."""
-    for v in list(system.state_vars) + list(system.inputs):
-        if sort_size(v.sort) > BYTE_VALUES:
-            return v
-    return None
 
 
 def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
@@ -247,7 +268,7 @@ class _Generator:
             if node.uid in built:
                 continue
             parts, height = [], 0
-            for a in node.args:
+            for a in self.arranged(node):
                 if self.is_leaf(a):
                     parts.append(self.ref(a))
                     continue
@@ -260,6 +281,10 @@ class _Generator:
                 height = max(height, h)
             built[node.uid] = (_OPERATIONS[node.op](parts), height + 1)
         return built[top.uid][0]
+
+    def arranged(self, node: Expr) -> tuple[Expr, ...]:
+        """The arguments of `node` in the order its code evaluates them."""
+        return node.args
 
     # ---- the function
     def source(self) -> str:
@@ -296,7 +321,8 @@ class _Generator:
                 lines += [f"                if not {self.ref(c)}:",
                           f"                    top = {k}",
                           "                    break"]
-        lines += ["            " + self.emit(), "            break"]
+        lines += ["            " + line for line in self.emit()]
+        lines.append("            break")
         lines += ["        " + line for line in _ODOMETER.format(done=done, every=_CHECK_EVERY).splitlines()]
         return "\n".join(lines) + "\n"
 
@@ -306,11 +332,19 @@ class _Generator:
         variables = self.system.state_vars
         if not variables:
             return []
-        out = ["    " + "".join(f"s{k}, " for k in range(len(variables))) + "= state"]
+        names = []
+        for k, v in enumerate(variables):
+            w = width(v.sort)
+            names += [f"s{k}"] if w == 1 else [f"s{k}_{b}" for b in range(w)]
+        out = ["    " + "".join(f"{n}, " for n in names) + "= state"]
         read = {node.value for node in self.order if node.op is Op.VAR}
         for k, v in enumerate(variables):
             if v.name not in read:
                 continue
+            w = width(v.sort)
+            if w > 1:
+                out.append(f"    s{k} = " + " | ".join(
+                    f"s{k}_{b}" if b == 0 else f"s{k}_{b} << {8 * b}" for b in range(w)))
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
                 out.append(f"    s{k} = s{k} + {v.sort.low}")
             elif isinstance(v.sort, BoolSort):
@@ -336,19 +370,31 @@ class _Generator:
         g = self.ref(guard)
         return [f"{pad}act[{k}] = {g}", f"{pad}i{k} = ({value}) if {g} else {default}"]
 
-    def emit(self) -> str:
+    def emit(self) -> list[str]:
         """Append (or yield) the successor: its bytes, its label bits, the input codes
         and which inputs were active."""
-        packed = []
-        for v, nxt in zip(self.system.state_vars, self.nexts):
+        lines, state, bits = self.packed()
+        item = f"{state}, {bits}, tuple(ch), tuple(act)"
+        return lines + [f"yield {item}" if self.lazy else f"out.append(({item}))"]
+
+    def packed(self) -> tuple[list[str], str, str]:
+        """The lines computing the wide codes of the successor, the code of its bytes
+        and the code of its label bits."""
+        lines, packed = [], []
+        for k, (v, nxt) in enumerate(zip(self.system.state_vars, self.nexts)):
             value = self.ref(nxt)
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
                 value = f"{value} - {v.sort.low}"
-            packed.append(value + ", ")
+            w = width(v.sort)
+            if w == 1:
+                packed.append(value + ", ")
+                continue
+            lines.append(f"w{k} = {value}")
+            packed += [f"w{k} & 255, " if b == 0 else f"w{k} >> {8 * b} & 255, "
+                       for b in range(w)]
         bits = " | ".join(f"({1 << j} if {self.ref(label)} else 0)"
                           for j, label in enumerate(self.labels)) or "0"
-        item = f"bytes(({''.join(packed)})), {bits}, tuple(ch), tuple(act)"
-        return f"yield {item}" if self.lazy else f"out.append(({item}))"
+        return lines, f"bytes(({''.join(packed)}))", bits
 
 
 _OPERATIONS = {
@@ -382,3 +428,173 @@ else:
 start = k"""
 """Advance the choices from input `top` down (see the module docstring); `done` ends
 the function when every choice has been made."""
+
+
+def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()
+                      ) -> CompiledSystem:
+    """The successor function of `system` that reads each input on demand:
+
+        successors(state, limits, deadline=None) -> list[tuple[bytes, int, tuple[int, ...]]]
+
+    lists each distinct (successor, bit mask of `labels`) once, with the input codes of
+    one transition to it. `labels` are over the state *before* the tick and the inputs
+    (not substituted, unlike `compile_system`'s).
+
+    The inputs are enumerated as a decision tree: the function is evaluated with the
+    inputs read so far held at their codes, and an input not held yet is, at its first
+    read, held at code 0 (when its guard holds; otherwise it is its first value, not a
+    choice). After each evaluation the last held input that can still grow grows and
+    the ones held after it are released. Evaluation is a function of the values read,
+    so every valuation of the inputs extends exactly one evaluated path: every
+    successor is found, and an input that no value of the current path reads (a sensor
+    whose reading the property ignores in this state) is never branched on; it is at
+    code 0 in the transition returned. A constraint conjunct that fails rejects every
+    extension of the path read so far."""
+    source = _OnDemand(system, list(labels)).source()
+    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
+                       "take": _take}
+    exec(compile(source, "<btverify on-demand successors>", "exec"), namespace)
+    limits = [sort_size(i.sort) - 1 for i in system.inputs]
+    return CompiledSystem(system, namespace["successors"], limits, source)
+
+
+_COPIED_SIZE = 3
+"""Most operators of an input-level node copied into its users (see `_copied`)."""
+
+
+def _take(trail: list, held: list, k: int) -> None:
+    """Hold input k (at its current code, 0)."""
+    held[k] = True
+    trail.append(k)
+
+
+class _OnDemand(_Generator):
+    """`compile_on_demand`'s code: the state-level values once, then per evaluated
+    path every input-level local in order (guards first), each input read through
+    `_read`. All input levels are one level: only nodes with several users and roots
+    become locals, the rest stays inlined in lazy `and`, `or`, `ite`."""
+
+    def __init__(self, system: TransitionSystem, labels: list[Expr]):
+        super().__init__(system, labels, lazy=False)
+        self.inputs = {system.manager.var(i.name, i.sort).uid: k
+                       for k, i in enumerate(system.inputs)}
+        self.level = {uid: min(level, 0) for uid, level in self.level.items()}
+        roots = self.guards + self.constraint + self.nexts + labels
+        self.order = postorder(roots)
+        self.local = self._locals(roots) - self._copied(roots)
+
+    def _copied(self, roots: list[Expr]) -> set[int]:
+        """Input-level nodes small enough to be copied into each of their users rather
+        than computed into a local (which would read their inputs on every path)."""
+        size: dict[int, int] = {}
+        copied: set[int] = set()
+        root_ids = {r.uid for r in roots}
+        for node in self.order:
+            if node.op is Op.CONST or node.op is Op.VAR:
+                size[node.uid] = 0
+                continue
+            size[node.uid] = 1 + sum(size[a.uid] for a in node.args)
+            if self.level[node.uid] != _STATE and node.uid not in root_ids \
+                    and size[node.uid] <= _COPIED_SIZE:
+                copied.add(node.uid)
+            elif node.uid in self.local:
+                size[node.uid] = 0
+        return copied
+
+    def arranged(self, node: Expr) -> tuple[Expr, ...]:
+        """`and` and `or` evaluate what reads no input first and a bare input (or its
+        negation) last, so that short-circuits spare reads."""
+        if node.op is not Op.AND and node.op is not Op.OR:
+            return node.args
+        return tuple(sorted(node.args, key=self._rank))
+
+    def _rank(self, node: Expr) -> int:
+        if self.level[node.uid] == _STATE:
+            return 0
+        bare = node.args[0] if node.op is Op.NOT else node
+        return 2 if bare.op is Op.VAR else 1
+
+    def ref(self, node: Expr) -> str:
+        k = self.inputs.get(node.uid) if node.op is Op.VAR else None
+        if k is None:
+            return super().ref(node)
+        return self._read(k)
+
+    def _read(self, k: int) -> str:
+        sort = self.system.inputs[k].sort
+        guard = self.guards[k]
+        first = repr(_runtime(sort, sort.values()[0]))
+        if guard.is_false:
+            return first
+        if isinstance(sort, IntSort) and sort.low != 0:
+            value = f"ch[{k}] + {sort.low}"
+        elif isinstance(sort, BoolSort):
+            value = f"ch[{k}] == 1"
+        else:
+            value = f"ch[{k}]"
+        take = f"(take(trail, held, {k}) or {first})"
+        if not guard.is_true:
+            take = f"({take} if {self.ref(guard)} else {first})"
+        return f"(i{k} if i{k} is not None else (i{k} := (({value}) if held[{k}] else {take})))"
+
+    def source(self) -> str:
+        inputs = self.system.inputs
+        checks = {c.uid for c in self.constraint}
+        lines = ["def successors(state, limits, deadline=None):"]
+        lines += self.unpack()
+        lines.append("    out = {}")
+        leaf: list[Expr] = []
+        for node in self.order:
+            if node.uid not in self.local:
+                continue
+            if self.level[node.uid] == _STATE:
+                self.define(node, lines, "    ")
+            else:
+                leaf.append(node)
+        for c in self.constraint:
+            if self.level[c.uid] == _STATE:
+                lines.append(f"    if not {self.ref(c)}: return []")
+        lines += [f"    ch = [0] * {len(inputs)}",
+                  f"    held = [False] * {len(inputs)}",
+                  "    trail = []",
+                  "    count = 0",
+                  "    while True:"]
+        if inputs:
+            lines.append("        " + " = ".join(f"i{k}" for k in range(len(inputs)))
+                         + " = None")
+        lines.append("        while True:")
+        pad = " " * 12
+        for node in leaf:
+            self.define(node, lines, pad)
+            if node.uid in checks:
+                lines.append(f"{pad}if not {self.ref(node)}: break")
+        for c in self.constraint:
+            if self.level[c.uid] != _STATE and c.uid not in self.local:
+                lines.append(f"{pad}if not {self.ref(c)}: break")
+        lines += [pad + line for line in self.emit()]
+        lines.append(pad + "break")
+        lines += ["        " + line for line in _BACKTRACK.format(every=_CHECK_EVERY).splitlines()]
+        return "\n".join(lines) + "\n"
+
+    def emit(self) -> list[str]:
+        lines, state, bits = self.packed()
+        return lines + [f"key = ({state}, {bits})",
+                        "if key not in out: out[key] = tuple(ch)"]
+
+
+_BACKTRACK = """\
+count += 1
+if deadline is not None and not count % {every} and clock() > deadline:
+    raise DeadlineReached()
+while trail:
+    k = trail[-1]
+    if ch[k] < limits[k]:
+        ch[k] += 1
+        break
+    ch[k] = 0
+    held[k] = False
+    trail.pop()
+else:
+    return [(u, bits, codes) for (u, bits), codes in out.items()]"""
+"""Grow the last held input that can grow, releasing the ones held after it; return
+when none can."""
