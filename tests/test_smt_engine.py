@@ -4,10 +4,13 @@
 from __future__ import annotations
 
 import pytest
+import z3
 
 from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, SafetyQuery, Verdict, check, portfolio,
 )
+from btverify.engines.smt.bmc import SafetyBmc
+from btverify.engines.smt.symbolic import symbolic
 from btverify.errors import InternalError
 from btverify.ir.expr import BOOL, ExprManager, IntSort
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
@@ -26,12 +29,19 @@ def counter(high: int, low: int = 0):
     return m, system, x
 
 
-def test_bmc_finds_a_shortest_counterexample():
+def test_the_engine_finds_a_shortest_counterexample():
     m, system, x = counter(7)
     result = check(SafetyQuery(system, m.eq(x, m.const(5))), engine="smt")
-    assert result.verdict is Verdict.VIOLATED and result.method == "bmc"
+    assert result.verdict is Verdict.VIOLATED and result.method == "reachable states"
     assert [s.state["x"] for s in result.trace] == [1, 2, 3, 4, 5]
     assert result.trace_init == {"x": 0}
+
+
+def test_bmc_finds_a_violation_at_the_first_depth_it_exists():
+    m, system, x = counter(7)
+    bmc = SafetyBmc(symbolic(SafetyQuery(system, m.eq(x, m.const(5))), "bitvec"))
+    answers = [bmc.extend() for _ in range(5)]
+    assert answers == [z3.unsat] * 4 + [z3.sat]
 
 
 def test_a_counter_far_beyond_one_byte_is_handled():

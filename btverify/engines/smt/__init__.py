@@ -20,15 +20,17 @@ import z3
 from btverify.engines import (
     BuchiQuery, EngineResult, Limits, Progress, Query, Session, SliceSummary, Verdict,
 )
-from btverify.engines.rebuild import RebuildTimeout, rebuild
+from btverify.engines.rebuild import RebuildTimeout, SliceMove, rebuild
 from btverify.engines.smt.bmc import LassoBmc, SafetyBmc
 from btverify.engines.smt.certificate import Certificate
 from btverify.engines.smt.diameter import Diameter
 from btverify.engines.smt.induction import KInduction
 from btverify.engines.smt.l2s import liveness_to_safety
 from btverify.engines.smt.pdr import spacer
+from btverify.engines.smt.reach import Reachability
 from btverify.engines.smt.symbolic import Symbolic, symbolic
 from btverify.engines.smt.trace import slice_run
+from btverify.ir.expr import IntSort
 
 ENCODING = "bitvec"
 """The encoding of finite sorts (`engines.smt.encoding`); `benchmarks/` measures both."""
@@ -42,6 +44,13 @@ _PDR_EVERY = 8
 _PDR_SLICE_S = 2.0
 """Spacer first runs after depth `_PDR_FROM`, then every `_PDR_EVERY` depths, for
 `_PDR_SLICE_S` seconds doubling each time (a Spacer that gave up is not an answer)."""
+
+
+_REACH_STATES = 20_000
+_REACH_SHARE = 0.5
+_WIDE = 16
+"""`_reachability` bounds: states found, share of the time left, and the number of
+values above which a variable is first abstracted."""
 
 
 class _Unknown(Exception):
@@ -93,8 +102,48 @@ def _answer(answer, solver_reason) -> bool:
 
 
 def _safety(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> None:
-    bmc = SafetyBmc(sym)
-    _deepen(query, sym, bmc, clock, result, "")
+    if not _reachability(query, sym, clock, result):
+        _deepen(query, sym, SafetyBmc(sym), clock, result, "")
+
+
+def _reachability(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> bool:
+    """Decide by enumerating the reachable states (`reach`), first with the integer
+    variables of more than `_WIDE` values as intervals, then exactly, within `_REACH_STATES` states and
+    `_REACH_SHARE` of the time left; False when that did not decide."""
+    left = clock.left()
+    budget = None if left is None else time.perf_counter() + _REACH_SHARE * left
+
+    def seconds_left():
+        if budget is None:
+            return None
+        return max(min(budget - time.perf_counter(), clock.left()), 0.001)
+
+    sorts = dict(sym.state)
+    wide = frozenset(n for n in sym.key
+                     if isinstance(sorts[n], IntSort) and _size(sorts[n]) > _WIDE)
+    for boxed in ([wide] if wide else []) + [frozenset()]:
+        outcome = Reachability(sym, boxed).run(_REACH_STATES, seconds_left)
+        if outcome.status == "proved":
+            method = "reachable states" + (", counters as intervals" if boxed else "")
+            _proved(result, method, {"reachable": outcome.states, "depth": outcome.depth},
+                    Certificate.inductive(sym, outcome.invariant))
+            return True
+        if outcome.status == "violated":
+            kept = sym.cut.system
+            start = {v.name: outcome.run[0][1][v.name] for v in kept.state_vars}
+            moves = [SliceMove({i.name: inputs[i.name] for i in kept.inputs},
+                               {v.name: after[v.name] for v in kept.state_vars})
+                     for inputs, after in outcome.run[1:]]
+            _violated(query, sym, start, moves, None, result, clock, "reachable states")
+            result.statistics.update(reachable=outcome.states, depth=outcome.depth)
+            return True
+        if outcome.status != "coarse":
+            return False
+    return False
+
+
+def _size(sort: IntSort) -> int:
+    return sort.high - sort.low + 1
 
 
 def _liveness(query: BuchiQuery, sym: Symbolic, clock: _Clock, result: EngineResult) -> None:
@@ -113,8 +162,11 @@ def _deepen(query: Query, safety: Symbolic, bmc, clock: _Clock, result: EngineRe
     pdr_slice = _PDR_SLICE_S
     while True:
         if _answer(bmc.extend(clock.left()), bmc.reason_unknown):
-            return _violated(query, bmc, getattr(bmc, "loop_start", None), result, clock,
-                             "lasso bmc" if prefix else "bmc")
+            start, moves = slice_run(bmc.frames, bmc.model, bmc.depth)
+            _violated(query, bmc.sym, start, moves, getattr(bmc, "loop_start", None),
+                      result, clock, "lasso bmc" if prefix else "bmc")
+            result.statistics["depth"] = bmc.depth
+            return
         depth = result.statistics["depth"] = bmc.depth
         while diameter.length < depth:
             if not _answer(diameter.extend(clock.left()), diameter.solver.reason_unknown):
@@ -143,12 +195,11 @@ def _proved(result: EngineResult, method: str, statistics: dict, certificate) ->
     result.certificate = certificate
 
 
-def _violated(query: Query, bmc, loop_start: int | None, result: EngineResult,
-              clock: _Clock, method: str) -> None:
-    start, moves = slice_run(bmc.frames, bmc.model, bmc.depth)
+def _violated(query: Query, sym: Symbolic, start: dict, moves: list[SliceMove],
+              loop_start: int | None, result: EngineResult, clock: _Clock,
+              method: str) -> None:
     left = clock.left()
     deadline = None if left is None else time.perf_counter() + left
     result.trace_init, result.trace, result.loop_start = rebuild(
-        query.system, bmc.sym.cut.system, start, moves, loop_start, deadline)
+        query.system, sym.cut.system, start, moves, loop_start, deadline)
     result.verdict, result.method = Verdict.VIOLATED, method
-    result.statistics["depth"] = bmc.depth
