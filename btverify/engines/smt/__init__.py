@@ -47,7 +47,7 @@ _PDR_SLICE_S = 2.0
 
 
 _REACH_STATES = 20_000
-_REACH_SHARE = 0.5
+_REACH_SHARE = 0.7
 _WIDE = 16
 """`_reachability` bounds: states found, share of the time left, and the number of
 values above which a variable is first abstracted."""

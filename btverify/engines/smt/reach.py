@@ -70,7 +70,9 @@ class Reachability:
         self.tracked = [n for n in sym.key if n not in wide]
         self.wide = [n for n in sym.key if n in wide]
         self.thresholds = thresholds(sym) if wide else []
-        self.solver = z3.SolverFor("QF_FD")
+        import os
+        L = os.environ.get("LOGIC", "QF_FD")
+        self.solver = z3.SimpleSolver() if L == "simple" else z3.Solver() if L == "none" else z3.SolverFor(L)
         self.solver.add(sym.trans, *sym.input_bounds(sym.inp), *sym.state_bounds(sym.nxt),
                         *sym.state_bounds(sym.cur))
         self.bad_next = z3.Bool("reach bad'")
@@ -146,7 +148,10 @@ class Reachability:
             grown = self._joined(boxes.get(successor), point)
             self.solver.add(z3.Implies(self.enumerating,
                                        z3.Not(z3.And(*self._within(sym.nxt, successor, grown)))))
-            yield successor, point, self._full(model, sym.inp), self._full(model, sym.nxt)
+            if self.wide:  # no run is rebuilt from boxes
+                yield successor, point, {}, {}
+            else:
+                yield successor, point, self._full(model, sym.inp), self._full(model, sym.nxt)
 
     def _ask(self, assumptions: list) -> bool:
         return self._check(self.solver, assumptions)
