@@ -211,7 +211,7 @@ def model_leaves(env: Environment, world: dict, oracle: Oracle,
     """Executor leaves for every model of `env`, plus havoc nodes for `ids` (custom node
     IDs without a model: leaves, or havoc controls for instances with children,
     `btverify.executor.controls.havoc`). `world` is updated in place by the effects."""
-    factory = LeafFactory()
+    factory = LeafFactory(oracle=oracle)
 
     def constructor(model: LeafModel | None):
         def build(instance: Instance, context: NodeContext):

@@ -18,8 +18,10 @@ environment, and the custom node IDs. The trees use
   variables, writes to an output port (an expression, or any value);
 * pre/post-condition attributes on any node;
 * with `cases(nav2=True)`, also the Nav2 pack (`btverify.nodes.nav2`): PipelineSequence,
-  RecoveryNode, RoundRobin, NonblockingSequence, RateController, SingleTrigger, drawn
-  as often as all builtins together.
+  RecoveryNode, RoundRobin, NonblockingSequence, RateController, SingleTrigger, the
+  decorators that take readings of the robot (DistanceController, SpeedController,
+  GoalUpdatedController, PathLongerOnApproach) and GoalUpdater (writing its goals to
+  integer and string entries), drawn as often as all builtins together.
 
 The scripts stay in the fragment where the verifier's typed abstraction and BT.CPP's
 dynamic types agree (DESIGN.md): integer entries hold integers, booleans come from
@@ -236,7 +238,8 @@ DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailu
               "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
               "SkipUnlessUpdated", "WaitValueUpdate")
 NAV2_CONTROLS = ("PipelineSequence", "RecoveryNode", "RoundRobin", "NonblockingSequence")
-NAV2_DECORATORS = ("RateController", "SingleTrigger")
+NAV2_DECORATORS = ("RateController", "SingleTrigger", "DistanceController", "SpeedController",
+                   "GoalUpdatedController", "PathLongerOnApproach", "GoalUpdater")
 
 
 def _kind(draw, builtins: tuple[str, ...], nav2: tuple[str, ...], with_nav2: bool) -> str:
@@ -368,6 +371,10 @@ def _decorator_ports(draw, kind: str):
     if kind == "RateController" and draw(st.booleans()):
         hz = draw(st.sampled_from(["20", "10", "5", "3.3", "2.5"]))
         return [("hz", hz)]
+    if kind == "GoalUpdater":
+        keys = st.sampled_from(INT_KEYS + STRING_KEYS).map(lambda k: f"{{{k}}}")
+        return [(port, draw(keys)) for port in ("output_goal", "output_goals")
+                if draw(st.booleans())]
     if kind in ("SkipUnlessUpdated", "WaitValueUpdate"):
         key = draw(st.sampled_from(WATCHED_KEYS))
         return [("entry", draw(st.sampled_from([key, f"{{{key}}}"])))]

@@ -39,7 +39,7 @@ class Executor:
                  clock: Clock | None = None, blackboard: Blackboard | None = None):
         self.tree = tree
         self.clock = clock or Clock()
-        self.runtime = Runtime(self.clock)
+        self.runtime = Runtime(self.clock, oracle=leaves.oracle if leaves else None)
         self.root_blackboard = blackboard if blackboard is not None else Blackboard()
         self.nodes: list[TreeNode] = TreeBuilder(
             tree, leaves or LeafFactory(), self.runtime, self.root_blackboard).build()

@@ -132,10 +132,14 @@ class StatefulActionNode(LeafNode):
 
 
 class LeafFactory:
-    """Node ID -> constructor `(instance, context) -> TreeNode` of a custom leaf."""
+    """Node ID -> constructor `(instance, context) -> TreeNode` of a custom leaf, and
+    the oracle (if any) that answers the nodes' nondeterministic questions (the
+    executor's `Runtime.oracle`)."""
 
-    def __init__(self, constructors: Mapping[str, LeafConstructor] | None = None):
+    def __init__(self, constructors: Mapping[str, LeafConstructor] | None = None,
+                 oracle: object | None = None):
         self._constructors: dict[str, LeafConstructor] = dict(constructors or {})
+        self.oracle = oracle
 
     def register(self, node_id: str, constructor: LeafConstructor) -> None:
         self._constructors[node_id] = constructor

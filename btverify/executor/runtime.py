@@ -1,5 +1,7 @@
-"""What every node of one running tree shares: the clock, the wake-up signal, and the
-event log the executor reads after each step.
+"""What every node of one running tree shares: the clock, the wake-up signal, the
+event log the executor reads after each step, and the oracle that answers the readings
+of the robot some Nav2 decorators take (distance travelled, speed, goal updates, path
+length: `btverify.executor.nav2.readings`), None when nothing answers them.
 
 The wake-up signal is BT.CPP's `WakeUpSignal` (include/behaviortree_cpp/utils/
 wakeup_signal.hpp): `emit` raises it and it stays raised until `consume` (the re-tick
@@ -20,6 +22,7 @@ class Runtime:
     tick_number: int = 0
     events: list[Event] = field(default_factory=list)
     wake_up_pending: bool = False
+    oracle: object | None = None
 
     def record(self, event: Event) -> None:
         self.events.append(event)

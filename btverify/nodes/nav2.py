@@ -7,10 +7,13 @@ Humble differs from main only in how a few nodes treat SKIPPED, a status BT.CPP 
 not have, except RoundRobin, whose Humble version moves on after a SUCCESS and always
 wraps around (`RoundRobinHumble`); NonblockingSequence is not in Humble.
 
+DistanceController, SpeedController, GoalUpdatedController and PathLongerOnApproach
+take readings of the robot (`btverify.executor.nav2.readings`); GoalUpdater writes the
+goal it received, any value (Humble: `output_goal` only, `GoalUpdaterHumble`).
+
 Not in these packs yet (no semantics in btverify): PersistentSequence,
-PauseResumeController, DistanceController, SpeedController, GoalUpdater,
-GoalUpdatedController, PathLongerOnApproach. A tree using them gets what a custom node
-gets (its `<TreeNodesModel>` declaration, no compiled model).
+PauseResumeController. A tree using them gets what a custom node gets (its
+`<TreeNodesModel>` declaration, no compiled model).
 """
 
 from __future__ import annotations
@@ -29,13 +32,16 @@ _PLUGINS = "nav2_behavior_tree/plugins/"
 def _entry(node_id: str, kind: NodeKind, file: str, module: str, executor: str,
            compiler: str, **fields) -> dict:
     """The fields of one Nav2 `NodeType` but its pack: `module` names both the executor
-    file (btverify/executor/nav2/) and the compiler file (btverify/compiler/nav2/)."""
+    file (btverify/executor/nav2/) and the compiler file (btverify/compiler/nav2/),
+    unless `compiler_module` names another compiler file."""
     children = (1, 1) if kind is NodeKind.DECORATOR else (1, None)
     low, high = fields.pop("children", children)
+    compiler_module = fields.pop("compiler_module", module)
     return dict(id=node_id, kind=kind, ports=fields.pop("ports", ()), min_children=low,
                 max_children=high, source=_PLUGINS + file,
                 executor=Implementation(f"btverify.executor.nav2.{module}", executor),
-                compiler=Implementation(f"btverify.compiler.nav2.{module}", compiler),
+                compiler=Implementation(f"btverify.compiler.nav2.{compiler_module}",
+                                        compiler),
                 **fields)
 
 
@@ -45,6 +51,33 @@ _RETRIES = PortSpec("number_of_retries", "input", "int", "1", "Number of retries
 _WRAP = PortSpec("wrap_around", "input", "bool", "false",
                  "Enable wrap-around to first child after last child fails")
 _HZ = PortSpec("hz", "input", "double", "10.0", "Rate")
+_GOALS = (PortSpec("goals", "input", "nav_msgs::msg::Goals", None,
+                   "Vector of navigation goals", filled=True),
+          PortSpec("goal", "input", "geometry_msgs::msg::PoseStamped", None,
+                   "Navigation goal", filled=True))
+_DISTANCE = (PortSpec("distance", "input", "double", "1.0", "Distance"),
+             PortSpec("global_frame", "input", "std::string", None, "Global frame",
+                      filled=True),
+             PortSpec("robot_base_frame", "input", "std::string", None, "Robot base frame",
+                      filled=True))
+_SPEED = (PortSpec("min_rate", "input", "double", "0.1", "Minimum rate"),
+          PortSpec("max_rate", "input", "double", "1.0", "Maximum rate"),
+          PortSpec("min_speed", "input", "double", "0.0", "Minimum speed"),
+          PortSpec("max_speed", "input", "double", "0.5", "Maximum speed")) + _GOALS
+_APPROACH = (PortSpec("path", "input", "nav_msgs::msg::Path", None, "Planned Path"),
+             PortSpec("prox_len", "input", "double", "3.0",
+                      "Proximity length (m) for the path to be longer on approach"),
+             PortSpec("length_factor", "input", "double", "2.0",
+                      "Length multiplication factor to check if the path is significantly "
+                      "longer"))
+_GOAL_IN = PortSpec("input_goal", "input", "geometry_msgs::msg::PoseStamped", None,
+                    "Original Goal")
+_GOAL_OUT = PortSpec("output_goal", "output", "geometry_msgs::msg::PoseStamped", None,
+                     "Received Goal by subscription")
+_UPDATER = (_GOAL_IN, PortSpec("input_goals", "input", "nav_msgs::msg::Goals", None,
+                               "Original Goals"),
+            _GOAL_OUT, PortSpec("output_goals", "output", "nav_msgs::msg::Goals", None,
+                                "Received Goals by subscription"))
 
 _MAIN = (
     _entry("PipelineSequence", _CONTROL, "control/pipeline_sequence.cpp",
@@ -62,12 +95,30 @@ _MAIN = (
     _entry("SingleTrigger", _DECORATOR, "decorator/single_trigger_node.cpp",
            "single_trigger", "SingleTrigger", "SINGLE_TRIGGER",
            outcomes=lambda children: children[0] | {o.FAILURE}),
+    _entry("DistanceController", _DECORATOR, "decorator/distance_controller.cpp",
+           "distance_controller", "DistanceController", "DISTANCE_CONTROLLER",
+           ports=_DISTANCE, outcomes=lambda children: children[0] | {o.RUNNING, o.FAILURE}),
+    _entry("SpeedController", _DECORATOR, "decorator/speed_controller.cpp",
+           "speed_controller", "SpeedController", "SPEED_CONTROLLER", ports=_SPEED,
+           compiler_module="goal_updated_controller",
+           outcomes=lambda children: children[0] | {o.RUNNING}),
+    _entry("GoalUpdatedController", _DECORATOR, "decorator/goal_updated_controller.cpp",
+           "goal_updated_controller", "GoalUpdatedController", "GOAL_UPDATED_CONTROLLER",
+           ports=_GOALS, outcomes=lambda children: children[0] | {o.RUNNING}),
+    _entry("PathLongerOnApproach", _DECORATOR, "decorator/path_longer_on_approach.cpp",
+           "path_longer_on_approach", "PathLongerOnApproach", "PATH_LONGER_ON_APPROACH",
+           ports=_APPROACH, outcomes=lambda children: children[0] | {o.SUCCESS}),
+    _entry("GoalUpdater", _DECORATOR, "decorator/goal_updater_node.cpp", "goal_updater",
+           "GoalUpdater", "GOAL_UPDATER", ports=_UPDATER),
 )
 
 _HUMBLE_ONLY = {
     "RoundRobin": _entry("RoundRobin", _CONTROL, "control/round_robin_node.cpp",
                          "round_robin", "RoundRobinHumble", "ROUND_ROBIN_HUMBLE",
                          skipping=Skipping(absorbs=True)),
+    "GoalUpdater": _entry("GoalUpdater", _DECORATOR, "decorator/goal_updater_node.cpp",
+                          "goal_updater", "GoalUpdaterHumble", "GOAL_UPDATER_HUMBLE",
+                          ports=(_GOAL_IN, _GOAL_OUT)),
 }
 _NOT_IN_HUMBLE = ("NonblockingSequence",)
 
