@@ -212,3 +212,64 @@ def test_goal_updater_humble_has_no_goals_output(tmp_path):
     humble = run(tmp_path, body.replace(' output_goals="{many}"', ""), kids, robot, version=3)
     assert tick(humble) == "SUCCESS"
     assert humble.blackboard().snapshot().get("updated") == "received"
+
+
+# ------------------------------------------------------------ PauseResumeController
+
+def pause_resume(*names: str) -> str:
+    return f"<PauseResumeController>{dummies(*names)}</PauseResumeController>"
+
+
+def test_pause_resume_controller_runs_the_resumed_child_until_it_succeeds(tmp_path):
+    kids, robot = Children(r="RUNNING", p="RUNNING"), Robot()
+    ex = run(tmp_path, pause_resume("r", "p"), kids, robot)
+    robot.queue(False)
+    assert tick(ex) == "RUNNING" and kids.take() == ticks("r") and all_answered(robot)
+    kids.set(r="SUCCESS")
+    robot.queue(False)
+    assert tick(ex) == "SUCCESS" and kids.take() == ticks("r") and all_answered(robot)
+
+
+def test_pause_resume_controller_pauses_and_resumes_through_its_event_children(tmp_path):
+    """As Nav2's test_pause_resume_controller: a pause call halts the RESUMED child and
+    runs ON_PAUSE to completion, then PAUSED; a resume call runs ON_RESUME, then
+    RESUMED again. A resume call is asked only while PAUSED."""
+    kids, robot = Children(r="RUNNING", p="RUNNING", on_p="SUCCESS", on_r="SUCCESS"), Robot()
+    ex = run(tmp_path, pause_resume("r", "p", "on_p", "on_r"), kids, robot)
+    robot.queue(False)
+    assert tick(ex) == "RUNNING" and kids.take() == ticks("r")
+    robot.queue(True)
+    assert tick(ex) == "RUNNING" and kids.take() == [("halt", "r"), ("tick", "on_p")]
+    robot.queue(False, False)
+    assert tick(ex) == "RUNNING" and kids.take() == ticks("p")
+    robot.queue(True, False)
+    assert tick(ex) == "RUNNING" and kids.take() == [("halt", "p"), ("tick", "on_r")]
+    robot.queue(False)
+    assert tick(ex) == "RUNNING" and kids.take() == ticks("r") and all_answered(robot)
+
+
+def test_pause_resume_controller_refuses_a_pause_while_paused(tmp_path):
+    kids, robot = Children(r="RUNNING", p="RUNNING"), Robot()
+    ex = run(tmp_path, pause_resume("r", "p"), kids, robot)
+    robot.queue(True)
+    assert tick(ex) == "RUNNING" and kids.take() == [] and ex.root.state == 1
+    robot.queue(False, True)
+    assert tick(ex) == "RUNNING" and kids.take() == ticks("p") and all_answered(robot)
+
+
+def test_pause_resume_controller_fails_with_a_failing_child_and_halt_resumes(tmp_path):
+    kids, robot = Children(r="RUNNING", p="FAILURE"), Robot()
+    ex = run(tmp_path, pause_resume("r", "p"), kids, robot)
+    robot.queue(True)
+    assert tick(ex) == "RUNNING"
+    robot.queue(False, False)
+    assert tick(ex) == "FAILURE" and ex.root.state == 1
+    ex.halt()
+    assert ex.root.state == 0
+
+
+def test_pause_resume_controller_needs_one_to_four_children(tmp_path):
+    kids, robot = Children(a="SUCCESS"), Robot()
+    ex = run(tmp_path, pause_resume("a", "a", "a", "a", "a"), kids, robot)
+    record = ex.tick()
+    assert record.error is not None and "at most four children" in record.error.message

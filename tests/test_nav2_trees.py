@@ -19,11 +19,18 @@ TREE = ROOT / "trees" / "nav2" / "navigate_to_pose_w_replanning_and_recovery.xml
 SPEC = ROOT / "properties" / "nav2" / "navigate_to_pose.toml"
 HUMBLE_TREE = TREE.with_name("navigate_to_pose_w_replanning_and_recovery_humble.xml")
 HUMBLE_SPEC = SPEC.with_name("navigate_to_pose_humble.toml")
+CONSISTENT_TREE = TREE.with_name(
+    "nav_to_pose_with_consistent_replanning_and_if_path_becomes_invalid.xml")
+CONSISTENT_SPEC = SPEC.with_name("consistent_replanning.toml")
+CONSISTENT_HUMBLE_TREE = CONSISTENT_TREE.with_name(CONSISTENT_TREE.stem + "_humble.xml")
+CONSISTENT_HUMBLE_SPEC = SPEC.with_name("consistent_replanning_humble.toml")
 MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text("utf-8"))
 
 
-@pytest.mark.parametrize("tree,spec", [(TREE, SPEC), (HUMBLE_TREE, HUMBLE_SPEC)],
-                         ids=["main", "humble"])
+@pytest.mark.parametrize("tree,spec", [
+    (TREE, SPEC), (HUMBLE_TREE, HUMBLE_SPEC), (CONSISTENT_TREE, CONSISTENT_SPEC),
+    (CONSISTENT_HUMBLE_TREE, CONSISTENT_HUMBLE_SPEC)],
+    ids=["main", "humble", "consistent-main", "consistent-humble"])
 def test_every_property_holds_on_nav2s_tree(tree, spec):
     report = verify(str(tree), str(spec), Options())
     verdicts = {r.name: r.verdict for r in report.results}
@@ -31,10 +38,11 @@ def test_every_property_holds_on_nav2s_tree(tree, spec):
     assert set(verdicts.values()) == {Verdict.HOLDS}, verdicts
 
 
-def test_every_property_is_the_catch_of_a_mutant():
+@pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC], ids=["main", "consistent"])
+def test_every_property_is_the_catch_of_a_mutant(spec):
     caught = {entry["property"] for entry in MUTANTS.values()
-              if ROOT / entry["spec"] == SPEC}
-    assert set(load_spec(str(SPEC)).properties) == caught
+              if ROOT / entry["spec"] == spec}
+    assert set(load_spec(str(spec)).properties) == caught
 
 
 def test_the_triggers_happen(tmp_path):

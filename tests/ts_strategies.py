@@ -18,7 +18,7 @@ environment, and the custom node IDs. The trees use
   variables, writes to an output port (an expression, or any value);
 * pre/post-condition attributes on any node;
 * with `cases(nav2=True)`, also the Nav2 pack (`btverify.nodes.nav2`): PipelineSequence,
-  RecoveryNode, RoundRobin, NonblockingSequence, RateController, SingleTrigger, the
+  RecoveryNode, RoundRobin, NonblockingSequence, PauseResumeController, RateController, SingleTrigger, the
   decorators that take readings of the robot (DistanceController, SpeedController,
   GoalUpdatedController, PathLongerOnApproach) and GoalUpdater (writing its goals to
   integer and string entries), drawn as often as all builtins together.
@@ -237,7 +237,8 @@ DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailu
               "Repeat", "RetryUntilSuccessful", "RunOnce", "Precondition", "Delay",
               "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
               "SkipUnlessUpdated", "WaitValueUpdate")
-NAV2_CONTROLS = ("PipelineSequence", "RecoveryNode", "RoundRobin", "NonblockingSequence")
+NAV2_CONTROLS = ("PipelineSequence", "RecoveryNode", "RoundRobin", "NonblockingSequence",
+                 "PauseResumeController")
 NAV2_DECORATORS = ("RateController", "SingleTrigger", "DistanceController", "SpeedController",
                    "GoalUpdatedController", "PathLongerOnApproach", "GoalUpdater")
 
@@ -321,6 +322,8 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
             body = children(cases + 1, cases + 1)
         elif kind in ("IfThenElse", "WhileDoElse"):
             body = children(2, 3)
+        elif kind == "PauseResumeController":
+            body = children(1, 4)
         else:
             if kind == "Parallel":
                 for port in ("success_count", "failure_count"):

@@ -5,14 +5,16 @@ nav2_behavior_tree/plugins/ (main at d64b6164, humble at 4cefd255; the commits a
 
 Humble differs from main only in how a few nodes treat SKIPPED, a status BT.CPP 3.8 does
 not have, except RoundRobin, whose Humble version moves on after a SUCCESS and always
-wraps around (`RoundRobinHumble`); NonblockingSequence is not in Humble.
+wraps around (`RoundRobinHumble`); NonblockingSequence and
+PauseResumeController are not in Humble.
 
 DistanceController, SpeedController, GoalUpdatedController and PathLongerOnApproach
 take readings of the robot (`btverify.executor.nav2.readings`); GoalUpdater writes the
 goal it received, any value (Humble: `output_goal` only, `GoalUpdaterHumble`).
 
-Not in these packs yet (no semantics in btverify): PersistentSequence,
-PauseResumeController. A tree using them gets what a custom node gets (its
+PauseResumeController (main only) serves its pause and resume services as readings.
+
+Not in these packs yet (no semantics in btverify): PersistentSequence. A tree using them gets what a custom node gets (its
 `<TreeNodesModel>` declaration, no compiled model).
 """
 
@@ -51,6 +53,10 @@ _RETRIES = PortSpec("number_of_retries", "input", "int", "1", "Number of retries
 _WRAP = PortSpec("wrap_around", "input", "bool", "false",
                  "Enable wrap-around to first child after last child fails")
 _HZ = PortSpec("hz", "input", "double", "10.0", "Rate")
+_PAUSE_RESUME = (PortSpec("pause_service_name", "input", "std::string", None,
+                          "Name of the service to pause"),
+                 PortSpec("resume_service_name", "input", "std::string", None,
+                          "Name of the service to resume"))
 _GOALS = (PortSpec("goals", "input", "nav_msgs::msg::Goals", None,
                    "Vector of navigation goals", filled=True),
           PortSpec("goal", "input", "geometry_msgs::msg::PoseStamped", None,
@@ -89,6 +95,11 @@ _MAIN = (
     _entry("NonblockingSequence", _CONTROL, "control/nonblocking_sequence.cpp",
            "nonblocking_sequence", "NonblockingSequence", "NONBLOCKING_SEQUENCE",
            skipping=Skipping(absorbs=True)),
+    _entry("PauseResumeController", _CONTROL, "control/pause_resume_controller.cpp",
+           "pause_resume_controller", "PauseResumeController", "PAUSE_RESUME_CONTROLLER",
+           children=(1, None), ports=_PAUSE_RESUME,
+           outcomes=lambda children: frozenset().union(*children) - {o.SKIPPED}
+           | {o.RUNNING, o.SUCCESS}),
     _entry("RateController", _DECORATOR, "decorator/rate_controller.cpp", "rate_controller",
            "RateController", "RATE_CONTROLLER", ports=(_HZ,), timed=True,
            outcomes=lambda children: children[0] | {o.RUNNING}),
@@ -120,7 +131,7 @@ _HUMBLE_ONLY = {
                           "goal_updater", "GoalUpdaterHumble", "GOAL_UPDATER_HUMBLE",
                           ports=(_GOAL_IN, _GOAL_OUT)),
 }
-_NOT_IN_HUMBLE = ("NonblockingSequence",)
+_NOT_IN_HUMBLE = ("NonblockingSequence", "PauseResumeController")
 
 
 @cache
