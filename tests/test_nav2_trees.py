@@ -1,7 +1,9 @@
-"""Nav2's default navigate-to-pose tree, as Nav2 ships it (trees/nav2/, main and Humble),
-checks with the Nav2 pack and its spec: every property holds on both versions, every
-property is the catch of a mutant of the main tree in trees/mutants/ (whose violation
-tests/test_mutants.py checks), and the trigger of every implication happens."""
+"""Nav2's default trees, as Nav2 ships them (trees/nav2/: navigate-to-pose, consistent
+replanning and follow-point, main and Humble; goal patience, bounds check, the docking
+application example), check with the Nav2 pack and their specs in properties/nav2/:
+every property holds, every property of a main tree's spec is the catch of a mutant
+in trees/mutants/ (whose violation tests/test_mutants.py checks), and the triggers of
+the navigate-to-pose properties happen."""
 
 from __future__ import annotations
 
@@ -27,10 +29,20 @@ CONSISTENT_HUMBLE_SPEC = SPEC.with_name("consistent_replanning_humble.toml")
 MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text("utf-8"))
 
 
+OTHER_SPECS = {name: SPEC.with_name(f"{name}.toml") for name in (
+    "follow_point", "follow_point_humble", "goal_patience", "bounds_check", "docking")}
+
+
+def tree_of(spec: pathlib.Path) -> pathlib.Path:
+    """The tree a spec names (`tree`, relative to the spec file)."""
+    return (spec.parent / tomllib.loads(spec.read_text("utf-8"))["tree"]).resolve()
+
+
 @pytest.mark.parametrize("tree,spec", [
     (TREE, SPEC), (HUMBLE_TREE, HUMBLE_SPEC), (CONSISTENT_TREE, CONSISTENT_SPEC),
-    (CONSISTENT_HUMBLE_TREE, CONSISTENT_HUMBLE_SPEC)],
-    ids=["main", "humble", "consistent-main", "consistent-humble"])
+    (CONSISTENT_HUMBLE_TREE, CONSISTENT_HUMBLE_SPEC),
+    *((tree_of(spec), spec) for spec in OTHER_SPECS.values())],
+    ids=["main", "humble", "consistent-main", "consistent-humble", *OTHER_SPECS])
 def test_every_property_holds_on_nav2s_tree(tree, spec):
     report = verify(str(tree), str(spec), Options())
     verdicts = {r.name: r.verdict for r in report.results}
@@ -38,7 +50,9 @@ def test_every_property_holds_on_nav2s_tree(tree, spec):
     assert set(verdicts.values()) == {Verdict.HOLDS}, verdicts
 
 
-@pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC], ids=["main", "consistent"])
+@pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC, *(
+    spec for name, spec in OTHER_SPECS.items() if not name.endswith("_humble"))],
+    ids=["main", "consistent", *(n for n in OTHER_SPECS if not n.endswith("_humble"))])
 def test_every_property_is_the_catch_of_a_mutant(spec):
     caught = {entry["property"] for entry in MUTANTS.values()
               if ROOT / entry["spec"] == spec}
