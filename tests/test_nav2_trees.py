@@ -43,11 +43,15 @@ def tree_of(spec: pathlib.Path) -> pathlib.Path:
     (CONSISTENT_HUMBLE_TREE, CONSISTENT_HUMBLE_SPEC),
     *((tree_of(spec), spec) for spec in OTHER_SPECS.values())],
     ids=["main", "humble", "consistent-main", "consistent-humble", *OTHER_SPECS])
-def test_every_property_holds_on_nav2s_tree(tree, spec):
+def test_every_property_holds_on_nav2s_tree_and_not_vacuously(tree, spec):
     report = verify(str(tree), str(spec), Options())
     verdicts = {r.name: r.verdict for r in report.results}
-    assert len(verdicts) >= 3
+    stated = set(load_spec(str(spec)).properties)
+    assert len(stated) >= 3
     assert set(verdicts.values()) == {Verdict.HOLDS}, verdicts
+    vacuous = {r.name: r.vacuous for r in report.results if r.name in stated and r.vacuous}
+    assert not vacuous
+    assert not [note for note in report.notes if "vacuity not decided" in note.message]
 
 
 @pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC, *(
