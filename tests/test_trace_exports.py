@@ -153,6 +153,18 @@ def mutants() -> list[tuple[str, dict]]:
     return sorted(listed.items())
 
 
+def _uses_nav2_plugins(tree: Path) -> bool:
+    """Whether the tree has a node with children that is no BT.CPP builtin (a Nav2
+    control node or decorator, or a misspelled one): behaviortreepy registers no Nav2
+    plugin, so it cannot create such a tree (leaves it replays from the trace)."""
+    from btverify import catalogue
+    root = etree.parse(str(tree)).getroot()
+    return any(len(element) and catalogue.builtin(element.tag, 4) is None
+               for element in root.iter("*")
+               if isinstance(element.tag, str)
+               and element.tag not in ("root", "BehaviorTree", "TreeNodesModel", "SubTree"))
+
+
 @pytest.mark.parametrize("name,entry", mutants(), ids=[name for name, _ in mutants()])
 def test_every_mutant_counterexample_replays_on_behaviortree_cpp_from_another_folder(
         name, entry, tmp_path, monkeypatch, capsys):
@@ -166,7 +178,7 @@ def test_every_mutant_counterexample_replays_on_behaviortree_cpp_from_another_fo
     capsys.readouterr()
     assert main(["replay", trace]) == 0, capsys.readouterr().out
     capsys.readouterr()
-    if entry["spec"].startswith("properties/nav2/"):
+    if _uses_nav2_plugins(MUTANTS_DIR / f"{name}.xml"):
         # behaviortreepy registers no Nav2 plugin: BT.CPP refuses the tree, and says so
         assert main(["replay", "--engine", "btcpp", trace]) == 2
         assert "Node not recognized" in capsys.readouterr().err

@@ -198,9 +198,10 @@ def _check_choice(choice: _Field) -> None:
         if not _UID.match(uid):
             raise choice.error("outcomes", f"is keyed by `{uid}`, not a node uid", uid)
         if not isinstance(answers, list) or not answers or not all(
-                answer in OUTCOMES for answer in answers):
+                isinstance(answer, (str, bool)) for answer in answers):
             raise choice.error("outcomes", f"gives node {uid} {json.dumps(answers)}: each "
-                               f"node needs a list of {', '.join(OUTCOMES)}", uid)
+                               f"node needs a list of answers ({', '.join(OUTCOMES)}, "
+                               "a havoc node's choices, true or false for a reading)", uid)
 
 
 def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
