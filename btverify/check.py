@@ -43,7 +43,6 @@ from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
-from btverify.properties.parser import parse_formula
 from btverify.properties.translate import Translation, query_for
 from btverify.report.model import PropertyResult, Report, ReportNote
 from btverify.spec.discover import find_spec
@@ -280,8 +279,8 @@ def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
 
 
 def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
-    """Parse a property and its assumptions and compile their atoms."""
-    formula = parse_formula(spec.formula.text, spec.formula.location)
+    """Compile the atoms of a property and its assumptions (parsed by the spec loader)."""
+    formula = spec.formula.tree
     compiler = AtomCompiler(compilation, spec.formula)
     notes = [ReportNote(note) for name in spec.nodes
              if (note := compiler.node_named(name, spec.location)) is not None]
@@ -290,7 +289,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     names = env.assumptions if spec.assumptions is None else spec.assumptions
     for name in names:
         assumption = env.assumptions[name]
-        parsed = parse_formula(assumption.formula.text, assumption.formula.location)
+        parsed = assumption.formula.tree
         assumption_atoms = AtomCompiler(compilation, assumption.formula)
         for a in ast.walk(parsed):
             if isinstance(a, ast.Atom) and a not in atoms:

@@ -38,10 +38,8 @@ from btverify.executor.node import NodeContext, blackboard_key
 from btverify.executor.scripting import BlackboardEnvironment
 from btverify.executor.status import Status
 from btverify.instance import Instance
-from btverify.script import parse_expression, parse_script
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.evaluator import evaluate, evaluate_condition
-from btverify.script.lexer import Dialect
 from btverify.script.types import Entry
 from btverify.spec.model import Duration, Environment, LeafModel, Outcome, Source
 
@@ -114,17 +112,15 @@ class _ModelBehaviour:
         for outcome in self._outcomes():
             if outcome.status in enabled:
                 continue
-            if outcome.when is None or _run(lambda: evaluate_condition(
-                    parse_expression(outcome.when.text, outcome.when.location, Dialect.SPEC),
-                    self._env())):
+            if outcome.when is None or _run(lambda: evaluate_condition(outcome.when.tree,
+                                                                          self._env())):
                 enabled.append(outcome.status)
         return [s for s in ("SUCCESS", "FAILURE") if s in enabled]
 
     def _effect(self, name: str) -> None:
         script: Source | None = self.model.effects.get(name)
         if script is not None:
-            _run(lambda: evaluate(parse_script(script.text, script.location, Dialect.SPEC),
-                                  self._env()))
+            _run(lambda: evaluate(script.tree, self._env()))
 
     def _writes(self) -> dict[str, Source | None]:
         """Output port -> value written on completion (None: any value). A node without
@@ -142,8 +138,7 @@ class _ModelBehaviour:
     def _complete(self, status: str) -> Status:
         for port, value in self._writes().items():
             written = self.oracle.write(self.instance, port) if value is None else _run(
-                lambda: evaluate(parse_expression(value.text, value.location, Dialect.SPEC),
-                                 self._env()))
+                lambda: evaluate(value.tree, self._env()))
             self.set_output(port, written)
         self._effect("on_success" if status == "SUCCESS" else "on_failure")
         return Status[status]

@@ -95,9 +95,9 @@ def test_a_leaf_without_model_writes_any_value_to_its_output_ports(tmp_path):
 
 def test_leaf_models_read_the_blackboard_as_scripts_do(tmp_path):
     check = LeafModel("Check", "condition", HERE, outcomes=(
-        Outcome("SUCCESS", Source("s0 == 'a' && i0 < 1", HERE)),))
+        Outcome("SUCCESS", Source.expression("s0 == 'a' && i0 < 1", HERE)),))
     act = LeafModel("Act", "sync_action", HERE, outcomes=(Outcome("SUCCESS"),),
-                    writes={"out": Source("i0 + 1", HERE)})
+                    writes={"out": Source.expression("i0 + 1", HERE)})
     comp, states, endings = run(tmp_path, """
     <Sequence>
       <Check name="check"/>
@@ -110,7 +110,7 @@ def test_leaf_models_read_the_blackboard_as_scripts_do(tmp_path):
 
 def test_a_leaf_model_reading_an_absent_entry_is_an_error(tmp_path):
     check = LeafModel("Check", "condition", HERE,
-                      outcomes=(Outcome("SUCCESS", Source("i1 > 0", HERE)),))
+                      outcomes=(Outcome("SUCCESS", Source.expression("i1 > 0", HERE)),))
     _, states, endings = run(tmp_path, '<Check/>', ticks=1, leaves={"Check": check})
     assert states[0]["error"] is True and endings == {"error"}
 
@@ -118,8 +118,8 @@ def test_a_leaf_model_reading_an_absent_entry_is_an_error(tmp_path):
 def test_async_leaf_model_effects_reach_the_world(tmp_path):
     job = LeafModel("Job", "async_action", HERE, outcomes=(Outcome("SUCCESS"),),
                     running=Duration(1, 1),
-                    effects={"on_start": Source("world.moving = true", HERE),
-                             "on_success": Source("world.moving = false", HERE)})
+                    effects={"on_start": Source.script("world.moving = true", HERE),
+                             "on_success": Source.script("world.moving = false", HERE)})
     _, states, endings = run(tmp_path, '<Job/>', ticks=2, leaves={"Job": job})
     assert [s["world.moving"] for s in states] == [True, False]
     assert endings == {"end"}
@@ -127,7 +127,7 @@ def test_async_leaf_model_effects_reach_the_world(tmp_path):
 
 def test_async_leaf_model_reads_its_conditions_only_when_it_may_complete(tmp_path):
     job = LeafModel("Job", "async_action", HERE, running=Duration(1, None),
-                    outcomes=(Outcome("SUCCESS", Source("i1 > 0", HERE)),))
+                    outcomes=(Outcome("SUCCESS", Source.expression("i1 > 0", HERE)),))
     _, states, endings = run(tmp_path, '<Job/>', ticks=2, leaves={"Job": job})
     assert [s["error"] for s in states] == [False, True]
     assert endings == {"error"}
@@ -135,8 +135,8 @@ def test_async_leaf_model_reads_its_conditions_only_when_it_may_complete(tmp_pat
 
 def test_a_status_already_enabled_does_not_read_its_later_conditions(tmp_path):
     check = LeafModel("Check", "condition", HERE, outcomes=(
-        Outcome("SUCCESS", Source("i0 == 0", HERE)),
-        Outcome("SUCCESS", Source("i1 > 0", HERE))))
+        Outcome("SUCCESS", Source.expression("i0 == 0", HERE)),
+        Outcome("SUCCESS", Source.expression("i1 > 0", HERE))))
     _, states, endings = run(tmp_path, '<Check/>', ticks=1, leaves={"Check": check})
     assert states[0]["error"] is False and endings == {"end"}
 
@@ -172,8 +172,8 @@ def choice_inputs(comp) -> list[str]:
 
 def test_condition_decided_by_a_sensor_has_no_choice_input(tmp_path):
     check = LeafModel("Check", "condition", HERE, outcomes=(
-        Outcome("SUCCESS", Source("sensor.n < 1", HERE)),
-        Outcome("FAILURE", Source("sensor.n >= 1", HERE))))
+        Outcome("SUCCESS", Source.expression("sensor.n < 1", HERE)),
+        Outcome("FAILURE", Source.expression("sensor.n >= 1", HERE))))
     comp, states, endings = run(tmp_path, '<Check name="check"/>', ticks=3,
                                 leaves={"Check": check})
     assert choice_inputs(comp) == []
@@ -183,8 +183,8 @@ def test_condition_decided_by_a_sensor_has_no_choice_input(tmp_path):
 
 def test_condition_whose_outcomes_overlap_keeps_its_choice(tmp_path):
     check = LeafModel("Check", "condition", HERE, outcomes=(
-        Outcome("SUCCESS", Source("sensor.n < 2", HERE)),
-        Outcome("FAILURE", Source("sensor.n >= 1", HERE))))
+        Outcome("SUCCESS", Source.expression("sensor.n < 2", HERE)),
+        Outcome("FAILURE", Source.expression("sensor.n >= 1", HERE))))
     comp, _, endings = run(tmp_path, '<Check/>', ticks=3, leaves={"Check": check})
     assert len(choice_inputs(comp)) == 1
     assert endings == {"end"}
@@ -192,8 +192,8 @@ def test_condition_whose_outcomes_overlap_keeps_its_choice(tmp_path):
 
 def test_async_action_keeps_its_choice_even_when_its_outcomes_are_exclusive(tmp_path):
     job = LeafModel("Job", "async_action", HERE, running=Duration(0, None), outcomes=(
-        Outcome("SUCCESS", Source("sensor.f", HERE)),
-        Outcome("FAILURE", Source("!sensor.f", HERE))))
+        Outcome("SUCCESS", Source.expression("sensor.f", HERE)),
+        Outcome("FAILURE", Source.expression("!sensor.f", HERE))))
     comp, _, endings = run(tmp_path, '<Job/>', ticks=3, leaves={"Job": job})
     assert len(choice_inputs(comp)) == 1
     assert endings == {"end"}

@@ -91,7 +91,7 @@ def test_a_listed_string_is_compared_exactly(tmp_path):
 
 def show_model(effect: str) -> LeafModel:
     return LeafModel("Act", "sync_action", HERE, outcomes=(Outcome("SUCCESS"),),
-                     effects={"on_success": Source(effect, HERE)})
+                     effects={"on_success": Source.script(effect, HERE)})
 
 
 def world_after_one_tick(tree, env) -> set:
@@ -122,8 +122,8 @@ def test_a_leaf_model_reads_a_port_through_the_blackboard(tmp_path):
       <ScriptCondition code="s0 == 'b'"/>
     </Sequence>""")
     model = LeafModel("Act", "sync_action", HERE,
-                      outcomes=(Outcome("SUCCESS", Source("port.url == 'b'", HERE)),
-                                Outcome("FAILURE", Source("port.url != 'b'", HERE))))
+                      outcomes=(Outcome("SUCCESS", Source.expression("port.url == 'b'", HERE)),
+                                Outcome("FAILURE", Source.expression("port.url != 'b'", HERE))))
     env = environment({"Act": model})
     assert root_results(tree, env) == {"SUCCESS"}
     assert run_case(tree, env, [0, 1], CUSTOM) == "end"

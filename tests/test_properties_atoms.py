@@ -34,7 +34,7 @@ def tree_of(tmp_path, main: str):
 def env_with(formula: str, **domains):
     """The generated trees' environment with these blackboard domains and one property."""
     env = environment({})
-    prop = PropertySpec("p", "", Source(formula, SPEC), SPEC)
+    prop = PropertySpec("p", "", Source.formula(formula, SPEC), SPEC)
     return dataclasses.replace(env, blackboard_domains=dict(env.blackboard_domains, **domains),
                                properties={"p": prop})
 

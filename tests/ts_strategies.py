@@ -153,7 +153,7 @@ def leaf_model(draw, node_id: str, kind: str) -> LeafModel:
     for status in draw(st.lists(st.sampled_from(["SUCCESS", "FAILURE"]), min_size=0,
                                 max_size=2, unique=True)):
         when = draw(st.one_of(st.none(), model_conditions))
-        outcomes.append(Outcome(status, None if when is None else Source(when, HERE)))
+        outcomes.append(Outcome(status, None if when is None else Source.expression(when, HERE)))
     effects = {}
     effect_names = ["on_success", "on_failure"]
     if kind == "async_action":
@@ -161,13 +161,13 @@ def leaf_model(draw, node_id: str, kind: str) -> LeafModel:
     world_scripts = st.sampled_from(["world.moving = true", "world.moving = false",
                                      "world.w := 1", "world.w += 1", "world.w = 0"])
     for name in draw(st.lists(st.sampled_from(effect_names), max_size=3, unique=True)):
-        effects[name] = Source(draw(st.one_of(world_scripts, assignments())), HERE)
+        effects[name] = Source.script(draw(st.one_of(world_scripts, assignments())), HERE)
     writes = {}
     if kind != "condition" and draw(st.booleans()):
         written = draw(st.one_of(st.none(), st.sampled_from(["2", "i0", "sensor.n"])))
         if kind == "async_action":
             written = None
-        writes["out"] = None if written is None else Source(written, HERE)
+        writes["out"] = None if written is None else Source.expression(written, HERE)
     running = None
     if kind == "async_action":
         low = draw(st.integers(0, 2))

@@ -201,7 +201,7 @@ class Compilation:
                 c.require(m.implies(c.get("first_tick"), m.eq(sample, initial)))
             if sensor.constraint is not None:
                 s.previous = self._previous_sample
-                holds = s.condition(0, sensor.constraint.text, m.TRUE, sensor.constraint.location)
+                holds = s.condition_source(0, sensor.constraint, m.TRUE)
                 s.previous = None
                 c.require(m.implies(m.not_(c.get("first_tick")), holds))
                 c.cur[f"prev.sensor.{name}"] = sample

@@ -17,27 +17,20 @@ from __future__ import annotations
 
 import dataclasses
 
-from btverify.errors import InputError
 from btverify.properties import ast
-from btverify.properties.parser import parse_formula
 from btverify.script import ast as script
 from btverify.spec.model import EnumDomain, Environment
 
 
 def compared_entry_pairs(env: Environment) -> list[tuple[str, str]]:
     """The pairs of root blackboard keys with string domains that an equality of a
-    property or an assumption compares (`x == y`, `x != @y`). A formula that does not
-    parse is left to the atom compiler to report."""
+    property or an assumption compares (`x == y`, `x != @y`)."""
     domains = env.blackboard_domains
     pairs = []
     sources = [p.formula for p in env.properties.values()] + \
               [a.formula for a in env.assumptions.values()]
     for source in sources:
-        try:
-            formula = parse_formula(source.text, source.location)
-        except InputError:
-            continue
-        for atom in ast.walk(formula):
+        for atom in ast.walk(source.tree):
             if not isinstance(atom, ast.Atom):
                 continue
             for node in _script_nodes(atom.expr):

@@ -60,7 +60,7 @@ from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
 from btverify.script import ast
 from btverify.script.lexer import Dialect
 from btverify.script.parser import parse_expression, parse_script
-from btverify.spec.model import Environment
+from btverify.spec.model import Environment, Source
 
 __all__ = ["OTHER", "ScriptCompiler", "Text", "domain_sort", "value_of"]
 
@@ -413,8 +413,17 @@ class ScriptCompiler:
         return tree
 
     def run(self, scope: int, text: str, g: Expr, where: Location | None):
-        """Run a script under `g`; returns the value of its last statement."""
-        program = self.parse(text, where, statements=True)
+        """Run a script of the tree under `g`; returns the value of its last statement."""
+        return self.run_program(scope, self.parse(text, where, statements=True), g, text,
+                                where)
+
+    def run_source(self, scope: int, source: Source, g: Expr):
+        """Run a spec script (parsed by the spec loader) under `g`."""
+        return self.run_program(scope, source.tree, g, source.text, source.location)
+
+    def run_program(self, scope: int, program, g: Expr, text: str, where: Location | None):
+        """Run the parsed script `program` (of `text`) under `g`; returns the value of
+        its last statement."""
         value = self.c.m.TRUE
         for statement in program.statements:
             value = self.expr(scope, statement, g, text, where)
@@ -431,6 +440,11 @@ class ScriptCompiler:
     def condition(self, scope: int, text: str, g: Expr, where: Location | None) -> Expr:
         tree = self.parse(text, where, statements=False)
         return self.truth(scope, tree, self.expr(scope, tree, g, text, where), g, where)
+
+    def condition_source(self, scope: int, source: Source, g: Expr) -> Expr:
+        """A spec expression (parsed by the spec loader) as a condition under `g`."""
+        tree, where = source.tree, source.location
+        return self.truth(scope, tree, self.expr(scope, tree, g, source.text, where), g, where)
 
     def truth(self, scope: int, node, value, g: Expr, where: Location | None) -> Expr:
         """`cast<bool>()` of the value of `node` (`btverify.compiler.dynamic.truth`)."""
@@ -468,6 +482,10 @@ class ScriptCompiler:
 
     def value(self, scope: int, text: str, g: Expr, where: Location | None):
         return self.expr(scope, self.parse(text, where, statements=False), g, text, where)
+
+    def value_source(self, scope: int, source: Source, g: Expr):
+        """The value of a spec expression (parsed by the spec loader) under `g`."""
+        return self.expr(scope, source.tree, g, source.text, source.location)
 
     def expr(self, scope: int, node, g: Expr, text: str, where: Location | None):
         m = self.c.m

@@ -31,7 +31,6 @@ from btverify.monitor.evaluate import Evaluator, NotMonitorable, first_violation
 from btverify.monitor.recording import Recording, ticks
 from btverify.monitor.rosbag import TOPIC, read_rosbag
 from btverify.properties import ast
-from btverify.properties.parser import parse_formula
 from btverify.properties.safety import bad_formula
 from btverify.script import ast as script
 from btverify.spec.load import load as load_spec
@@ -86,7 +85,7 @@ def monitor(log: str, spec: str, tree: str | None = None, topic: str = TOPIC,
     resolve = _resolver(instances)
     results = []
     for prop in env.properties.values():
-        formula = parse_formula(prop.formula.text, prop.formula.location)
+        formula = prop.formula.tree
         base = dict(name=prop.name, formula=prop.formula.text, location=prop.formula.location)
         bad = bad_formula(formula)
         evaluator = Evaluator(resolve)

@@ -6,9 +6,10 @@ error, except that a spec may define again what a library of `btverify.library`,
 imported as `btverify:NAME`, defines), and checks every key against the format of `docs/spec-format.md`. Every problem
 is an `InputError` at the `file:line:col` of the offending key or value; a misspelt key
 comes with the key that was probably meant. Expressions and scripts are kept as
-`Source`s, positioned at their first character; they are parsed here once, so that a
-syntax error is reported when the spec is loaded (its meaning is checked by the compiler
-and the property checker, which know the tree).
+`Source`s, positioned at their first character, with their parse trees: they are parsed
+here once, so that a syntax error is reported when the spec is loaded (its meaning is
+checked by the compiler and the property checker, which know the tree, from the parse
+tree kept in the `Source`).
 """
 
 from __future__ import annotations
@@ -27,11 +28,8 @@ from btverify.spec.model import (
     Assumption, BoolDomain, Domain, Duration, EnumDomain, Environment, IntDomain,
     LeafModel, Outcome, PropertySpec, Sensor, Source, Value, WorldVariable,
 )
-from btverify.properties.parser import parse_formula
-from btverify.script.lexer import Dialect
 from btverify.script import ast as script_ast
 from btverify.script.errors import ScriptSyntaxError
-from btverify.script.parser import parse_expression, parse_script
 from btverify.spec.positions import Path, Positions, locate
 from btverify.userfile import read_bytes
 
@@ -321,21 +319,24 @@ class _Entry:
             item.expect(kind, description)
         return items
 
-    def source(self, syntax: Callable[[str, Location], object]) -> Source:
-        """A string parsed by `syntax` (an expression, script or formula parser)."""
+    def source(self, syntax: Callable[[str, Location], Source]) -> Source:
+        """A string parsed by `syntax` (`_expression`, `_script` or `Source.formula`)."""
         text = self.expect(str, "a string (an expression or script)")
         if not text.strip():
             raise self.error(f"`{self.dotted}` is empty")
-        syntax(text, self.location)
-        return Source(text, self.location)
+        return syntax(text, self.location)
 
 
-def _expression(text: str, where: Location) -> object:
-    return _within_height(parse_expression(text, where, Dialect.SPEC), text, where)
+def _expression(text: str, where: Location) -> Source:
+    source = Source.expression(text, where)
+    _within_height(source.tree, text, where)
+    return source
 
 
-def _script(text: str, where: Location) -> object:
-    return _within_height(parse_script(text, where, Dialect.SPEC), text, where)
+def _script(text: str, where: Location) -> Source:
+    source = Source.script(text, where)
+    _within_height(source.tree, text, where)
+    return source
 
 
 def _within_height(tree: script_ast.Node, text: str, where: Location) -> script_ast.Node:
@@ -542,8 +543,8 @@ class _Builder:
                     raise fields["change"].error(f"unknown change rule `{change}`",
                                                  hint=_did_you_mean(change, SENSOR_CHANGES))
                 if change == "stable":
-                    constraint = Source(f"sensor.{name} == prev(sensor.{name})",
-                                        fields["change"].location)
+                    constraint = Source.expression(f"sensor.{name} == prev(sensor.{name})",
+                                                   fields["change"].location)
             self.sensors[name] = Sensor(name, domain, entry.key_location, initial, constraint)
 
     def _world(self, section: _Entry) -> None:
@@ -593,7 +594,7 @@ class _Builder:
             self._define("assumption", name, entry)
             _within_count(self.assumptions, "assumptions", entry)
             entry.table(ASSUME_KEYS, f"assumption `{name}`")
-            formula = entry.required("formula", "an LTL formula").source(parse_formula)
+            formula = entry.required("formula", "an LTL formula").source(Source.formula)
             self.assumptions[name] = Assumption(name, formula, entry.key_location)
 
     def _property(self, section: _Entry) -> None:
@@ -601,7 +602,7 @@ class _Builder:
             self._define("property", name, entry)
             _within_count(self.properties, "properties", entry)
             fields = entry.table(PROPERTY_KEYS, f"property `{name}`")
-            formula = entry.required("formula", "an LTL formula").source(parse_formula)
+            formula = entry.required("formula", "an LTL formula").source(Source.formula)
             sentence = fields["sentence"].expect(str, "a string") if "sentence" in fields else ""
             nodes = ()
             if "nodes" in fields:

@@ -7,8 +7,9 @@ robot's node library (its leaf models, sensors and world) lives in one file that
 specs of all its trees import.
 
 These classes are the contract between the spec loader and its consumers (compiler,
-property checker, CLI). Every user-written expression is kept as a `Source`: the text
-and where it stands, so that any later error points at the spec line. Expressions use
+property checker, CLI). Every user-written expression is kept as a `Source`: the text,
+where it stands, so that any later error points at the spec line, and its parse tree,
+parsed once when the spec is loaded and used by every consumer. Expressions use
 BehaviorTree.CPP's script language (`btverify.script`), with `sensor.<name>` and
 `world.<name>` naming sensors and world variables, and bare names the blackboard.
 """
@@ -19,14 +20,38 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from btverify.document import Location
+from btverify.properties import ast as formula_ast
+from btverify.properties.parser import parse_formula
+from btverify.script import ast as script_ast
+from btverify.script.lexer import Dialect
+from btverify.script.parser import parse_expression, parse_script
 
 
 @dataclass(frozen=True, slots=True)
 class Source:
-    """A piece of user text (an expression or script) and where it was written."""
+    """A piece of user text (an expression, a script or a formula), where it was
+    written, and its parse tree (offsets into `text`). The loader parses each text once;
+    consumers read `tree`, never `text`, for its meaning."""
 
     text: str
     location: Location
+    tree: script_ast.Expr | script_ast.Program | formula_ast.Formula = \
+        field(compare=False, repr=False)
+
+    @classmethod
+    def expression(cls, text: str, location: Location) -> Source:
+        """A spec expression (`Dialect.SPEC`). Raises `ScriptSyntaxError`."""
+        return cls(text, location, parse_expression(text, location, Dialect.SPEC))
+
+    @classmethod
+    def script(cls, text: str, location: Location) -> Source:
+        """A spec script (`Dialect.SPEC`). Raises `ScriptSyntaxError`."""
+        return cls(text, location, parse_script(text, location, Dialect.SPEC))
+
+    @classmethod
+    def formula(cls, text: str, location: Location) -> Source:
+        """A property or assumption formula. Raises `ScriptSyntaxError`."""
+        return cls(text, location, parse_formula(text, location))
 
 
 @dataclass(frozen=True, slots=True)

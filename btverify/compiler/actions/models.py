@@ -80,8 +80,7 @@ class ModelLeaf(NodeCompiler):
             else:
                 asks = m.and_(g, m.not_(enabled[outcome.status]))
                 with c.scripts.leaf_ports(inst):
-                    holds = c.scripts.condition(inst.scope, outcome.when.text, asks,
-                                                outcome.when.location)
+                    holds = c.scripts.condition_source(inst.scope, outcome.when, asks)
             enabled[outcome.status] = m.or_(enabled[outcome.status], holds)
         return enabled
 
@@ -89,7 +88,7 @@ class ModelLeaf(NodeCompiler):
         script = self.model.effects.get(name)
         if script is not None and not g.is_false:
             with c.scripts.leaf_ports(inst):
-                c.scripts.run(inst.scope, script.text, g, script.location)
+                c.scripts.run_source(inst.scope, script, g)
 
     def write_outputs(self, c: TickContext, inst: Instance, g: Expr) -> None:
         if g.is_false:
@@ -105,7 +104,7 @@ class ModelLeaf(NodeCompiler):
                                   site=f"write.{inst.uid}.{port}")
             else:
                 with c.scripts.leaf_ports(inst):
-                    written = c.scripts.value(inst.scope, value.text, g, value.location)
+                    written = c.scripts.value_source(inst.scope, value, g)
             c.scripts.stores.cpp_store(entry, written, c.scripts.cpp_type_of(written),
                                        c.scripts.is_local(inst, text, entry), g,
                                        inst.node.location)
