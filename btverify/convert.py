@@ -182,12 +182,6 @@ def split_string(text: str, delimiter: str = ";") -> list[str]:
     return parts[:-1] if parts and parts[-1] == "" else parts
 
 
-def is_port_pointer(raw: str) -> bool:
-    """A port value `createNodeFromXML` takes as a blackboard pointer, not a literal to
-    convert: `{...}`, at least 3 characters."""
-    return len(raw) >= 3 and raw[0] == "{" and raw[-1] == "}"
-
-
 def checked_at_creation(cpp_type: str | None) -> bool:
     """Whether `createNodeFromXML` tries to convert a literal of this port type (a port
     of type `BT::NodeStatus` is read only when ticked, as the engine shows)."""

@@ -32,6 +32,7 @@ from btverify.document import Document, Location, Node, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree, Remapping
 from btverify.limits import Budget
+from btverify.pointer import pointer_key
 
 SUBTREE_TAGS = ("SubTree", "SubTreePlus")
 
@@ -268,7 +269,7 @@ class _Expansion:
                 given[port.name] = port.default
         links, literals = [], []
         for key, value in given.items():
-            pointer = _blackboard_pointer(value)
+            pointer = pointer_key(value)
             if pointer is not None:
                 links.append((key, pointer))
             else:
@@ -303,15 +304,6 @@ class _Expansion:
             if slot.parent >= 0:
                 children[slot.parent].append(instance)
         return instances[0], tuple(instances)
-
-
-def _blackboard_pointer(value: str) -> str | None:
-    """The key inside `{key}` (blanks around the braces allowed), as
-    `TreeNode::isBlackboardPointer` / `stripBlackboardPointer` read it; else None."""
-    stripped = value.strip(" ")
-    if len(value) >= 3 and len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}":
-        return stripped[1:-1]
-    return None
 
 
 def _boolean(value: str, key: str, node: Node) -> bool:

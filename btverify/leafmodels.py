@@ -34,10 +34,11 @@ from btverify.executor.errors import runtime_error
 from btverify.executor.leaves import (
     ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
 )
-from btverify.executor.node import NodeContext, blackboard_key
+from btverify.executor.node import NodeContext
 from btverify.executor.scripting import BlackboardEnvironment
 from btverify.executor.status import Status
 from btverify.instance import Instance
+from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.evaluator import evaluate, evaluate_condition
 from btverify.script.types import Entry
@@ -77,7 +78,7 @@ class _Environment:
         text = self.node.instance.node.port(port)
         if text is None:
             raise ScriptRuntimeError(f"the node has no port [{port}]")
-        key = blackboard_key(port, text)
+        key = remapped_key(port, text)
         if key is None:
             return Entry(text)
         return self.board.entry(key.lstrip("@"), key.startswith("@"))
@@ -130,7 +131,8 @@ class _ModelBehaviour:
             return {port: value for port, value in self.model.writes.items()
                     if self.instance.node.port(port) is not None}
         if self.manifest is None:
-            return {port: None for port, text in self.instance.node.ports if "{" in text}
+            return {port: None for port, text in self.instance.node.ports
+                    if remapped_key(port, text) is not None}
         return {port: None for port, _ in self.instance.node.ports
                 if port in self.manifest
                 and self.manifest[port].direction in ("output", "inout")}

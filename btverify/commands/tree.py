@@ -94,8 +94,7 @@ def _describe(instance: Instance, document: Document) -> list[str]:
 
 def _remapping(instance: Instance) -> str:
     remapping = instance.remapping
-    parts = [f"{child} <- {{{parent}}}" if not parent.startswith("{") else f"{child} <- {parent}"
-             for child, parent in remapping.links]
+    parts = [f"{child} <- {{{parent}}}" for child, parent in remapping.links]
     parts += [f'{child} = "{value}"' for child, value in remapping.literals]
     if remapping.autoremap:
         parts.append("_autoremap")

@@ -49,6 +49,7 @@ from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, Expr, ExprManager, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
+from btverify.pointer import remapped_key
 from btverify.spec.model import Environment
 
 
@@ -157,7 +158,7 @@ class Compilation:
             direction = None
             if declared is not None:
                 direction = next((p.direction for p in declared.ports if p.name == port), None)
-            if direction in ("output", "inout") or (declared is None and "{" in text):
+            if direction in ("output", "inout") or (declared is None and remapped_key(port, text) is not None):
                 outputs[port] = (text, None)
         return outputs
 

@@ -30,6 +30,7 @@ from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr, ExprManager, IntSort, Sort
 from btverify.ir.system import InputVar, StateVar
+from btverify.pointer import is_pointer
 
 STATUS = EnumSort("status", ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED"))
 """Status held by a node (never SKIPPED) and result of a tick (never IDLE): one sort, so
@@ -257,7 +258,7 @@ def literal_int(inst: Instance, port: str, default: int | None) -> int:
     try:
         return integer_from_string(text, cpp_type)
     except ConversionError:
-        if text.strip().startswith("{"):
+        if is_pointer(text):
             raise InputError(f"{inst.id}: port {port}=\"{text}\" must be an integer literal "
                              "for verification", inst.node.location,
                              hint="blackboard references in this port are not supported "

@@ -47,6 +47,7 @@ from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import EnumSort, Expr
+from btverify.pointer import remapped_key
 from btverify.spec.model import Environment
 
 PRESENCE = EnumSort("presence", ("absent", "empty", "set"))
@@ -81,15 +82,6 @@ EntryKey = tuple[int, str]
 def variable_name(entry: EntryKey) -> str:
     scope, key = entry
     return f"bb.{key}" if scope == 0 else f"bb.{scope}.{key}"
-
-
-def pointer_key(text: str) -> str | None:
-    """BT.CPP `getRemappedKey` of a port value: `{key}` -> key, `{=}` handled by the
-    caller; None for a literal."""
-    stripped = text.strip(" ")
-    if len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}":
-        return stripped[1:-1]
-    return None
 
 
 @dataclass
@@ -289,7 +281,7 @@ def entries_created_by_ports(tree_nodes, resolve, port_type) -> dict[EntryKey, s
         if inst.kind is NodeKind.SUBTREE:
             continue
         for port, text in inst.node.ports:
-            key = port if text in ("{=}", "=") else pointer_key(text)
+            key = remapped_key(port, text)
             if key is None:
                 continue
             target = resolve(inst.scope, key.lstrip("@"), key.startswith("@"),

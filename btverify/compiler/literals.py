@@ -11,11 +11,12 @@ from __future__ import annotations
 
 from btverify import catalogue
 from btverify.convert import (
-    ConversionError, checked_at_creation, from_string, is_port_pointer,
+    ConversionError, checked_at_creation, from_string,
 )
 from btverify.document import NodeKind
 from btverify.errors import InputError
 from btverify.instance import InstanceTree
+from btverify.pointer import skips_creation_check
 
 
 def check_port_literals(tree: InstanceTree) -> None:
@@ -30,7 +31,7 @@ def check_port_literals(tree: InstanceTree) -> None:
         types = {port.name: port.type for port in ports}
         for name, raw in inst.node.ports:
             cpp_type = types.get(name)
-            if is_port_pointer(raw) or not checked_at_creation(cpp_type):
+            if skips_creation_check(raw) or not checked_at_creation(cpp_type):
                 continue
             try:
                 from_string(raw, cpp_type)

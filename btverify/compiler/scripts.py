@@ -51,12 +51,13 @@ from btverify.compiler.dynamic import (
     nonzero, string_number_compared, strings_ordered, truth,
 )
 from btverify.compiler.entries import (
-    HELD, Entries, EntryKey, entries_created_by_ports, pointer_key,
+    HELD, Entries, EntryKey, entries_created_by_ports,
 )
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
+from btverify.pointer import pointer_key, remapped_key
 from btverify.script import ast
 from btverify.script.lexer import Dialect
 from btverify.script.parser import parse_expression, parse_script
@@ -224,7 +225,7 @@ class ScriptCompiler:
         if text is None:
             raise InputError(f"port.{port}: {inst.path} has no port \"{port}\"", where,
                              hint=f"its ports: {', '.join(p for p, _ in inst.node.ports) or 'none'}")
-        key = port if text.strip() in ("{=}", "=") else pointer_key(text)
+        key = remapped_key(port, text)
         if key is None:
             return Text(text)
         target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"), where)

@@ -14,18 +14,19 @@ from __future__ import annotations
 from typing import Mapping
 
 from btverify import nodes
-from btverify.convert import checked_at_creation, is_port_pointer
+from btverify.convert import checked_at_creation
 from btverify.document import Document, NodeKind
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import CreationError, EngineError
 from btverify.executor.leaves import LeafFactory
-from btverify.executor.node import NodeContext, PortInfo, TreeNode, blackboard_key
+from btverify.executor.node import NodeContext, PortInfo, TreeNode
 from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.runtime import Runtime
 from btverify.executor.types import (
     STRING_TYPE, ConversionError, from_string, is_strongly_typed,
 )
 from btverify.instance import Instance, InstanceTree
+from btverify.pointer import remapped_key, skips_creation_check
 
 
 def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo] | None:
@@ -145,7 +146,7 @@ class TreeBuilder:
                     f"line {instance.node.location.line}) but not in the providedPorts() "
                     "of its registered node type.",
                     path=instance.path, location=instance.node.location)
-            if is_port_pointer(raw) or not checked_at_creation(info.type):
+            if skips_creation_check(raw) or not checked_at_creation(info.type):
                 continue
             try:
                 from_string(raw, info.type)
@@ -159,7 +160,7 @@ class TreeBuilder:
     def declare_entries(ports: Mapping[str, str], manifest: Mapping[str, PortInfo],
                         blackboard: Blackboard) -> None:
         for name, raw in ports.items():
-            key = blackboard_key(name, raw)
+            key = remapped_key(name, raw)
             if key is None:
                 continue
             info = manifest.get(name)

@@ -25,6 +25,7 @@ from btverify.executor.scripting import Script
 from btverify.executor.status import Status
 from btverify.executor.types import ConversionError, STRING_TYPE, cast, from_string
 from btverify.instance import Instance
+from btverify.pointer import remapped_key
 from btverify.script.values import EMPTY
 
 PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
@@ -52,16 +53,6 @@ class NodeContext:
 
 class PortError(Exception):
     """`getInput` / `setOutput` failed; the text is BT.CPP's."""
-
-
-def blackboard_key(port_name: str, raw: str) -> str | None:
-    """BT.CPP `getRemappedKey`: `{=}` -> the port's own name, `{key}` -> key, else None."""
-    if raw in ("{=}", "="):
-        return port_name
-    stripped = raw.strip(" ")
-    if len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}":
-        return stripped[1:-1]
-    return None
 
 
 class TreeNode:
@@ -189,7 +180,7 @@ class TreeNode:
         if raw is None:
             raise PortError(f"getInput() of node '{self.path}' failed because nor the "
                             f"manifest or the XML contain the key: [{name}]")
-        key = blackboard_key(name, raw)
+        key = remapped_key(name, raw)
         try:
             if key is None:
                 return from_string(raw, cpp_type)
@@ -209,7 +200,7 @@ class TreeNode:
         if raw is None:
             raise PortError("setOutput() failed: NodeConfig::output_ports does not "
                             f"contain the key: [{name}]")
-        key = blackboard_key(name, raw)
+        key = remapped_key(name, raw)
         if key is None:
             raise PortError("setOutput requires a blackboard pointer. Use {}")
         info = self._port_info(name)

@@ -4,7 +4,8 @@ Follows BT.CPP `convertFromString` (src/basic_types.cpp): in v4 integers must be
 (`std::from_chars`, bound-checked, `0x` hex accepted), in v3 `std::stoi` reads a leading
 number and ignores the rest; doubles go through `std::stod`, which reads the longest
 numeric prefix; bools are `0 1 true false TRUE FALSE True False`; a NodeStatus is spelt
-as BT.CPP prints it. A `{key}` value is a blackboard reference, not a literal; an empty
+as BT.CPP prints it. A `{key}` value is a blackboard reference, not a literal
+(`btverify.pointer.skips_creation_check`, as `createNodeFromXML` tells them); an empty
 value (Groot 1 writes one for every port left blank) is not checked.
 Types lint does not know (strings, `BT::Any`, user types) accept anything.
 """
@@ -12,6 +13,8 @@ Types lint does not know (strings, `BT::Any`, user types) accept anything.
 from __future__ import annotations
 
 import re
+
+from btverify.pointer import skips_creation_check
 
 _INTEGER_BOUNDS = {
     "int": (-2**31, 2**31 - 1), "int32_t": (-2**31, 2**31 - 1),
@@ -37,14 +40,9 @@ _LEADING_DOUBLE = re.compile(
     r"\s*[+-]?(([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|inf(inity)?|nan)", re.IGNORECASE)
 
 
-def is_blackboard_reference(value: str) -> bool:
-    """`{key}` (and `{=}`, `{@key}`): the port reads or writes a blackboard entry."""
-    return len(value) >= 2 and value.startswith("{") and value.endswith("}")
-
-
 def conversion_error(value: str, type_name: str | None, version: int) -> str | None:
     """Why BT.CPP `version` cannot convert literal `value` to `type_name`, else None."""
-    if type_name is None or value == "" or is_blackboard_reference(value):
+    if type_name is None or value == "" or skips_creation_check(value):
         return None
     name = type_name.strip()
     if name in _INTEGER_BOUNDS:

@@ -12,10 +12,11 @@ gives FAILURE. The value is written with `set<BT::Any>` after the destination's
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
-from btverify.compiler.entries import HELD, pointer_key
+from btverify.compiler.entries import HELD
 from btverify.compiler.scripts import Text
 from btverify.errors import InputError
 from btverify.instance import Instance
+from btverify.pointer import pointer_key
 from btverify.ir.expr import Expr
 
 

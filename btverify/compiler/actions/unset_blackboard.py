@@ -10,6 +10,7 @@ from btverify.compiler.context import NodeCompiler, TickContext
 from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
+from btverify.pointer import is_pointer
 
 
 class UnsetBlackboardLeaf(NodeCompiler):
@@ -20,7 +21,7 @@ class UnsetBlackboardLeaf(NodeCompiler):
         if key is None:
             raise InputError("UnsetBlackboard needs the port key", inst.node.location)
         entry = c.scripts.local_entry(inst, key.strip())
-        if key.strip().startswith("{"):
+        if is_pointer(key):
             raise InputError(f"UnsetBlackboard key=\"{key}\": the verifier needs the key "
                              "written literally", inst.node.location)
         if entry is not None:

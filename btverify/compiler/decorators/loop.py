@@ -18,12 +18,12 @@ from __future__ import annotations
 
 from btverify import catalogue
 from btverify.compiler.context import NodeCompiler, TickContext
-from btverify.compiler.entries import pointer_key
 from btverify.compiler.scripts import Text
 from btverify.convert import ConversionError, from_string
 from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
+from btverify.pointer import pointer_key
 
 _RESULTS = ("SUCCESS", "FAILURE", "RUNNING", "SKIPPED")
 

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 from btverify.executor.builtin_leaf import BuiltinSyncAction
 from btverify.executor.errors import logic_error, runtime_error
-from btverify.executor.node import PortError, blackboard_key
+from btverify.executor.node import PortError
 from btverify.executor.status import Status
 from btverify.executor.types import STRING_TYPE, ConversionError, parse_string
+from btverify.pointer import remapped_key
 from btverify.script.values import EMPTY
 
 
@@ -28,7 +29,7 @@ class SetBlackboard(BuiltinSyncAction):
             raise runtime_error("missing port [output_key]") from None
         raw_value = self.ports.get("value", "")
         destination = self.blackboard.get_entry(output_key)
-        source_key = blackboard_key("value", raw_value)
+        source_key = remapped_key("value", raw_value)
         if source_key is not None:
             source = self.blackboard.get_entry(source_key)
             if source is None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 from btverify.executor.builtin_leaf import BuiltinSyncAction
 from btverify.executor.errors import logic_error
 from btverify.executor.status import Status
+from btverify.pointer import pointer_key
 
 
 class WasEntryUpdated(BuiltinSyncAction):
@@ -16,9 +17,8 @@ class WasEntryUpdated(BuiltinSyncAction):
         raw = self.ports.get("entry", "")
         if not raw:
             raise logic_error(f"Missing port 'entry' in {self.name}")
-        stripped = raw.strip(" ")
-        is_pointer = len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}"
-        self.entry_key = stripped[1:-1] if is_pointer else raw
+        key = pointer_key(raw)
+        self.entry_key = raw if key is None else key
         self.sequence_id = 0
 
     def tick(self) -> Status:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from btverify.executor.errors import logic_error
 from btverify.executor.node import DecoratorNode
 from btverify.executor.status import Status
+from btverify.pointer import pointer_key
 
 
 class EntryUpdated(DecoratorNode):
@@ -25,9 +26,8 @@ class EntryUpdated(DecoratorNode):
         raw = self.ports.get("entry", "")
         if not raw:
             raise logic_error(f"Missing port 'entry' in {self.name}")
-        stripped = raw.strip(" ")
-        is_pointer = len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}"
-        self.entry_key = stripped[1:-1] if is_pointer else raw
+        key = pointer_key(raw)
+        self.entry_key = raw if key is None else key
         self.sequence_id = 0
         self.child_running = False
 

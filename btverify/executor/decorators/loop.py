@@ -12,10 +12,11 @@ FAILURE, else RUNNING (also after SKIPPED, which uses up the item).
 from __future__ import annotations
 
 from btverify.executor.errors import runtime_error
-from btverify.executor.node import DecoratorNode, PortError, blackboard_key
+from btverify.executor.node import DecoratorNode, PortError
 from btverify.executor.status import Status
 from btverify.convert import split_string
 from btverify.executor.types import ConversionError, from_string
+from btverify.pointer import remapped_key
 
 
 class Loop(DecoratorNode):
@@ -27,7 +28,7 @@ class Loop(DecoratorNode):
         super().__init__(instance, context)
         raw = self.raw_port("queue") or ""
         self.static_queue: list | None = None
-        if blackboard_key("queue", raw) is None:
+        if remapped_key("queue", raw) is None:
             try:
                 self.static_queue = [from_string(item, self.item_type)
                                      for item in split_string(raw)]
@@ -63,7 +64,7 @@ class Loop(DecoratorNode):
         return Status.FAILURE if result is Status.FAILURE else Status.RUNNING
 
     def _blackboard_queue(self) -> list:
-        key = blackboard_key("queue", self.raw_port("queue") or "")
+        key = remapped_key("queue", self.raw_port("queue") or "")
         entry = self.blackboard.get_entry(key) if key is not None else None
         if entry is None or not isinstance(entry.value, list):
             return []

@@ -27,7 +27,7 @@ from btverify.lint.context import LintContext, is_subtree
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.outcomes import canonical_id
 from btverify.lint.scripts import names, parse, scripts_of
-from btverify.lint.values import is_blackboard_reference
+from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptSyntaxError
 
 UNWRITTEN_KEY = Rule("unwritten-key", "blackboard entry read that nothing in the tree writes",
@@ -99,7 +99,7 @@ class _Scopes:
             remapping = self.remapping[scope]
             links = dict(remapping.links)
             if key in links:
-                scope, key = self.parent[scope], _strip(links[key])
+                scope, key = self.parent[scope], links[key]
             elif key in dict(remapping.literals):
                 return scope, key
             elif remapping.shared_blackboard or (remapping.autoremap
@@ -109,9 +109,6 @@ class _Scopes:
                 return scope, key
         return scope, key
 
-
-def _strip(value: str) -> str:
-    return value[1:-1].strip() if is_blackboard_reference(value.strip()) else value.strip()
 
 
 def _unwritten_reads(context: LintContext, tree: InstanceTree) -> list[_Read]:
@@ -144,11 +141,11 @@ def _accesses(context: LintContext, instance: Instance) -> Iterator[tuple[int, s
         if name in script_ports:
             continue
         if node_id == "SetBlackboard" and name == "output_key":
-            yield scope, _strip(value), True, "SetBlackboard"
+            yield scope, remapped_key(name, value) or value, True, "SetBlackboard"
             continue
-        if not is_blackboard_reference(value):
+        key = remapped_key(name, value)
+        if key is None:
             continue
-        key = _strip(value)
         declared = declaration.port(name) if declaration is not None else None
         if declared is None or declared.direction in ("output", "inout"):
             yield scope, key, True, f"port {name}"
