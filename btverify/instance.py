@@ -35,7 +35,7 @@ class Remapping:
     shared_blackboard: bool = False
     """v3 only: `__shared_blackboard="true"` says the SubTree uses its parent's blackboard
     itself (BT.CPP 3.8). BT.CPP 4.8 ignores the attribute and isolates the SubTree
-    (conformance SEMANTICS §8); the consumer chooses which behaviour it follows."""
+    (docs/semantics/SEMANTICS.md §8); the consumer chooses which behaviour it follows."""
 
 
 @dataclass(frozen=True, slots=True)

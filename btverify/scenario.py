@@ -1,4 +1,4 @@
-"""The conformance scenario and trace formats (tests/conformance/FORMAT.md), and running
+"""The conformance scenario and trace formats (docs/semantics/FORMAT.md), and running
 a scenario on the reference executor.
 
 `load_scenario(path)` reads and checks a scenario (`InputError` on bad input);
@@ -36,7 +36,7 @@ ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
 
 @dataclass(frozen=True)
 class Scenario:
-    """A parsed scenario; see FORMAT.md for each field."""
+    """A parsed scenario; see docs/semantics/FORMAT.md for each field."""
 
     path: str
     purpose: str = ""
@@ -68,7 +68,7 @@ TICK_MODES = ("exactly_once", "once")
 MAX_TICKS = 100_000
 """Most steps a scenario may run: far more than any test needs, few enough to end."""
 
-_FORMAT_HINT = "see the scenario format in tests/conformance/FORMAT.md"
+_FORMAT_HINT = "see the scenario format in docs/semantics/FORMAT.md"
 
 
 def parse_scenario(raw: object, path: str = "<scenario>") -> Scenario:
@@ -295,7 +295,7 @@ def build(document: Document, scenario: Scenario, root_blackboard: Blackboard) -
 
 
 def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -> dict:
-    """Run `scenario` on the tree in `tree_path`; the trace (FORMAT.md) as a dict."""
+    """Run `scenario` on the tree in `tree_path`; the trace (docs/semantics/FORMAT.md) as a dict."""
     trace: dict = {"engine": ENGINE, "tree_file": os.path.basename(tree_path),
                    "scenario_file": os.path.basename(scenario.path),
                    "tick_mode": scenario.tick_mode}

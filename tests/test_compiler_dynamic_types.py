@@ -141,7 +141,7 @@ def test_set_blackboard_copying_an_untyped_entry_onto_itself_succeeds_and_emptie
 
 
 def test_an_integer_other_than_zero_or_one_stored_into_a_bool_entry_leaves_its_domain(tmp_path):
-    """BT.CPP keeps the integer 2 in a bool entry (SEMANTICS §9); the spec's Bool domain
+    """BT.CPP keeps the integer 2 in a bool entry (docs/semantics/SEMANTICS.md §9); the spec's Bool domain
     cannot hold it: the abstraction's range error, never a silent `true`."""
     comp, states, endings = run_env(tmp_path, '<Script code="b0 := 2"/>', "a")
     assert endings == {"range"}

@@ -1,6 +1,6 @@
 """`btverify run` on a tree the engine cannot build: the trace says so at stage "create".
 
-FORMAT.md: a run whose tree cannot be built writes its trace with
+docs/semantics/FORMAT.md: a run whose tree cannot be built writes its trace with
 `error: {stage: "create", type, message}` (here with the XML `location` too) and no
 ticks, and `run` exits 1 (the engine threw), not 2 (bad input). Each case is first shown
 to fail at creation in the real engine (behaviortreepy).

@@ -10,7 +10,7 @@ from btverify.document import Location
 from btverify.errors import InputError
 from btverify.script import (
     Assign, Binary, Call, Comparison, Dialect, ExpressionParser, Literal, Name, Precedence,
-    Program, ScriptSyntaxError, Ternary, TokenStream, Unary, Visitor, names_read,
+    Program, ScriptSyntaxError, Ternary, TokenStream, Unary, names_read,
     names_written, parse_expression, parse_script, unparse,
 )
 from btverify.script.parser import MAX_NESTING
@@ -191,19 +191,6 @@ def test_names_read_and_written():
     program = parse_script("x := y + 1; z += x; @r = w ? q : 2")
     assert names_written(program) == {n("x"), n("z"), Name("r", True)}
     assert names_read(program) == {n("y"), n("z"), n("x"), n("w"), n("q")}
-
-
-def test_visitor_dispatches_on_the_node_class():
-    class Counter(Visitor):
-        def __init__(self):
-            self.names = []
-
-        def visit_Name(self, node):
-            self.names.append(node.key)
-
-    counter = Counter()
-    counter.visit(parse_script("a := b ? c : d .. 'x'"))
-    assert counter.names == ["a", "b", "c", "d"]
 
 
 def test_unparse_examples():

@@ -1,6 +1,6 @@
 """`btverify run TREE.xml --scenario S.json [--ticks N] [--format text|json]`.
 
-Runs a scenario (tests/conformance/FORMAT.md) on the reference executor, which ticks
+Runs a scenario (docs/semantics/FORMAT.md) on the reference executor, which ticks
 as BehaviorTree.CPP 4.8.2 does. `--format json` writes the trace in exactly the golden
 traces' format, so it can be compared with the real engine's; `text` (the default) is a
 per-tick table: the root result, the events in order, and the statuses and blackboard

@@ -3,7 +3,7 @@
 `compile_tree(tree, env)` runs one root tick (`tickExactlyOnce`) symbolically
 (`btverify.compiler.context`): first the timer boundary (every pending Delay, Timeout,
 Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
-when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
+when the root completes, only the root is reset to IDLE (docs/semantics/SEMANTICS.md §1.1). Node
 models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each; the
 registry (`btverify.nodes`) says which model a node ID has. A node the registry does not
 model is havoc: a leaf with any outcome (`actions.models`), a node with children a havoc

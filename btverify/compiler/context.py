@@ -10,7 +10,7 @@ function of every state variable.
 
 `execute_tick` is BT.CPP's `TreeNode::executeTick` (src/tree_node.cpp): pre-condition
 scripts, `tick()`, post-condition scripts, storing the status (never SKIPPED). `reset`
-and `halt` follow SEMANTICS.md §0: resetting a RUNNING node halts it first (depth first,
+and `halt` follow docs/semantics/SEMANTICS.md §0: resetting a RUNNING node halts it first (depth first,
 children in index order), a completed node is just set IDLE.
 
 Events of the tick are recorded per instance (`ticked`, `started`, `halted`, the last

@@ -18,7 +18,7 @@ becomes set by every write and absent by `UnsetBlackboard`. The compiler keeps a
 than set; the value variable `bb.<entry>` of an entry that is not set holds its sort's
 first value, so that states do not differ by what cannot be read.
 
-Types (SEMANTICS.md §9, src/blackboard.cpp): BT.CPP keeps with each entry the type it
+Types (docs/semantics/SEMANTICS.md §9, src/blackboard.cpp): BT.CPP keeps with each entry the type it
 was declared with (`declared.<entry>`: `BT::AnyTypeAllowed` for an entry created by a
 script or by a string written from outside, `BT::Any` after SetBlackboard wrote into such
 an entry, else the C++ type that fixed it) and the C++ type of the value it holds

@@ -28,7 +28,7 @@ exists and holds a value, and reading one that does not (a run-time error), is
 Sensors are read through `read_sensor`, which records the guard under which each sensor
 is read in this tick; the compiler turns that into the sensor input's guard.
 
-Pre- and post-condition attributes (`_failureIf` ... `_post`, SEMANTICS.md §5) are the
+Pre- and post-condition attributes (`_failureIf` ... `_post`, docs/semantics/SEMANTICS.md §5) are the
 `Conditions` wrapper around a node's `tick()`.
 """
 
@@ -133,9 +133,6 @@ class ScriptCompiler:
         return next((p.type for p in ports if p.name == port), None)
 
     # ---- names
-    def scope_of(self, inst: Instance) -> int:
-        return inst.scope
-
     def resolve(self, scope: int, key: str, root: bool, where: Location | None):
         """The entry (scope, key) a key of `scope` stands for, or a `Text` literal."""
         if root:

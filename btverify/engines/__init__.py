@@ -121,26 +121,31 @@ class Step:
 class SliceSummary:
     """How many state variables and inputs the cone of influence of a query kept, and
     how many it removed (`constants`: state variables that never change, replaced by
-    their value)."""
+    their value). `queries`: how many queries the cone is of (an engine that slices once
+    for all the session's queries over a system reports their common cone)."""
 
     kept_state: int
     kept_inputs: int
     removed_state: int
     removed_inputs: int
     constants: int
+    queries: int = 1
 
     @classmethod
-    def of(cls, cut) -> "SliceSummary":
-        """The summary of a `btverify.ir.coi.Slice`."""
+    def of(cls, cut, queries: int = 1) -> "SliceSummary":
+        """The summary of a `btverify.ir.coi.Slice` made for `queries` queries."""
         kept = cut.system
         return cls(len(kept.state_vars), len(kept.inputs), len(cut.removed_state),
-                   len(cut.removed_inputs), len(cut.constants))
+                   len(cut.removed_inputs), len(cut.constants), queries)
 
     def describe(self) -> str:
+        affected = ("the property" if self.queries == 1 else
+                    f"any of the run's {self.queries} queries (its properties, built-in "
+                    "checks and vacuity probes share one slice)")
         return (f"kept {self.kept_state} state variables and {self.kept_inputs} inputs; "
                 f"removed {self.removed_state} state variables, "
                 f"{self.removed_inputs} inputs and {self.constants} constants "
-                "that cannot affect the property")
+                f"that cannot affect {affected}")
 
 
 @dataclass

@@ -99,8 +99,9 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     session = session or Session()
     updates = [query.monitor_next[v.name] for v in query.monitor]
     cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+    sharing = sum(1 for other in session.queries if other.system is query.system)
     result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
-                          slice=SliceSummary.of(cut))
+                          slice=SliceSummary.of(cut, max(sharing, 1)))
     too_large = _too_large(cut, query, product, limits)
     if too_large:
         result.verdict, result.reason = Verdict.UNKNOWN, too_large

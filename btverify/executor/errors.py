@@ -41,7 +41,7 @@ class EngineError(Exception):
 
 
 class TickError(EngineError):
-    """Thrown inside a tick: the tick aborts, statuses stay as they were (SEMANTICS §1.5)."""
+    """Thrown inside a tick: the tick aborts, statuses stay as they were (docs/semantics/SEMANTICS.md §1.5)."""
 
 
 class CreationError(EngineError):

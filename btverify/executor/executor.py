@@ -4,9 +4,9 @@
 
 * `tick("exactly_once")`: one `executeTick` of the root; `tick("once")`: then, while
   the result is RUNNING and the wake-up signal is raised, the root is ticked again
-  inside the same step. A completed result resets the root only (SEMANTICS §1.1).
+  inside the same step. A completed result resets the root only (docs/semantics/SEMANTICS.md §1.1).
 * An engine exception aborts the step: statuses stay as they were; the record holds
-  the error and no root status (SEMANTICS §1.5).
+  the error and no root status (docs/semantics/SEMANTICS.md §1.5).
 * `advance(ms)` moves the virtual clock; what timers do then (a Timeout halting its
   child) is reported as `events_before` of the next step.
 * `halt()`: the root's `haltNode`, then `haltNode` of every node in uid order (so

@@ -1,4 +1,4 @@
-"""Leaves driven by a scenario's `leaves` section (FORMAT.md "Scenario format").
+"""Leaves driven by a scenario's `leaves` section (docs/semantics/FORMAT.md "Scenario format").
 
 Each custom node ID has a `kind` (condition, sync_action, stateful_action) and one way
 of choosing results, kept per instance (uid):

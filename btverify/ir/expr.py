@@ -29,9 +29,8 @@ Support
     against, so "does e read one of these?" is one `&`, whatever the size of the DAG.
 
 Walking
-    `Walker` evaluates a DAG bottom-up, once per distinct node, without recursion;
-    subclasses define `walk_<op>(expr, args)`. `evaluate` and `substitute` walk the
-    same way.
+    `postorder` lists a DAG's distinct nodes, arguments first, without recursion;
+    `evaluate` and `substitute` walk it bottom-up, once per distinct node.
 """
 
 from __future__ import annotations
@@ -223,7 +222,8 @@ class ExprManager:
                 raise TypeError(f"not an expression of this manager: {e!r}")
 
     def _own_bool(self, e: Expr) -> None:
-        """`_own` and `_need_bool` in one (the hot path of the boolean constructors)."""
+        """`_own` and a check that every argument is Bool, in one (the hot path of the
+        boolean constructors)."""
         if e.__class__ is not Expr or e.manager is not self:
             raise TypeError(f"not an expression of this manager: {e!r}")
         if e.sort.__class__ is not BoolSort:
@@ -480,12 +480,6 @@ _FLATTEN_LIMIT = 4
 built one disjunct at a time would make it quadratic."""
 
 
-def _need_bool(*exprs: Expr) -> None:
-    for e in exprs:
-        if not isinstance(e.sort, BoolSort):
-            raise TypeError(f"expected a Bool expression, got {e.sort}: {e!r}")
-
-
 def _need_int(*exprs: Expr) -> None:
     for e in exprs:
         if not isinstance(e.sort, IntSort):
@@ -530,23 +524,6 @@ def postorder(roots: Iterable[Expr]) -> list[Expr]:
                 if arg.uid not in seen:
                     stack.append((arg, False))
     return order
-
-
-class Walker:
-    """Bottom-up evaluation of a DAG: `walk(e)` calls `walk_<op>(node, args)` once per
-    distinct node, `args` being the results for the node's arguments. Results are
-    memoised for the life of the walker."""
-
-    def __init__(self):
-        self.memo: dict[int, object] = {}
-
-    def walk(self, expr: Expr):
-        memo = self.memo
-        for node in postorder([expr]):
-            if node.uid not in memo:
-                method = getattr(self, "walk_" + node.op.value)
-                memo[node.uid] = method(node, [memo[a.uid] for a in node.args])
-        return memo[expr.uid]
 
 
 def free_vars(expr: Expr | Iterable[Expr]) -> frozenset[Expr]:

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from btverify.document import Location
-from btverify.ir.expr import Expr, ExprManager, Op, Sort, postorder
+from btverify.ir.expr import Expr, ExprManager, Op, Sort
 
 
 @dataclass(frozen=True, slots=True)
@@ -121,7 +121,3 @@ class TransitionSystem:
     def is_state_var(self, name: str) -> bool:
         return isinstance(self._by_name.get(name), StateVar)
 
-    def size(self) -> int:
-        """Distinct expression nodes in the next-state functions and the constraint."""
-        return len(postorder(list(self.next.values()) + [self.input_constraint]
-                             + [i.guard for i in self.inputs]))

@@ -105,10 +105,6 @@ def _unfold(formula: ast.Unary) -> ast.Formula:
     return result
 
 
-def _negate(literal: Literal) -> Literal:
-    return Literal(literal.formula, not literal.positive)
-
-
 # -- the tableau --------------------------------------------------------------------------
 
 

@@ -8,7 +8,7 @@ the Python API (`btverify.check.verify`) returns. Notes keep their place
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from btverify.trace.model import NodeRef, Trace
 from btverify.document import Location
@@ -89,7 +89,6 @@ class Report:
     state_variables: int = 0
     inputs: int = 0
     seconds: float = 0.0
-    extra: dict = field(default_factory=dict)
     builtin: tuple[PropertyResult, ...] = ()
     tick_mode: str = "tickExactlyOnce"
     fail_on: tuple[str, ...] = ()

@@ -29,13 +29,13 @@ from btverify.script.types import (
 )
 from btverify.script.unparse import unparse
 from btverify.script.values import EMPTY, to_bool, to_double, to_string
-from btverify.script.walk import Visitor, names_read, names_written, walk
+from btverify.script.walk import names_read, names_written, walk
 
 __all__ = [
     "Assign", "Binary", "Call", "Comparison", "Dialect", "EMPTY", "Entry", "Expr",
     "ExpressionParser", "Literal", "MappingEnvironment", "Name", "Node", "Precedence",
     "Program", "ScriptEnvironment", "ScriptRuntimeError", "ScriptSyntaxError", "Ternary",
-    "Token", "TokenKind", "TokenStream", "Unary", "Visitor", "assign", "convert_from_string",
+    "Token", "TokenKind", "TokenStream", "Unary", "assign", "convert_from_string",
     "copy_into", "evaluate", "evaluate_condition", "names_read", "names_written",
     "parse_expression", "parse_script", "to_bool", "to_double", "to_string", "tokenize",
     "unparse", "walk", "write_from_outside",

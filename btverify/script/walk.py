@@ -1,4 +1,4 @@
-"""Walking script syntax trees: a dispatching `Visitor`, and the names a script uses.
+"""Walking script syntax trees (`walk`), and the names a script uses.
 
 `names_read` and `names_written` serve lint ("keys read that nothing writes") and the
 compiler (which blackboard entries a node touches).
@@ -9,22 +9,6 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from btverify.script import ast
-
-
-class Visitor:
-    """Calls `visit_<NodeClass>(node)` (e.g. `visit_Binary`); `generic_visit` otherwise.
-
-    `generic_visit` visits the children and returns None; override the methods for the
-    node kinds of interest and call `generic_visit` to keep descending.
-    """
-
-    def visit(self, node: ast.Node):
-        method = getattr(self, "visit_" + type(node).__name__, self.generic_visit)
-        return method(node)
-
-    def generic_visit(self, node: ast.Node) -> None:
-        for child in ast.children(node):
-            self.visit(child)
 
 
 def walk(node: ast.Node) -> Iterator[ast.Node]:
