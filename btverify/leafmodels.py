@@ -29,14 +29,10 @@ from __future__ import annotations
 
 from typing import Mapping, Protocol, Sequence
 
-from btverify.executor.controls.havoc import havoc_node
-from btverify.executor.errors import runtime_error
-from btverify.executor.leaves import (
-    ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
+from btverify.executor import (
+    BlackboardEnvironment, ConditionNode, LeafFactory, NodeContext, SimpleActionNode,
+    StatefulActionNode, Status, havoc_node, runtime_error,
 )
-from btverify.executor.node import NodeContext
-from btverify.executor.scripting import BlackboardEnvironment
-from btverify.executor.status import Status
 from btverify.instance import Instance
 from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptRuntimeError

@@ -19,13 +19,10 @@ from btverify import __version__
 from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.executor import (
-    Blackboard, Callback, Clock, ConditionNode, CreationError, EngineError, Executor,
-    StatusChange, TickRecord, scripted_leaves,
+    BUILTIN_NODES, SCRIPTED_CHOICES, Blackboard, Callback, Clock, CreationError,
+    EngineError, Executor, StatusChange, TickRecord, check_portless_leaf,
+    check_scripted_leaves, is_condition, scripted_leaves,
 )
-from btverify.executor.build import TreeBuilder
-from btverify.executor.builtin_leaf import BuiltinCondition
-from btverify.executor.registry import BUILTIN_NODES
-from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.script.values import EMPTY
@@ -155,7 +152,7 @@ def _check_leaves(leaves: Mapping[str, object], fail) -> None:
                 isinstance(override, dict) for override in overrides.values()):
             raise fail(f"`{where}.instances` must be an object {{instance: leaf}}")
         for name, spec in [("", leaf)] + [(f".instances.{k}", v) for k, v in overrides.items()]:
-            for key in CHOICES:
+            for key in SCRIPTED_CHOICES:
                 if key in spec and key != "returns" and not isinstance(spec[key], list):
                     raise fail(f"`{where}{name}.{key}` must be an array")
             episodes = list(spec.get("episodes", ())) + [spec.get("default")]
@@ -170,10 +167,7 @@ def _check_leaves(leaves: Mapping[str, object], fail) -> None:
                     raise fail(f"`{where}{name}`: an episode's `running` must be a number "
                                f"of ticks >= 0, not {json.dumps(running)[:60]}")
     try:
-        scripted_leaves(leaves)
-        for node_id, leaf in leaves.items():
-            for name in leaf.get("instances", {}):
-                leaf_script(spec_for(leaf, name, name), f"leaves.{node_id}.instances.{name}")
+        check_scripted_leaves(leaves)
     except InputError as error:
         raise fail(error.message) from None
 
@@ -253,7 +247,7 @@ class TraceRenderer:
 
     @staticmethod
     def kind(node) -> str:
-        if isinstance(node, (ConditionNode, BuiltinCondition)):
+        if is_condition(node):
             return "Condition"
         return node.instance.kind.value
 
@@ -290,7 +284,7 @@ def build(document: Document, scenario: Scenario, root_blackboard: Blackboard) -
     for instance in tree.root.walk():
         if instance.id in scenario.leaves and instance.id not in BUILTIN_NODES \
                 and instance.kind is not NodeKind.SUBTREE:
-            TreeBuilder.check_ports(instance, {})
+            check_portless_leaf(instance)
     return Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
 
 

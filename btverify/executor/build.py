@@ -175,3 +175,9 @@ class TreeBuilder:
                     f"The creation of the tree failed because the port [{key}] was "
                     f"initially created with type [{existing.type}] and, later type "
                     f"[{port_type}] was used somewhere else.")
+
+
+def check_portless_leaf(instance: Instance) -> None:
+    """The `CreationError` of a leaf registered with no ports (as the binding registers a
+    scenario's leaves) that the XML gives a port."""
+    TreeBuilder.check_ports(instance, {})

@@ -7,6 +7,7 @@ status change of a builtin leaf, straight from IDLE to its result.
 from __future__ import annotations
 
 from btverify.executor.errors import logic_error
+from btverify.executor.leaves import ConditionNode
 from btverify.executor.node import TreeNode
 from btverify.executor.status import Status
 
@@ -30,3 +31,8 @@ class BuiltinCondition(TreeNode):
 
     def halt(self) -> None:
         self.reset_status()
+
+
+def is_condition(node: TreeNode) -> bool:
+    """Whether `node` is a condition (BT.CPP `NodeType::CONDITION`), built-in or custom."""
+    return isinstance(node, (ConditionNode, BuiltinCondition))

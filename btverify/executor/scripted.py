@@ -28,7 +28,7 @@ from btverify.executor.leaves import (
 from btverify.executor.status import Status
 
 KINDS = ("condition", "sync_action", "stateful_action")
-CHOICES = ("per_tick", "results", "episodes", "returns")
+SCRIPTED_CHOICES = ("per_tick", "results", "episodes", "returns")
 
 
 @dataclass(frozen=True)
@@ -159,8 +159,8 @@ def spec_for(spec: Mapping, name: str, path: str) -> dict:
     overrides = spec.get("instances") or {}
     override = overrides.get(path) or overrides.get(name)
     if override:
-        if any(key in override for key in CHOICES + ("default",)):
-            for key in CHOICES:
+        if any(key in override for key in SCRIPTED_CHOICES + ("default",)):
+            for key in SCRIPTED_CHOICES:
                 merged.pop(key, None)
         merged.update(override)
         merged["kind"] = spec["kind"]
@@ -222,3 +222,12 @@ def _constructor(cls, spec):
         node._setup(spec)
         return node
     return construct
+
+
+def check_scripted_leaves(leaves: Mapping) -> None:
+    """Raise the `InputError` of the first leaf of a scenario's `leaves` section, or of
+    one of its `instances` overrides, that does not describe a scripted leaf."""
+    scripted_leaves(leaves)
+    for node_id, leaf in leaves.items():
+        for name in leaf.get("instances", {}):
+            leaf_script(spec_for(leaf, name, name), f"leaves.{node_id}.instances.{name}")
