@@ -22,8 +22,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from btverify.convert import INTEGER_TYPES as CONVERTED_INTEGER_TYPES
-from btverify.convert import REAL_TYPES, STRING_TYPE, ConversionError, from_string
+from btverify.convert import INTEGER_TYPES, REAL_TYPES, STRING_TYPE, ConversionError, from_string
 
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.values import (
@@ -31,8 +30,9 @@ from btverify.script.values import (
     to_double, to_int64,
 )
 
-INTEGER_TYPES = CONVERTED_INTEGER_TYPES | {"bool"}
-"""C++ types BT.CPP stores as an integer (`int64_t` / `uint64_t`)."""
+STORED_AS_INTEGER = INTEGER_TYPES | {"bool"}
+"""C++ types a script value is stored into as an integer (`int64_t` / `uint64_t`):
+`btverify.convert.INTEGER_TYPES` and `bool`."""
 
 EnumLookup = Callable[[str], "int | None"]
 
@@ -86,7 +86,7 @@ def convert_from_string(declared: str, text: str) -> Value | None:
     """A declared type's `convertFromString` (`btverify.convert.from_string`), or None
     when BT.CPP has none for it; a bool is the integer 0 or 1. A failed conversion is
     the engine's error: in the script for integers and booleans, bare for `stod`."""
-    if not (declared == STRING_TYPE or declared == "bool" or declared in INTEGER_TYPES
+    if not (declared == STRING_TYPE or declared in STORED_AS_INTEGER
             or declared in REAL_TYPES):
         return None
     try:
@@ -162,7 +162,7 @@ def write_from_outside(key: str, entry: Entry | None, value: Value, cpp_type: st
         return Entry(converted, declared, declared)
     if cpp_type == declared:
         return Entry(value, declared, declared)
-    numeric = INTEGER_TYPES | REAL_TYPES
+    numeric = STORED_AS_INTEGER | REAL_TYPES
     if declared != "bool" and declared in numeric and cpp_type in numeric:
         try:
             stored = to_double(value) if declared in REAL_TYPES else to_int64(value)
