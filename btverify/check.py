@@ -32,9 +32,9 @@ from btverify.builtin_checks import (
 from btverify.compiler import compile_tree
 from btverify.coverage import coverage
 from btverify.creation import refuse_uncreatable
-from btverify.trace.build import build_trace, source_line
+from btverify.trace.build import build_trace, node_ref
 from btverify.trace.files import check_writable, write_trace
-from btverify.trace.model import NodeRef, Trace
+from btverify.trace.model import Trace
 from btverify.trace.replay import replay
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
@@ -159,7 +159,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         builtin=tuple(builtin), tick_mode=TICK_MODES["exactly-once"],
-        havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
+        havoc=tuple(node_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         coverage=measured,
@@ -365,7 +365,7 @@ def _undecided(subject: "_Subject", translation: Translation, reason: str) -> Pr
         location=subject.location, kind=translation.kind,
         verdict=engines.Verdict.UNKNOWN, engine="explicit",
         reason=f"{reason}; this property was not decided",
-        nodes=tuple(_ref(inst) for inst in subject.nodes))
+        nodes=tuple(node_ref(inst) for inst in subject.nodes))
 
 
 def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyResult:
@@ -414,7 +414,7 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         depth=result.statistics.get("depth", 0), seconds=result.seconds,
         reason=result.reason, sliced=result.slice.describe() if result.slice else "",
         assumptions=used,
-        nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
+        nodes=tuple(node_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
 
 
@@ -426,5 +426,3 @@ def _no_site(subject: _Subject, translation: Translation) -> PropertyResult:
         engine="none", sliced="no node of the tree can raise such an error")
 
 
-def _ref(inst) -> NodeRef:
-    return NodeRef(inst.path, inst.id, inst.node.location, source_line(inst.node.location))
