@@ -7,7 +7,7 @@ AsyncFallback yields after a synchronous FAILURE.
 
 from btverify.compiler.controls.sequence import SequenceCompiler
 
-FALLBACK = SequenceCompiler(asynchronous=False, passing="FAILURE", stopping="SUCCESS")
+FALLBACK = SequenceCompiler(asynchronous=False, moves_on="FAILURE", stops_on="SUCCESS")
 FALLBACK.source = "src/controls/fallback_node.cpp"
-ASYNC_FALLBACK = SequenceCompiler(asynchronous=True, passing="FAILURE", stopping="SUCCESS")
+ASYNC_FALLBACK = SequenceCompiler(asynchronous=True, moves_on="FAILURE", stops_on="SUCCESS")
 ASYNC_FALLBACK.source = "src/controls/fallback_node.cpp"

@@ -18,10 +18,10 @@ from btverify.ir.expr import Expr
 class SequenceCompiler(NodeCompiler):
     source = "src/controls/sequence_node.cpp"
 
-    def __init__(self, asynchronous: bool, passing: str = "SUCCESS", stopping: str = "FAILURE"):
+    def __init__(self, asynchronous: bool, moves_on: str = "SUCCESS", stops_on: str = "FAILURE"):
         self.asynchronous = asynchronous
-        self.passing = passing      # the child result that moves on
-        self.stopping = stopping    # the child result that ends the activation early
+        self.moves_on = moves_on  # the child result that moves on
+        self.stops_on = stops_on  # the child result that ends the activation early
 
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.int_state(inst, "index", len(inst.children) - 1, "current child")
@@ -51,11 +51,11 @@ class SequenceCompiler(NodeCompiler):
                 c.set(skipped, m.and_(c.get(skipped), c.is_(result, "SKIPPED")),
                       m.and_(at, m.not_(c.is_(result, "RUNNING"))))
             running = m.and_(at, c.is_(result, "RUNNING"))
-            stop = m.and_(at, c.is_(result, self.stopping))
-            outcomes += [(running, c.S("RUNNING")), (stop, c.S(self.stopping))]
+            stop = m.and_(at, c.is_(result, self.stops_on))
+            outcomes += [(running, c.S("RUNNING")), (stop, c.S(self.stops_on))]
             new_index.append((running, m.const(i)))
             finish.append(stop)
-            passed = m.and_(at, c.is_(result, self.passing))
+            passed = m.and_(at, c.is_(result, self.moves_on))
             if self.asynchronous and i < n - 1:
                 yields = m.and_(passed, c.is_(before, "IDLE"))
                 outcomes.append((yields, c.S("RUNNING")))
@@ -63,7 +63,7 @@ class SequenceCompiler(NodeCompiler):
                 passed = m.and_(passed, m.not_(yields))
             at = m.or_(passed, m.and_(at, c.is_(result, "SKIPPED")))
         finish.append(at)
-        done = c.S("SUCCESS" if self.passing == "SUCCESS" else "FAILURE")
+        done = c.S("SUCCESS" if self.moves_on == "SUCCESS" else "FAILURE")
         last = m.ite(c.get(skipped), c.S("SKIPPED"), done) if tracks_skips else done
         outcomes.append((at, last))
         ended = m.or_(*finish)
