@@ -34,9 +34,9 @@ from btverify.builtin_checks import (
 from btverify.compiler import compile_tree
 from btverify.coverage import coverage
 from btverify.creation import refuse_uncreatable
-from btverify.trace.build import build_trace, source_line
+from btverify.trace.build import build_trace, node_ref
 from btverify.trace.files import check_writable, write_trace
-from btverify.trace.model import NodeRef, Trace
+from btverify.trace.model import Trace
 from btverify.trace.replay import replay
 from btverify.document import Location
 from btverify.errors import InputError, InternalError
@@ -45,7 +45,6 @@ from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
 from btverify.properties import ast
 from btverify.compiler.atoms import AtomCompiler
-from btverify.properties.parser import parse_formula
 from btverify.properties.translate import Translation, query_for
 from btverify.report.model import PropertyResult, Report, ReportNote
 from btverify.spec.discover import find_spec
@@ -166,7 +165,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         builtin=tuple(builtin), tick_mode=TICK_MODES["exactly-once"],
-        havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
+        havoc=tuple(node_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),
         coverage=measured,
@@ -286,8 +285,8 @@ def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
 
 
 def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
-    """Parse a property and its assumptions and compile their atoms."""
-    formula = parse_formula(spec.formula.text, spec.formula.location)
+    """Compile the atoms of a property and its assumptions (parsed by the spec loader)."""
+    formula = spec.formula.tree
     compiler = AtomCompiler(compilation, spec.formula)
     notes = [ReportNote(note) for name in spec.nodes
              if (note := compiler.node_named(name, spec.location)) is not None]
@@ -296,7 +295,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     names = env.assumptions if spec.assumptions is None else spec.assumptions
     for name in names:
         assumption = env.assumptions[name]
-        parsed = parse_formula(assumption.formula.text, assumption.formula.location)
+        parsed = assumption.formula.tree
         assumption_atoms = AtomCompiler(compilation, assumption.formula)
         for a in ast.walk(parsed):
             if isinstance(a, ast.Atom) and a not in atoms:
@@ -372,7 +371,7 @@ def _undecided(subject: "_Subject", translation: Translation, reason: str) -> Pr
         location=subject.location, kind=translation.kind,
         verdict=engines.Verdict.UNKNOWN, engine="explicit",
         reason=f"{reason}; this property was not decided",
-        nodes=tuple(_ref(inst) for inst in subject.nodes))
+        nodes=tuple(node_ref(inst) for inst in subject.nodes))
 
 
 def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyResult:
@@ -421,7 +420,7 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         depth=result.statistics.get("depth", 0), seconds=result.seconds,
         reason=result.reason, sliced=result.slice.describe() if result.slice else "",
         assumptions=used,
-        nodes=tuple(_ref(inst) for inst in subject.nodes), trace=trace,
+        nodes=tuple(node_ref(inst) for inst in subject.nodes), trace=trace,
         trace_file=trace_file)
 
 
@@ -433,5 +432,3 @@ def _no_site(subject: _Subject, translation: Translation) -> PropertyResult:
         engine="none", sliced="no node of the tree can raise such an error")
 
 
-def _ref(inst) -> NodeRef:
-    return NodeRef(inst.path, inst.id, inst.node.location, source_line(inst.node.location))

@@ -29,19 +29,14 @@ from __future__ import annotations
 
 from typing import Mapping, Protocol, Sequence
 
-from btverify.executor.controls.havoc import havoc_node
-from btverify.executor.errors import runtime_error
-from btverify.executor.leaves import (
-    ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode,
+from btverify.executor import (
+    BlackboardEnvironment, ConditionNode, LeafFactory, NodeContext, SimpleActionNode,
+    StatefulActionNode, Status, havoc_node, runtime_error,
 )
-from btverify.executor.node import NodeContext, blackboard_key
-from btverify.executor.scripting import BlackboardEnvironment
-from btverify.executor.status import Status
 from btverify.instance import Instance
-from btverify.script import parse_expression, parse_script
+from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.evaluator import evaluate, evaluate_condition
-from btverify.script.lexer import Dialect
 from btverify.script.types import Entry
 from btverify.spec.model import Duration, Environment, LeafModel, Outcome, Source
 
@@ -79,7 +74,7 @@ class _Environment:
         text = self.node.instance.node.port(port)
         if text is None:
             raise ScriptRuntimeError(f"the node has no port [{port}]")
-        key = blackboard_key(port, text)
+        key = remapped_key(port, text)
         if key is None:
             return Entry(text)
         return self.board.entry(key.lstrip("@"), key.startswith("@"))
@@ -114,17 +109,15 @@ class _ModelBehaviour:
         for outcome in self._outcomes():
             if outcome.status in enabled:
                 continue
-            if outcome.when is None or _run(lambda: evaluate_condition(
-                    parse_expression(outcome.when.text, outcome.when.location, Dialect.SPEC),
-                    self._env())):
+            if outcome.when is None or _run(lambda: evaluate_condition(outcome.when.tree,
+                                                                          self._env())):
                 enabled.append(outcome.status)
         return [s for s in ("SUCCESS", "FAILURE") if s in enabled]
 
     def _effect(self, name: str) -> None:
         script: Source | None = self.model.effects.get(name)
         if script is not None:
-            _run(lambda: evaluate(parse_script(script.text, script.location, Dialect.SPEC),
-                                  self._env()))
+            _run(lambda: evaluate(script.tree, self._env()))
 
     def _writes(self) -> dict[str, Source | None]:
         """Output port -> value written on completion (None: any value). A node without
@@ -134,7 +127,8 @@ class _ModelBehaviour:
             return {port: value for port, value in self.model.writes.items()
                     if self.instance.node.port(port) is not None}
         if self.manifest is None:
-            return {port: None for port, text in self.instance.node.ports if "{" in text}
+            return {port: None for port, text in self.instance.node.ports
+                    if remapped_key(port, text) is not None}
         return {port: None for port, _ in self.instance.node.ports
                 if port in self.manifest
                 and self.manifest[port].direction in ("output", "inout")}
@@ -142,8 +136,7 @@ class _ModelBehaviour:
     def _complete(self, status: str) -> Status:
         for port, value in self._writes().items():
             written = self.oracle.write(self.instance, port) if value is None else _run(
-                lambda: evaluate(parse_expression(value.text, value.location, Dialect.SPEC),
-                                 self._env()))
+                lambda: evaluate(value.tree, self._env()))
             self.set_output(port, written)
         self._effect("on_success" if status == "SUCCESS" else "on_failure")
         return Status[status]

@@ -1,4 +1,4 @@
-"""The conformance scenario and trace formats (tests/conformance/FORMAT.md), and running
+"""The conformance scenario and trace formats (docs/semantics/FORMAT.md), and running
 a scenario on the reference executor.
 
 `load_scenario(path)` reads and checks a scenario (`InputError` on bad input);
@@ -19,13 +19,10 @@ from btverify import __version__
 from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
 from btverify.executor import (
-    Blackboard, Callback, Clock, ConditionNode, CreationError, EngineError, Executor,
-    StatusChange, TickRecord, scripted_leaves,
+    BUILTIN_NODES, SCRIPTED_CHOICES, Blackboard, Callback, Clock, CreationError,
+    EngineError, Executor, StatusChange, TickRecord, check_portless_leaf,
+    check_scripted_leaves, is_condition, scripted_leaves,
 )
-from btverify.executor.build import TreeBuilder
-from btverify.executor.builtin_leaf import BuiltinCondition
-from btverify.executor.registry import BUILTIN_NODES
-from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
 from btverify.script.values import EMPTY
@@ -36,7 +33,7 @@ ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
 
 @dataclass(frozen=True)
 class Scenario:
-    """A parsed scenario; see FORMAT.md for each field."""
+    """A parsed scenario; see docs/semantics/FORMAT.md for each field."""
 
     path: str
     purpose: str = ""
@@ -68,7 +65,7 @@ TICK_MODES = ("exactly_once", "once")
 MAX_TICKS = 100_000
 """Most steps a scenario may run: far more than any test needs, few enough to end."""
 
-_FORMAT_HINT = "see the scenario format in tests/conformance/FORMAT.md"
+_FORMAT_HINT = "see the scenario format in docs/semantics/FORMAT.md"
 
 
 def parse_scenario(raw: object, path: str = "<scenario>") -> Scenario:
@@ -155,7 +152,7 @@ def _check_leaves(leaves: Mapping[str, object], fail) -> None:
                 isinstance(override, dict) for override in overrides.values()):
             raise fail(f"`{where}.instances` must be an object {{instance: leaf}}")
         for name, spec in [("", leaf)] + [(f".instances.{k}", v) for k, v in overrides.items()]:
-            for key in CHOICES:
+            for key in SCRIPTED_CHOICES:
                 if key in spec and key != "returns" and not isinstance(spec[key], list):
                     raise fail(f"`{where}{name}.{key}` must be an array")
             episodes = list(spec.get("episodes", ())) + [spec.get("default")]
@@ -170,10 +167,7 @@ def _check_leaves(leaves: Mapping[str, object], fail) -> None:
                     raise fail(f"`{where}{name}`: an episode's `running` must be a number "
                                f"of ticks >= 0, not {json.dumps(running)[:60]}")
     try:
-        scripted_leaves(leaves)
-        for node_id, leaf in leaves.items():
-            for name in leaf.get("instances", {}):
-                leaf_script(spec_for(leaf, name, name), f"leaves.{node_id}.instances.{name}")
+        check_scripted_leaves(leaves)
     except InputError as error:
         raise fail(error.message) from None
 
@@ -253,7 +247,7 @@ class TraceRenderer:
 
     @staticmethod
     def kind(node) -> str:
-        if isinstance(node, (ConditionNode, BuiltinCondition)):
+        if is_condition(node):
             return "Condition"
         return node.instance.kind.value
 
@@ -290,12 +284,12 @@ def build(document: Document, scenario: Scenario, root_blackboard: Blackboard) -
     for instance in tree.root.walk():
         if instance.id in scenario.leaves and instance.id not in BUILTIN_NODES \
                 and instance.kind is not NodeKind.SUBTREE:
-            TreeBuilder.check_ports(instance, {})
+            check_portless_leaf(instance)
     return Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
 
 
 def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -> dict:
-    """Run `scenario` on the tree in `tree_path`; the trace (FORMAT.md) as a dict."""
+    """Run `scenario` on the tree in `tree_path`; the trace (docs/semantics/FORMAT.md) as a dict."""
     trace: dict = {"engine": ENGINE, "tree_file": os.path.basename(tree_path),
                    "scenario_file": os.path.basename(scenario.path),
                    "tick_mode": scenario.tick_mode}

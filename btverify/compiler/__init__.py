@@ -3,7 +3,7 @@
 `compile_tree(tree, env)` runs one root tick (`tickExactlyOnce`) symbolically
 (`btverify.compiler.context`): first the timer boundary (every pending Delay, Timeout,
 Sleep timer advances; a due Timeout halts its child), then `executeTick` of the root, and
-when the root completes, only the root is reset to IDLE (SEMANTICS.md §1.1). Node
+when the root completes, only the root is reset to IDLE (docs/semantics/SEMANTICS.md §1.1). Node
 models live in `controls/`, `decorators/`, `actions/`, one BT.CPP source each; the
 registry (`btverify.nodes`) says which model a node ID has. A node the registry does not
 model is havoc: a leaf with any outcome (`actions.models`), a node with children a havoc
@@ -61,6 +61,7 @@ from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, Expr, ExprManager, Sort, free_vars
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
+from btverify.pointer import remapped_key
 from btverify.spec.model import Environment
 
 
@@ -171,7 +172,7 @@ class _Tick:
             direction = None
             if declared is not None:
                 direction = next((p.direction for p in declared.ports if p.name == port), None)
-            if direction in ("output", "inout") or (declared is None and "{" in text):
+            if direction in ("output", "inout") or (declared is None and remapped_key(port, text) is not None):
                 outputs[port] = (text, None)
         return outputs
 
@@ -218,7 +219,7 @@ class _Tick:
                 c.require(m.implies(c.get(first_tick), m.eq(sample, initial)))
             if sensor.constraint is not None:
                 s.previous = self._previous_sample
-                holds = s.condition(0, sensor.constraint.text, m.TRUE, sensor.constraint.location)
+                holds = s.condition_source(0, sensor.constraint, m.TRUE)
                 s.previous = None
                 c.require(m.implies(m.not_(c.get(first_tick)), holds))
                 c.cur[PreviousSample(name).name] = sample

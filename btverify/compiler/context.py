@@ -10,7 +10,7 @@ function of every state variable.
 
 `execute_tick` is BT.CPP's `TreeNode::executeTick` (src/tree_node.cpp): pre-condition
 scripts, `tick()`, post-condition scripts, storing the status (never SKIPPED). `reset`
-and `halt` follow SEMANTICS.md §0: resetting a RUNNING node halts it first (depth first,
+and `halt` follow docs/semantics/SEMANTICS.md §0: resetting a RUNNING node halts it first (depth first,
 children in index order), a completed node is just set IDLE.
 
 Events of the tick are recorded per instance (`ticked`, `started`, `halted`, the last
@@ -31,6 +31,7 @@ from btverify.instance import Instance
 from btverify.ir.expr import BOOL, EnumSort, Expr, ExprManager, IntSort, Sort
 from btverify.ir.system import InputVar, StateVar
 from btverify.compiler.variables import Internal, NodeMemory, NodeStatus, Variable
+from btverify.pointer import is_pointer
 
 STATUS = EnumSort("status", ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED"))
 """Status held by a node (never SKIPPED) and result of a tick (never IDLE): one sort, so
@@ -267,7 +268,7 @@ def literal_int(inst: Instance, port: str, default: int | None) -> int:
     try:
         return integer_from_string(text, cpp_type)
     except ConversionError:
-        if text.strip().startswith("{"):
+        if is_pointer(text):
             raise InputError(f"{inst.id}: port {port}=\"{text}\" must be an integer literal "
                              "for verification", inst.node.location,
                              hint="blackboard references in this port are not supported "

@@ -18,7 +18,7 @@ becomes set by every write and absent by `UnsetBlackboard`. The compiler keeps a
 than set; the value variable `bb.<entry>` of an entry that is not set holds its sort's
 first value, so that states do not differ by what cannot be read.
 
-Types (SEMANTICS.md §9, src/blackboard.cpp): BT.CPP keeps with each entry the type it
+Types (docs/semantics/SEMANTICS.md §9, src/blackboard.cpp): BT.CPP keeps with each entry the type it
 was declared with (`declared.<entry>`: `BT::AnyTypeAllowed` for an entry created by a
 script or by a string written from outside, `BT::Any` after SetBlackboard wrote into such
 an entry, else the C++ type that fixed it) and the C++ type of the value it holds
@@ -48,6 +48,7 @@ from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.instance import Instance
 from btverify.ir.expr import EnumSort, Expr
+from btverify.pointer import remapped_key
 from btverify.spec.model import Environment
 
 PRESENCE = EnumSort("presence", ("absent", "empty", "set"))
@@ -81,15 +82,6 @@ EntryKey = tuple[int, str]
 
 def variable_name(entry: EntryKey) -> str:
     return Entry(*entry).name
-
-
-def pointer_key(text: str) -> str | None:
-    """BT.CPP `getRemappedKey` of a port value: `{key}` -> key, `{=}` handled by the
-    caller; None for a literal."""
-    stripped = text.strip(" ")
-    if len(stripped) >= 3 and stripped[0] == "{" and stripped[-1] == "}":
-        return stripped[1:-1]
-    return None
 
 
 @dataclass
@@ -287,7 +279,7 @@ def entries_created_by_ports(tree_nodes, resolve, port_type) -> dict[EntryKey, s
         if inst.kind is NodeKind.SUBTREE:
             continue
         for port, text in inst.node.ports:
-            key = port if text in ("{=}", "=") else pointer_key(text)
+            key = remapped_key(port, text)
             if key is None:
                 continue
             target = resolve(inst.scope, key.lstrip("@"), key.startswith("@"),

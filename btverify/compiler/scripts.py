@@ -28,7 +28,7 @@ exists and holds a value, and reading one that does not (a run-time error), is
 Sensors are read through `read_sensor`, which records the guard under which each sensor
 is read in this tick; the compiler turns that into the sensor input's guard.
 
-Pre- and post-condition attributes (`_failureIf` ... `_post`, SEMANTICS.md §5) are the
+Pre- and post-condition attributes (`_failureIf` ... `_post`, docs/semantics/SEMANTICS.md §5) are the
 `Conditions` wrapper around a node's `tick()`.
 """
 
@@ -51,16 +51,17 @@ from btverify.compiler.dynamic import (
     nonzero, string_number_compared, strings_ordered, truth,
 )
 from btverify.compiler.entries import (
-    HELD, Entries, EntryKey, entries_created_by_ports, pointer_key,
+    HELD, Entries, EntryKey, entries_created_by_ports,
 )
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
+from btverify.pointer import pointer_key, remapped_key
 from btverify.script import ast
 from btverify.script.lexer import Dialect
 from btverify.script.parser import parse_expression, parse_script
-from btverify.spec.model import Environment
+from btverify.spec.model import Environment, Source
 
 __all__ = ["OTHER", "ScriptCompiler", "Text", "domain_sort", "value_of"]
 
@@ -132,9 +133,6 @@ class ScriptCompiler:
         return next((p.type for p in ports if p.name == port), None)
 
     # ---- names
-    def scope_of(self, inst: Instance) -> int:
-        return inst.scope
-
     def resolve(self, scope: int, key: str, root: bool, where: Location | None):
         """The entry (scope, key) a key of `scope` stands for, or a `Text` literal."""
         if root:
@@ -224,7 +222,7 @@ class ScriptCompiler:
         if text is None:
             raise InputError(f"port.{port}: {inst.path} has no port \"{port}\"", where,
                              hint=f"its ports: {', '.join(p for p, _ in inst.node.ports) or 'none'}")
-        key = port if text.strip() in ("{=}", "=") else pointer_key(text)
+        key = remapped_key(port, text)
         if key is None:
             return Text(text)
         target = self.resolve(inst.scope, key.lstrip("@"), key.startswith("@"), where)
@@ -413,8 +411,17 @@ class ScriptCompiler:
         return tree
 
     def run(self, scope: int, text: str, g: Expr, where: Location | None):
-        """Run a script under `g`; returns the value of its last statement."""
-        program = self.parse(text, where, statements=True)
+        """Run a script of the tree under `g`; returns the value of its last statement."""
+        return self.run_program(scope, self.parse(text, where, statements=True), g, text,
+                                where)
+
+    def run_source(self, scope: int, source: Source, g: Expr):
+        """Run a spec script (parsed by the spec loader) under `g`."""
+        return self.run_program(scope, source.tree, g, source.text, source.location)
+
+    def run_program(self, scope: int, program, g: Expr, text: str, where: Location | None):
+        """Run the parsed script `program` (of `text`) under `g`; returns the value of
+        its last statement."""
         value = self.c.m.TRUE
         for statement in program.statements:
             value = self.expr(scope, statement, g, text, where)
@@ -431,6 +438,11 @@ class ScriptCompiler:
     def condition(self, scope: int, text: str, g: Expr, where: Location | None) -> Expr:
         tree = self.parse(text, where, statements=False)
         return self.truth(scope, tree, self.expr(scope, tree, g, text, where), g, where)
+
+    def condition_source(self, scope: int, source: Source, g: Expr) -> Expr:
+        """A spec expression (parsed by the spec loader) as a condition under `g`."""
+        tree, where = source.tree, source.location
+        return self.truth(scope, tree, self.expr(scope, tree, g, source.text, where), g, where)
 
     def truth(self, scope: int, node, value, g: Expr, where: Location | None) -> Expr:
         """`cast<bool>()` of the value of `node` (`btverify.compiler.dynamic.truth`)."""
@@ -468,6 +480,10 @@ class ScriptCompiler:
 
     def value(self, scope: int, text: str, g: Expr, where: Location | None):
         return self.expr(scope, self.parse(text, where, statements=False), g, text, where)
+
+    def value_source(self, scope: int, source: Source, g: Expr):
+        """The value of a spec expression (parsed by the spec loader) under `g`."""
+        return self.expr(scope, source.tree, g, source.text, source.location)
 
     def expr(self, scope: int, node, g: Expr, text: str, where: Location | None):
         m = self.c.m

@@ -94,10 +94,12 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     updates = [query.monitor_next[v.name] for v in query.monitor]
     cut = cone_of_influence(query.system, labels + updates)
     on_demand = _free_choices(cut.system) > _ON_DEMAND_FROM
+    sharing = 1
     if not on_demand:
         cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+        sharing = max(1, sum(1 for other in session.queries if other.system is query.system))
     result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
-                          slice=SliceSummary.of(cut))
+                          slice=SliceSummary.of(cut, sharing))
     too_large = _too_large(cut, query, product, limits)
     if too_large:
         result.verdict, result.reason = Verdict.UNKNOWN, too_large
