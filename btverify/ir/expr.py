@@ -170,6 +170,7 @@ class ExprManager:
         self._table: dict[tuple, Expr] = {}
         self._vars: dict[str, Expr] = {}
         self._var_list: list[Expr] = []  # bit k of a support mask = _var_list[k]
+        self._eq_const: dict[tuple[int, int], Expr] = {}  # (ite uid, constant uid) -> ==
         self.TRUE = self._make(Op.CONST, (), BOOL, True)
         self.FALSE = self._make(Op.CONST, (), BOOL, False)
 
@@ -281,7 +282,8 @@ class ExprManager:
         const, negation = Op.CONST, Op.NOT
         while stack:
             a = stack.pop()
-            self._own_bool(a)
+            if a.__class__ is not Expr or a.manager is not self or a.sort is not BOOL:
+                self._own_bool(a)
             if a.op is const:
                 if a is zero:
                     return zero
@@ -337,24 +339,33 @@ class ExprManager:
     def _eq_through_ite(self, a: Expr, b: Expr) -> Expr:
         """`ite(c, t, e) == b` as `ite(c, t == b, e == b)` for a constant `b`, down a
         chain of `ite`s with a constant branch, iteratively (chains are as long as a
-        Sequence has children)."""
+        Sequence has children). Each result is remembered, so a chain that grows by one
+        `ite` at a time (a status set again and again) costs one step per new link."""
+        memo = self._eq_const
         spine = []
         node = a
-        while node.op is Op.ITE and _has_const_branch(node):
+        result = None
+        while True:
+            result = memo.get((node.uid, b.uid))
+            if result is not None or node.op is not Op.ITE or not _has_const_branch(node):
+                break
             spine.append(node)
             then, other = node.args[1], node.args[2]
             if then.op is Op.CONST and other.op is Op.CONST:
                 node = None
                 break
             node = other if then.op is Op.CONST else then
-        result = None if node is None else self.eq(node, b)
-        for cond, then, other in (n.args for n in reversed(spine)):
+        if result is None and node is not None:
+            result = self.eq(node, b)
+        for link in reversed(spine):
+            cond, then, other = link.args
             if result is None:
                 result = self.ite(cond, self.eq(then, b), self.eq(other, b))
             elif then.op is Op.CONST:
                 result = self.ite(cond, self.eq(then, b), result)
             else:
                 result = self.ite(cond, result, self.eq(other, b))
+            memo[(link.uid, b.uid)] = result
         return result
 
     def ne(self, a: Expr, b: Expr) -> Expr:
@@ -493,6 +504,8 @@ def _need_int(*exprs: Expr) -> None:
 
 
 def _need_comparable(a: Expr, b: Expr) -> None:
+    if a.sort is b.sort:
+        return
     if isinstance(a.sort, IntSort) and isinstance(b.sort, IntSort):
         return
     if a.sort != b.sort:
