@@ -33,6 +33,7 @@ import sys
 import threading
 import time
 import traceback
+from typing import Iterable
 
 from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
@@ -89,7 +90,10 @@ def _limit_arguments() -> argparse.ArgumentParser:
     return limits
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Iterable[str] = SUBCOMMANDS) -> argparse.ArgumentParser:
+    """The whole command line. Every subcommand is listed; only those in `commands` get
+    their own arguments, since building them may import what the command needs (its
+    choices), which only that command should pay for."""
     parser = _Parser(prog="btverify",
                      description="Prove properties of BehaviorTree.CPP behaviour trees.")
     parser.add_argument("--version", action="version", version=f"btverify {__version__}")
@@ -99,9 +103,17 @@ def build_parser() -> argparse.ArgumentParser:
         module = importlib.import_module(f"btverify.commands.{name}")
         command = sub.add_parser(name, help=module.HELP, description=module.HELP,
                                  parents=[limits])
-        module.add_arguments(command)
+        if name in commands:
+            module.add_arguments(command)
         command.set_defaults(handler=module.run)
     return parser
+
+
+def _command_named(argv: list[str]) -> tuple[str, ...]:
+    """The subcommand `argv` runs (its first word that is not an option: the program's
+    own options take no value), or none."""
+    word = next((a for a in argv if not a.startswith("-")), None)
+    return (word,) if word in SUBCOMMANDS else ()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -112,7 +124,8 @@ def main(argv: list[str] | None = None) -> int:
     stdout, stderr = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _EscapingStream(stdout), _EscapingStream(stderr)
     try:
-        args = build_parser().parse_args(argv)
+        words = sys.argv[1:] if argv is None else argv
+        args = build_parser(_command_named(words)).parse_args(argv)
         budget = Budget(args.timeout, args.max_memory)
         args.budget = budget
         if standalone and hasattr(os, "fork"):

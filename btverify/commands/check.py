@@ -19,15 +19,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from btverify.report.formats import FORMATS
-
 HELP = "check the properties of a spec on behaviour trees"
 DEFAULT_CACHE = ".btverify-cache"
 TICK_MODES = ("exactly-once", "once", "while-running")
-from btverify.engines import registry
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from btverify.engines import registry
+    from btverify.report.formats import FORMATS
+
     parser.add_argument("trees", nargs="*", metavar="TREE.xml|DIR",
                         help="trees, or folders of trees, to check (default: the `trees` "
                              "of [tool.btverify] in pyproject.toml)")

@@ -10,15 +10,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TYPE_CHECKING
 
-from btverify import lint as lint_rules
-from btverify.document import Location
-from btverify.errors import InputError
-from btverify.lint import Finding, has_errors
-from btverify.lint.formats import render_json, render_sarif, render_text
-from btverify.loader import load
-from btverify.report.sarif import repository_root
-from btverify.spec.load import load as load_spec
+if TYPE_CHECKING:
+    from btverify.errors import InputError
+    from btverify.lint import Finding
 
 HELP = "structural checks of behaviour-tree XML files (no spec needed)"
 
@@ -39,6 +35,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from btverify import lint as lint_rules
+    from btverify.errors import InputError
+    from btverify.lint import has_errors
+    from btverify.loader import load
+    from btverify.spec.load import load as load_spec
+
     environment = load_spec(args.spec) if args.spec else None
     findings: list[Finding] = []
     unreadable = False
@@ -57,12 +59,19 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _unreadable(error: InputError, path: str) -> Finding:
+    from btverify.document import Location
+    from btverify.lint import Finding
+
     location = error.location or Location(path, 1, 1)
     return Finding(location, "error", error.message, error.rule or "unreadable", error.hint)
 
 
 def _render(output_format: str, findings: list[Finding], files: list[str],
             base_dir: str | None) -> str:
+    from btverify import lint as lint_rules
+    from btverify.lint.formats import render_json, render_sarif, render_text
+    from btverify.report.sarif import repository_root
+
     if output_format == "json":
         return render_json(findings, files)
     if output_format == "sarif":

@@ -14,8 +14,6 @@ import argparse
 import json
 import sys
 
-from btverify.scenario import MAX_TICKS, load_scenario, run_scenario
-
 HELP = "run a tree on the reference executor with a scripted scenario"
 
 
@@ -30,6 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _tick_count(text: str) -> int:
+    from btverify.scenario import MAX_TICKS
+
     value = int(text)
     if not 0 <= value <= MAX_TICKS:
         raise argparse.ArgumentTypeError(f"must be between 0 and {MAX_TICKS}")
@@ -37,6 +37,8 @@ def _tick_count(text: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    from btverify.scenario import load_scenario, run_scenario
+
     scenario = load_scenario(args.scenario)
     trace = run_scenario(args.tree, scenario, ticks=args.ticks)
     if args.format == "json":

@@ -19,11 +19,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from btverify import catalogue, nodes
 from btverify.document import Document, NodeKind
-from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree
-from btverify.loader import load
 
 HELP = "print the expanded tree as btverify reads it (kinds, IDs, ports, uids, places)"
 
@@ -39,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from btverify.expand import expand
+    from btverify.loader import load
+
     document = load(args.tree, force_version=args.format_version)
     tree = expand(document, args.main_tree)
     sys.stdout.write(render(tree))
@@ -60,6 +60,8 @@ def render(tree: InstanceTree) -> str:
 def _kind(instance: Instance, document: Document) -> str:
     """The kind, marked `(assumed)` when nothing declares it (an unmodelled custom node
     is read as an action, which over-approximates a condition)."""
+    from btverify import catalogue, nodes
+
     kind = instance.kind.value.lower()
     node = instance.node
     declared = (instance.kind is NodeKind.SUBTREE or node.kind is not None

@@ -21,8 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
-import networkx as nx
-
 from btverify.engines import Automaton
 from btverify.ir.expr import Expr, ExprManager
 from btverify.properties import ast
@@ -247,7 +245,10 @@ def _number(states: list, key) -> dict:
 
 
 def _useful_states(aut: Automaton) -> set:
-    """States from which a run can reach a cycle meeting every acceptance set."""
+    """States from which a run can reach a cycle meeting every acceptance set
+    (networkx is imported here: only properties with a liveness part need it)."""
+    import networkx as nx
+
     graph = nx.DiGraph()
     graph.add_nodes_from(aut.states)
     graph.add_edges_from((src, dst) for src, _, dst in aut.edges)
