@@ -52,24 +52,34 @@ def _closure(m: ExprManager, reads: dict[str, int], conjuncts: list[Expr], input
     """The mask of the variables `seed` depends on: through `reads`, through every
     constraint conjunct reading a kept variable, and, once a state variable is kept,
     through every conjunct that reads no input (a dead-end condition: which states a run
-    can go on from decides which values the kept state variables reach)."""
-    dead_ends = [c.support for c in conjuncts if not c.support & input_mask]
+    can go on from decides which values the kept state variables reach). A worklist of
+    rounds: the variables found in a round bring what they read and the conjuncts, not
+    yet taken, that read one of them (conjuncts read thousands of variables in a large
+    tree, so they are matched by mask, never listed variable by variable)."""
+    waiting = [c.support for c in conjuncts]
+    dead_ends = 0
+    for support in waiting:
+        if not support & input_mask:
+            dead_ends |= support
     keep = 0
     pending = seed
     while pending:
-        while pending:
-            keep |= pending
-            found = pending
-            pending = 0
-            for var in m.variables_of(found):
-                pending |= reads.get(var.value, 0)
-            pending &= ~keep
-        for c in conjuncts:
-            if c.support & keep:
-                pending |= c.support & ~keep
-        if keep & ~input_mask:
-            for support in dead_ends:
-                pending |= support & ~keep
+        keep |= pending
+        found = pending
+        pending = 0
+        for var in m.variables_of(found):
+            pending |= reads.get(var.value, 0)
+        still = []
+        for support in waiting:
+            if support & found:
+                pending |= support
+            else:
+                still.append(support)
+        waiting = still
+        if dead_ends and keep & ~input_mask:
+            pending |= dead_ends
+            dead_ends = 0
+        pending &= ~keep
     return keep
 
 
@@ -96,9 +106,6 @@ def cone_of_influence(system: TransitionSystem, targets: list[Expr]) -> Slice:
     for name, guard in zip(inputs, guards):
         reads[name] = guard.support
     input_mask = m.mask(inputs)
-    for c in conjuncts:  # an input's conjuncts matter wherever the input does
-        for var in m.variables_of(c.support & input_mask):
-            reads[var.value] |= c.support
     pending = 0
     for t in targets:
         pending |= t.support

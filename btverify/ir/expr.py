@@ -210,12 +210,16 @@ class ExprManager:
         return mask
 
     def variables_of(self, mask: int) -> list[Expr]:
-        """The VAR nodes of a support mask, in creation order."""
+        """The VAR nodes of a support mask, in creation order (one scan of the mask's
+        binary digits: clearing bits one at a time would copy a wide mask per bit)."""
         found = []
-        while mask:
-            low = mask & -mask
-            found.append(self._var_list[low.bit_length() - 1])
-            mask ^= low
+        if mask:
+            digits = bin(mask)[:1:-1]  # least significant first
+            var_list = self._var_list
+            k = digits.find("1")
+            while k >= 0:
+                found.append(var_list[k])
+                k = digits.find("1", k + 1)
         return found
 
     def _own(self, *exprs: Expr) -> None:
