@@ -190,12 +190,13 @@ class _Core:
         for i in cut.inputs:
             read |= i.guard.support
         drivers = tuple(v for v in cut.state_vars if cut.var(v.name).support & read)
-        outputs = tuple(v for v in cut.state_vars if v not in drivers)
+        driving = {v.name for v in drivers}
+        outputs = tuple(v for v in cut.state_vars if v.name not in driving)
         self.system = TransitionSystem(cut.manager, drivers + outputs, cut.inputs, cut.init,
                                        cut.next, cut.input_constraint)
         self.drivers = TransitionSystem(
             cut.manager, drivers, cut.inputs, {k: e for k, e in cut.init.items()
-                                               if self.system.declaration(k) in drivers},
+                                               if k in driving},
             {v.name: cut.var(v.name) for v in drivers}, cut.manager.TRUE)
         self.width = len(drivers)
         self.compiled = compile_system(self.system)
