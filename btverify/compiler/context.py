@@ -157,6 +157,8 @@ class TickContext:
         return self._statuses[status]
 
     def is_(self, value: Expr, *statuses: str) -> Expr:
+        if len(statuses) == 1:
+            return self.m.eq(value, self._statuses[statuses[0]])
         return self.m.or_(*(self.m.eq(value, self._statuses[s]) for s in statuses))
 
     def status(self, inst: Instance) -> Expr:
