@@ -128,7 +128,8 @@ class Expr:
     """One interned node. `value` is the constant (bool, int, or enum string) of a CONST,
     the name of a VAR, None otherwise. `uid` orders nodes by creation (arguments before
     the nodes that use them); `support` is the mask of the variables the node reads (see
-    the module docstring). Do not construct directly: use an `ExprManager`."""
+    the module docstring; nodes reading the same variables share one mask object).
+    Do not construct directly: use an `ExprManager`."""
 
     __slots__ = ("op", "args", "sort", "value", "uid", "manager", "support")
 
@@ -171,6 +172,7 @@ class ExprManager:
         self._vars: dict[str, Expr] = {}
         self._var_list: list[Expr] = []  # bit k of a support mask = _var_list[k]
         self._eq_const: dict[tuple[int, int], Expr] = {}  # (ite uid, constant uid) -> ==
+        self._supports: dict[int, int] = {}  # one object per distinct support mask
         self.TRUE = self._make(Op.CONST, (), BOOL, True)
         self.FALSE = self._make(Op.CONST, (), BOOL, False)
 
@@ -194,6 +196,7 @@ class ExprManager:
                 support = 0
                 for a in args:
                     support |= a.support
+                support = self._supports.setdefault(support, support)
             node = Expr(op, args, sort, value, len(self._table), self, support)
             self._table[key] = node
             if op is Op.VAR:
