@@ -185,7 +185,8 @@ class _Core:
         for i in cut.inputs:
             read |= i.guard.support
         drivers = tuple(v for v in cut.state_vars if cut.var(v.name).support & read)
-        outputs = tuple(v for v in cut.state_vars if v not in drivers)
+        driving = {v.name for v in drivers}
+        outputs = tuple(v for v in cut.state_vars if v.name not in driving)
         self.system = TransitionSystem(cut.manager, drivers + outputs, cut.inputs, cut.init,
                                        cut.next, cut.input_constraint)
         self.drivers = drivers
