@@ -41,6 +41,7 @@ from btverify.errors import InputError, InternalError
 from btverify.expand import expand
 from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
+from btverify.project import sources_for
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
 from btverify.properties.parser import parse_formula
@@ -65,7 +66,8 @@ class Options:
     refused. `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
     `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`).
     `progress(done, total, property, result)` is called before (result None) and after
-    each property."""
+    each property. `models`, `search_path`: palettes and SubTree folders for the tree,
+    before those of its `[tool.btverify]` (`btverify.project`)."""
 
     properties: tuple[str, ...] = ()
     engine: str = registry.DEFAULT
@@ -80,6 +82,8 @@ class Options:
     vacuity: bool = True
     progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
     certificate_dir: str | None = None
+    models: tuple[str, ...] = ()
+    search_path: tuple[str, ...] = ()
 
 
 @dataclass
@@ -107,7 +111,8 @@ def verify(tree_path: str, spec_path: str | None = None,
         spec_file = find_spec(tree_path, spec_path)
         env = load_spec(spec_file)
     with budget.stage("loading the tree"):
-        document = load_tree(tree_path)
+        document = load_tree(tree_path, sources=sources_for(
+            tree_path, options.models, options.search_path))
     with budget.stage("expanding the tree"):
         tree = expand(document, options.main_tree or env.main_tree, budget)
         refuse_uncreatable(tree, env)

@@ -211,7 +211,8 @@ class _Expansion:
             raise InputError(f"SubTree refers to \"{tree_id}\", which is not a tree of this "
                              f"document (trees: {', '.join(self.document.trees)})",
                              at.location, rule="subtree-unknown",
-                             hint="define <BehaviorTree ID=\"...\"> or <include> its file")
+                             hint="define <BehaviorTree ID=\"...\">, <include> its file, or "
+                                  "name its folder with --search-path DIR")
         if tree_id in chain:
             cycle = " -> ".join(chain[chain.index(tree_id):] + (tree_id,))
             raise InputError(f"SubTree recursion: {cycle}", at.location, rule="subtree-recursion",

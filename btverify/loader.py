@@ -16,7 +16,14 @@ What is read, following BT.CPP 4.8 `src/xml_parsing.cpp` (and 3.8 where v3 diffe
   conditions and metadata as `btverify.document` describes (a port name starts with a
   letter, `IsAllowedPortName` in `basic_types.cpp`);
 * `<TreeNodesModel>` in its Groot 1 and Groot2 forms, SubTree models included, and Groot2
-  `.btproj` project files (a `<root>` with includes and models).
+  `.btproj` project files (a `<root>` with includes and models);
+* what `btverify.project.TreeSources` adds (`--models`, `--search-path`, or the
+  `[tool.btverify]` table above the tree): the `<TreeNodesModel>` of each palette file,
+  for the IDs the tree's own files do not declare; then, while a SubTree names a tree
+  that no loaded file defines, the first file of the search path (folders in order,
+  `*.xml` files in name order, not recursing) that defines it, loaded as an include
+  (`MAX_SEARCH_FILES` files at most; a file there that cannot be read is skipped with a
+  warning note).
 
 Nothing here recurses over element depth. Structural problems that BT.CPP rejects but a
 user can still want linted (a `<BehaviorTree>` with no child, several trees and no
@@ -35,6 +42,7 @@ from btverify import catalogue
 from btverify.document import (CONDITION_ATTRIBUTES, Document, Location, Node, NodeKind,
                                NodeModel, Note, PortModel, TreeDef)
 from btverify.errors import InputError
+from btverify.project import TreeSources, settings_for
 from btverify.xmlsafe import ParsedXml, parse_file
 
 EXPLICIT_TAGS = {
@@ -54,19 +62,29 @@ V3_SUBTREE_ATTRIBUTES = ("__shared_blackboard", "__autoremap")
 
 PORT_ELEMENTS = {"input_port": "input", "output_port": "output", "inout_port": "inout"}
 
+MAX_SEARCH_FILES = 10_000
+"""Most `*.xml` files the search path may hold, all folders together."""
 
-def load(path: str | os.PathLike, force_version: int | None = None) -> Document:
-    """Load `path` and its includes. Bad input raises `InputError` (file:line:col)."""
+
+def load(path: str | os.PathLike, force_version: int | None = None,
+         sources: TreeSources | None = None) -> Document:
+    """Load `path`, its includes, and what `sources` adds (None: the `[tool.btverify]`
+    settings above the tree, `btverify.project`). Bad input raises `InputError`
+    (file:line:col)."""
     if force_version not in (None, 3, 4):
         raise InputError(f"unknown format version {force_version!r}; expected 3 or 4")
-    return _Loader(force_version).document(Path(path))
+    if sources is None:
+        sources = settings_for(os.fspath(path)).sources
+    return _Loader(force_version, sources).document(Path(path))
 
 
 class _Loader:
-    """Loads one document: the root file, then its includes depth-first in place."""
+    """Loads one document: the root file, then its includes depth-first in place, then
+    the palettes and the search path's files of its `TreeSources`."""
 
-    def __init__(self, force_version: int | None):
+    def __init__(self, force_version: int | None, sources: TreeSources = TreeSources()):
         self.force_version = force_version
+        self.sources = sources
         self.trees: dict[str, TreeDef] = {}
         self.models: dict[str, NodeModel] = {}
         self.notes: list[Note] = []
@@ -82,6 +100,10 @@ class _Loader:
         self.read_file(parsed, root, chain=())
         if main_tree is None and len(self.trees) == 1:
             main_tree = next(iter(self.trees))
+        for palette in self.sources.models:
+            self.read_palette(Path(palette))
+        if self.sources.search_path:
+            self.search_subtrees()
         return Document(
             path=str(path), format_version=self.version, format_source=source,
             trees=MappingProxyType(dict(self.trees)), models=MappingProxyType(dict(self.models)),
@@ -163,6 +185,74 @@ class _Loader:
                                    f"format {self.version}, like the file that includes it",
                                    "format-mismatch"))
         self.read_file(included, root, chain)
+
+    def read_palette(self, path: Path) -> None:
+        """The `<TreeNodesModel>` of a palette file, for IDs not declared yet (the
+        tree's own files come first); its trees are not loaded."""
+        if any(os.path.realpath(f) == os.path.realpath(path) for f in self.files):
+            return
+        parsed = parse_file(path)
+        root = self.root_element(parsed)
+        self.files.append(parsed.path)
+        self.notes.extend(parsed.notes)
+        declared = dict(self.models)
+        sections = [c for c in root if isinstance(c.tag, str) and c.tag == "TreeNodesModel"]
+        if not sections:
+            raise InputError("the palette has no <TreeNodesModel>", parsed.location(root),
+                             rule="palette",
+                             hint="--models (and [tool.btverify] models) name files of "
+                                  "node models, such as Nav2's nav2_tree_nodes.xml")
+        for section in sections:
+            self.read_models(parsed, section)
+        self.models.update(declared)
+
+    def search_subtrees(self) -> None:
+        """Load, as includes, the search path's files that define the SubTrees still
+        missing, until none is missing or no file defines the missing ones."""
+        candidates = iter(self.search_files())
+        while True:
+            missing = self.missing_subtrees()
+            if not missing:
+                return
+            found = None
+            for path in candidates:
+                parsed = self.parse_candidate(path)
+                if parsed is not None and missing & _tree_ids(parsed.root):
+                    found = parsed
+                    break
+            if found is None:
+                return
+            self.read_file(found, found.root, chain=())
+
+    def search_files(self) -> list[Path]:
+        files = []
+        for folder in self.sources.search_path:
+            listed = sorted(p for p in Path(folder).iterdir()
+                            if p.suffix == ".xml" and p.is_file())
+            files.extend(listed)
+            if len(files) > MAX_SEARCH_FILES:
+                raise InputError(f"the search path holds more than {MAX_SEARCH_FILES} "
+                                 f".xml files", None, rule="search-path",
+                                 hint=f"name fewer folders; {folder} is one of them")
+        loaded = {os.path.realpath(f) for f in self.files}
+        return [p for p in files if os.path.realpath(p) not in loaded]
+
+    def parse_candidate(self, path: Path) -> ParsedXml | None:
+        try:
+            parsed = parse_file(path)
+            self.root_element(parsed)
+        except InputError as error:
+            self.notes.append(Note(Location(str(path), 1), "warning",
+                                   f"search path: {path} is skipped: {error.message}",
+                                   "search-path"))
+            return None
+        return parsed
+
+    def missing_subtrees(self) -> set[str]:
+        """Tree IDs that a SubTree of a loaded tree names and no loaded file defines."""
+        named = {node.id for tree in self.trees.values() if tree.root is not None
+                 for node in tree.root.walk() if node.kind is NodeKind.SUBTREE}
+        return named - set(self.trees)
 
     def add_tree(self, parsed: ParsedXml, element: etree._Element) -> None:
         where = parsed.location(element)
@@ -254,6 +344,11 @@ class _Loader:
                                        default=port.get("default"),
                                        description=port.get("description") or text))
             self.models[model_id] = NodeModel(model_id, kind, tuple(ports), where)
+
+
+def _tree_ids(root: etree._Element) -> set[str]:
+    return {child.get("ID") for child in root
+            if isinstance(child.tag, str) and child.tag == "BehaviorTree"}
 
 
 def _is_port(attribute: str) -> bool:

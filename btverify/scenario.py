@@ -28,6 +28,7 @@ from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.scripted import CHOICES, leaf_script, spec_for
 from btverify.expand import expand
 from btverify.loader import load
+from btverify.project import TreeSources
 from btverify.script.values import EMPTY
 from btverify.userfile import parse_json, read_bytes
 
@@ -294,8 +295,10 @@ def build(document: Document, scenario: Scenario, root_blackboard: Blackboard) -
     return Executor(tree, scripted_leaves(scenario.leaves), Clock(), root_blackboard)
 
 
-def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -> dict:
-    """Run `scenario` on the tree in `tree_path`; the trace (FORMAT.md) as a dict."""
+def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None,
+                 sources: TreeSources | None = None) -> dict:
+    """Run `scenario` on the tree in `tree_path` (with `sources`, `btverify.loader`);
+    the trace (FORMAT.md) as a dict."""
     trace: dict = {"engine": ENGINE, "tree_file": os.path.basename(tree_path),
                    "scenario_file": os.path.basename(scenario.path),
                    "tick_mode": scenario.tick_mode}
@@ -305,7 +308,7 @@ def run_scenario(tree_path: str, scenario: Scenario, ticks: int | None = None) -
     errors = _write_all(root_blackboard, scenario.blackboard)
     if errors:
         trace["blackboard_errors"] = errors
-    document = load(tree_path, force_version=4)
+    document = load(tree_path, force_version=4, sources=sources)
     try:
         executor = build(document, scenario, root_blackboard)
     except CreationError as error:

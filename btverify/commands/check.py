@@ -24,6 +24,7 @@ from btverify.report.formats import FORMATS
 HELP = "check the properties of a spec on behaviour trees"
 DEFAULT_CACHE = ".btverify-cache"
 TICK_MODES = ("exactly-once", "once", "while-running")
+from btverify.commands import sources
 from btverify.engines import registry
 
 
@@ -78,6 +79,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also report what no run reaches: nodes never ticked, never "
                              "RUNNING/SUCCESS/FAILURE, branches a Parallel never ticks "
                              "again, entries never written")
+    sources.add_arguments(parser)
 
 
 def _positive_int(text: str) -> int:
@@ -107,7 +109,8 @@ def run(args: argparse.Namespace) -> int:
                       main_tree=args.main_tree, trace_dir=args.trace_dir,
                       builtin_checks=args.builtin_checks, tick_mode=args.tick_mode,
                       fail_on=tuple(args.fail_on), coverage=args.coverage,
-                      certificate_dir=args.certificate)
+                      certificate_dir=args.certificate, models=tuple(args.models),
+                      search_path=tuple(args.search_path))
     if args.trace_dir:
         check_output_dir(args.trace_dir, "--trace-dir", what="the trace directory")
     plan = targets(list(args.trees), args.spec, tuple(args.properties))

@@ -12,6 +12,7 @@ import argparse
 import sys
 
 from btverify import lint as lint_rules
+from btverify.commands import sources
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.lint import Finding, has_errors
@@ -36,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--base-dir", metavar="DIR",
                         help="SARIF file URIs are relative to DIR (default: the repository "
                              "root, else the working directory)")
+    sources.add_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -44,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     unreadable = False
     for path in args.trees:
         try:
-            document = load(path, force_version=args.format_version)
+            document = load(path, force_version=args.format_version,
+                            sources=sources.of(args, path))
         except InputError as error:
             unreadable = True
             findings.append(_unreadable(error, path))

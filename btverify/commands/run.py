@@ -14,6 +14,7 @@ import argparse
 import json
 import sys
 
+from btverify.commands import sources
 from btverify.scenario import MAX_TICKS, load_scenario, run_scenario
 
 HELP = "run a tree on the reference executor with a scripted scenario"
@@ -27,6 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="number of steps (default: the scenario's `ticks`)")
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="json: the conformance trace format; text: a table")
+    sources.add_arguments(parser)
 
 
 def _tick_count(text: str) -> int:
@@ -38,7 +40,8 @@ def _tick_count(text: str) -> int:
 
 def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
-    trace = run_scenario(args.tree, scenario, ticks=args.ticks)
+    trace = run_scenario(args.tree, scenario, ticks=args.ticks,
+                         sources=sources.of(args, args.tree))
     if args.format == "json":
         sys.stdout.write(json.dumps(trace, indent=1, ensure_ascii=False) + "\n")
     else:

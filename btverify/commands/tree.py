@@ -20,6 +20,7 @@ import argparse
 import sys
 
 from btverify import catalogue, nodes
+from btverify.commands import sources
 from btverify.document import Document, NodeKind
 from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree
@@ -36,10 +37,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the tree to expand (default: the file's main tree)")
     parser.add_argument("--version", type=int, choices=(3, 4), dest="format_version",
                         help="read the file as this BT.CPP format, whatever it says")
+    sources.add_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
-    document = load(args.tree, force_version=args.format_version)
+    document = load(args.tree, force_version=args.format_version,
+                    sources=sources.of(args, args.tree))
     tree = expand(document, args.main_tree)
     sys.stdout.write(render(tree))
     return 0
