@@ -41,6 +41,7 @@ from btverify.errors import InputError, InternalError
 from btverify.expand import expand
 from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
+from btverify.nodes.custom import with_custom_semantics
 from btverify.project import sources_for
 from btverify.properties import ast
 from btverify.properties.atoms import AtomCompiler
@@ -114,7 +115,8 @@ def verify(tree_path: str, spec_path: str | None = None,
         document = load_tree(tree_path, sources=sources_for(
             tree_path, options.models, options.search_path))
     with budget.stage("expanding the tree"):
-        tree = expand(document, options.main_tree or env.main_tree, budget)
+        tree = with_custom_semantics(
+            expand(document, options.main_tree or env.main_tree, budget), env)
         refuse_uncreatable(tree, env)
     with budget.stage("compiling the tree"):
         compilation = compile_tree(tree, env)

@@ -70,6 +70,7 @@ def _regenerated(manifest: dict, system: str):
     from btverify.engines.smt.symbolic import symbolic
     from btverify.expand import expand
     from btverify.loader import load as load_tree
+    from btverify.nodes.custom import with_custom_semantics
     from btverify.properties.translate import query_for
     from btverify.spec.load import load as load_spec
 
@@ -79,7 +80,8 @@ def _regenerated(manifest: dict, system: str):
     env = load_spec(spec_path)
     if name not in env.properties:
         raise Rejected(f"{spec_path} has no property {name} any more")
-    compilation = compile_tree(expand(load_tree(tree_path), env.main_tree), env)
+    tree = with_custom_semantics(expand(load_tree(tree_path), env.main_tree), env)
+    compilation = compile_tree(tree, env)
     plan = _plan(compilation, env, env.properties[name])
     translation = query_for(compilation.system, plan.formula,
                             [f for _, f in plan.assumptions], plan.atoms.__getitem__)

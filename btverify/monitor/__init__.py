@@ -26,6 +26,7 @@ from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.instance import InstanceTree
 from btverify.loader import load
+from btverify.nodes.custom import with_custom_semantics
 from btverify.monitor.btlog import read_btlog
 from btverify.monitor.evaluate import Evaluator, NotMonitorable, first_violation, observe
 from btverify.monitor.recording import Recording, ticks
@@ -108,7 +109,7 @@ def monitor(log: str, spec: str, tree: str | None = None, topic: str = TOPIC,
 def _tree(recording: Recording, env, tree: str | None) -> tuple[str, InstanceTree]:
     path = tree or (os.path.join(os.path.dirname(env.path), env.tree) if env.tree else None)
     if path is not None:
-        instances = expand(load(path), env.main_tree)
+        instances = with_custom_semantics(expand(load(path), env.main_tree), env)
         if recording.tree_xml is not None:
             _same_numbering(recording, instances)
         return path, instances

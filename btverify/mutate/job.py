@@ -163,5 +163,8 @@ def _compiled(tree: str, job: Job):
     from btverify.loader import load
     from btverify.spec.load import load as load_spec
 
+    from btverify.nodes.custom import with_custom_semantics
+
     env = load_spec(job.spec)
-    return compile_tree(expand(load(tree), job.main_tree or env.main_tree), env)
+    tree = expand(load(tree), job.main_tree or env.main_tree)
+    return compile_tree(with_custom_semantics(tree, env), env)

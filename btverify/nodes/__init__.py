@@ -9,9 +9,11 @@ two implementation files (an executor class, a compiler model).
 """
 
 from btverify.nodes.registry import (
-    PACKS, builtin, builtins, engine_type, extension_packs, pack, resolve,
+    PACKS, behaviour_names, behaviour_target, behaviour_targets, builtin, builtins,
+    engine_type, extension_packs, pack, resolve,
 )
 from btverify.nodes.types import Implementation, NodeType, PortSpec, Skipping
 
-__all__ = ["PACKS", "Implementation", "NodeType", "PortSpec", "Skipping", "builtin",
+__all__ = ["PACKS", "Implementation", "NodeType", "PortSpec", "Skipping",
+           "behaviour_names", "behaviour_target", "behaviour_targets", "builtin",
            "builtins", "engine_type", "extension_packs", "pack", "resolve"]

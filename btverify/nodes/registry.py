@@ -82,3 +82,33 @@ def _extension(node_id: str, version: int,
                                   or model.kind is NodeKind.SUBTREE):
             return found
     return None
+
+
+def behaviour_targets(node_id: str) -> tuple[NodeType, ...]:
+    """Every entry of every pack a spec's `behaves_as = "node_id"` may mean (one per pack
+    that has the ID with semantics; which one applies depends on the tree's format,
+    `behaviour_target`)."""
+    found = [table[node_id] for name in PACKS for table in (pack(name),)
+             if node_id in table]
+    if not found and node_id in btcpp.legacy_aliases():
+        found = [btcpp.legacy_aliases()[node_id]]
+    return tuple(entry for entry in found if _behaviour(entry))
+
+
+def behaviour_names() -> tuple[str, ...]:
+    """The IDs `behaves_as` may name, sorted."""
+    return tuple(sorted({node_id for name in PACKS for node_id, entry in pack(name).items()
+                         if _behaviour(entry)}))
+
+
+def behaviour_target(node_id: str, version: int) -> NodeType | None:
+    """The entry `behaves_as = "node_id"` means in a file of format `version`: a BT.CPP
+    builtin of that version, else a node of its extension packs."""
+    found = resolve(node_id, version)
+    return found if found is not None and _behaviour(found) else None
+
+
+def _behaviour(entry: NodeType) -> bool:
+    """Whether a custom node may take this entry's semantics: a node kind with a compiler
+    model (not a SubTree, which names a tree rather than a behaviour)."""
+    return entry.compiler is not None and entry.kind is not NodeKind.SUBTREE

@@ -20,11 +20,11 @@ import tomllib
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable
 
-from btverify import library
-from btverify.document import Location
+from btverify import library, nodes
+from btverify.document import Location, NodeKind
 from btverify.errors import InputError
 from btverify.spec.model import (
-    Assumption, BoolDomain, Domain, Duration, EnumDomain, Environment, IntDomain,
+    Assumption, BoolDomain, CustomNode, Domain, Duration, EnumDomain, Environment, IntDomain,
     LeafModel, Outcome, PropertySpec, Sensor, Source, Value, WorldVariable,
 )
 from btverify.properties.parser import parse_formula
@@ -38,7 +38,7 @@ from btverify.userfile import read_bytes
 DEFAULT_TICK_PERIOD_MS = 100
 
 TOP_LEVEL_KEYS = ("import", "tree", "main_tree", "tick_period_ms", "sensors", "world",
-                  "leaves", "blackboard", "assume", "property")
+                  "leaves", "nodes", "blackboard", "assume", "property")
 DOMAIN_KEYS = ("type", "range", "values", "open")
 SENSOR_KEYS = DOMAIN_KEYS + ("initial", "change", "constraint", "description")
 WORLD_KEYS = DOMAIN_KEYS + ("initial", "description")
@@ -51,6 +51,9 @@ LEAF_KEYS = ("kind", "outcomes", "running", "writes", "description",
 OUTCOME_STATUSES = ("SUCCESS", "FAILURE")
 ASSUME_KEYS = ("formula", "description")
 PROPERTY_KEYS = ("formula", "sentence", "nodes", "assumptions")
+NODE_KEYS = ("behaves_as", "ports", "havoc", "kind", "description")
+NODE_KINDS = {"control": NodeKind.CONTROL, "decorator": NodeKind.DECORATOR,
+              "action": NodeKind.ACTION, "condition": NodeKind.CONDITION}
 SENSOR_CHANGES = ("any", "stable")
 
 MAX_EXPRESSION_HEIGHT = 256
@@ -462,6 +465,7 @@ class _Builder:
         self.sensors: dict[str, Sensor] = {}
         self.world: dict[str, WorldVariable] = {}
         self.leaves: dict[str, LeafModel] = {}
+        self.custom_nodes: dict[str, CustomNode] = {}
         self.assumptions: dict[str, Assumption] = {}
         self.properties: dict[str, PropertySpec] = {}
         self.defined: dict[tuple[str, str], Location] = {}
@@ -472,7 +476,8 @@ class _Builder:
         sections: dict[str, Callable[[_Entry], None]] = {
             "tree": self._tree, "main_tree": self._main_tree,
             "tick_period_ms": self._tick_period, "sensors": self._sensors,
-            "world": self._world, "leaves": self._leaves, "blackboard": self._blackboard,
+            "world": self._world, "leaves": self._leaves, "nodes": self._nodes,
+            "blackboard": self._blackboard,
             "assume": self._assume, "property": self._property,
         }
         for key, entry in top.table(TOP_LEVEL_KEYS, "a spec file").items():
@@ -480,6 +485,12 @@ class _Builder:
                 sections[key](entry)
 
     def build(self, files: tuple[str, ...]) -> Environment:
+        for node_id, custom in self.custom_nodes.items():
+            if node_id in self.leaves:
+                raise InputError(f"`{node_id}` has both a leaf model and [nodes.{node_id}]",
+                                 custom.location,
+                                 hint=f"keep one: the leaf model is at "
+                                      f"{self.leaves[node_id].location}")
         for item, name in self.assumption_uses:
             if name not in self.assumptions:
                 raise item.error(f"unknown assumption `{name}`",
@@ -490,7 +501,8 @@ class _Builder:
             tick_period_ms=self.tick_period[0] if self.tick_period else DEFAULT_TICK_PERIOD_MS,
             blackboard=self.blackboard, blackboard_domains=self.blackboard_domains,
             sensors=self.sensors, world=self.world, leaves=self.leaves,
-            assumptions=self.assumptions, properties=self.properties, files=files)
+            assumptions=self.assumptions, properties=self.properties, files=files,
+            custom_nodes=self.custom_nodes)
 
     def _define(self, section: str, name: str, entry: _Entry) -> None:
         """Record a definition; a second one anywhere is a conflict, except over a
@@ -587,6 +599,13 @@ class _Builder:
             entry = section.child(node_id)
             self._define("leaf model", node_id, entry)
             self.leaves[node_id] = _leaf(node_id, entry)
+
+    def _nodes(self, section: _Entry) -> None:
+        section.expect(dict, "a table of node semantics")
+        for node_id in section.value:
+            entry = section.child(node_id)
+            self._define("node semantics", node_id, entry)
+            self.custom_nodes[node_id] = _custom_node(node_id, entry)
 
     def _assume(self, section: _Entry) -> None:
         for name, entry in section.named_tables("assumption").items():
@@ -711,3 +730,72 @@ def _writes(entry: _Entry) -> dict[str, Source | None]:
         return {port: entry.child(port).source(_expression) for port in value}
     raise entry.error("`writes` must be a list of ports or a table { PORT = \"value\" }, "
                       f"found {_type_name(value)}")
+
+
+def _custom_node(node_id: str, entry: _Entry) -> CustomNode:
+    """`[nodes.NODE_ID]`: `behaves_as` a builtin or pack node (with `ports` mapping this
+    node's ports to that node's), or `havoc = true`."""
+    fields = entry.table(NODE_KEYS, f"node `{node_id}`")
+    if nodes.builtin(node_id, 4) is not None or nodes.builtin(node_id, 3) is not None:
+        raise entry.error(f"`{node_id}` is a BehaviorTree.CPP builtin; its semantics are "
+                          "BT.CPP's", at_key=True,
+                          hint="[nodes.ID] describes a node kind of your own")
+    kind = None
+    if "kind" in fields:
+        kind = fields["kind"].expect(str, "a string")
+        if kind not in NODE_KINDS:
+            raise fields["kind"].error(f"unknown node kind `{kind}`",
+                                       hint=_did_you_mean(kind, NODE_KINDS))
+    description = (fields["description"].expect(str, "a string")
+                   if "description" in fields else "")
+    if "havoc" in fields:
+        return _havoc_node(node_id, entry, fields, kind, description)
+    if "behaves_as" not in fields:
+        raise entry.error(f"[nodes.{node_id}] needs `behaves_as = \"NODE\"` or "
+                          "`havoc = true`", at_key=True,
+                          hint="behaves_as names a BT.CPP or Nav2 node whose semantics "
+                               "this node has")
+    target_entry = fields["behaves_as"]
+    target = target_entry.expect(str, "a node ID")
+    entries = nodes.behaviour_targets(target)
+    if not entries:
+        raise target_entry.error(f"`{target}` is no builtin or pack node btverify models",
+                                 hint=_did_you_mean(target, nodes.behaviour_names()))
+    target_kind = entries[0].kind
+    if kind is not None and NODE_KINDS[kind] is not target_kind:
+        raise target_entry.error(f"`{target}` is a {target_kind.value.lower()}, but "
+                                 f"[nodes.{node_id}] says kind = \"{kind}\"",
+                                 hint="behave as a node of the same kind")
+    ports = _port_mapping(fields["ports"], target, entries) if "ports" in fields else {}
+    return CustomNode(node_id, entry.key_location, target, ports, False, kind, description)
+
+
+def _havoc_node(node_id: str, entry: _Entry, fields: dict[str, _Entry], kind: str | None,
+                description: str) -> CustomNode:
+    if fields["havoc"].expect(bool, "true") is not True:
+        raise fields["havoc"].error("`havoc = false` says nothing",
+                                    hint="give `behaves_as`, or leave the entry out")
+    for key in ("behaves_as", "ports"):
+        if key in fields:
+            raise fields[key].error(f"`{key}` does not go with `havoc = true`", at_key=True,
+                                    hint="a havoc node has no other node's semantics")
+    return CustomNode(node_id, entry.key_location, None, {}, True, kind, description)
+
+
+def _port_mapping(entry: _Entry, target: str, entries) -> dict[str, str]:
+    """`ports = { THIS_NODE_PORT = "TARGET_PORT" }`, each target port once and a port of
+    the target (in some version of it)."""
+    entry.expect(dict, "a table { THIS_NODE_PORT = \"TARGET_PORT\" }")
+    known = sorted({port.name for node_type in entries for port in node_type.ports})
+    mapping: dict[str, str] = {}
+    for name in entry.value:
+        item = entry.child(name)
+        theirs = item.expect(str, f"a port name of {target}")
+        if theirs not in known:
+            raise item.error(f"`{target}` has no port `{theirs}`",
+                             hint=_did_you_mean(theirs, known) if known
+                             else f"{target} has no ports")
+        if theirs in mapping.values():
+            raise item.error(f"port `{theirs}` of {target} is mapped twice")
+        mapping[name] = theirs
+    return mapping

@@ -117,6 +117,25 @@ class LeafModel:
 
 
 @dataclass(frozen=True, slots=True)
+class CustomNode:
+    """What a spec says a team's own node kind does (`[nodes.NODE_ID]`).
+
+    `behaves_as`: the ID of a builtin or pack node whose semantics it has, with `ports`
+    mapping this node's port names to that node's (ports not listed keep their name);
+    None when `havoc` (the sound over-approximation, stated on purpose). `kind`: the
+    kind the spec says it has ("control", "decorator", "action", "condition"), or None.
+    """
+
+    node_id: str
+    location: Location
+    behaves_as: str | None = None
+    ports: Mapping[str, str] = field(default_factory=dict)
+    havoc: bool = False
+    kind: str | None = None
+    description: str = ""
+
+
+@dataclass(frozen=True, slots=True)
 class Assumption:
     """A fairness assumption (an LTL formula, typically `G F p`) under which liveness is
     checked."""
@@ -155,3 +174,4 @@ class Environment:
     assumptions: Mapping[str, Assumption]
     properties: Mapping[str, PropertySpec]
     files: tuple[str, ...] = ()
+    custom_nodes: Mapping[str, CustomNode] = field(default_factory=dict)

@@ -36,6 +36,7 @@ from btverify.executor.errors import CreationError
 from btverify.expand import expand
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.loader import load as load_tree
+from btverify.nodes.custom import with_custom_semantics
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
 from btverify.trace.model import SourceFile, Trace, sha256
@@ -118,7 +119,7 @@ def _loaded(trace: Trace, tree_path: str | None, spec_path: str | None) -> tuple
         raise InputError("the trace does not record its tree and spec among its sources",
                          Location(trace.tree, 1, 1), hint="write it again with btverify check")
     env = load_spec(spec_path)
-    return expand(load_tree(tree_path), trace.main_tree), env
+    return with_custom_semantics(expand(load_tree(tree_path), trace.main_tree), env), env
 
 
 def loaded_from_copies(trace: Trace, directory: str) -> tuple:

@@ -16,6 +16,7 @@ from typing import Iterator
 from btverify.creation import creation_error
 from btverify.errors import InputError
 from btverify.expand import expand
+from btverify.nodes.custom import with_custom_semantics
 from btverify.lint.context import LintContext
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.rules import children, node_ids, ports, script_syntax, trees
@@ -32,6 +33,8 @@ def check(context: LintContext) -> Iterator[Finding]:
     env = context.environment
     try:
         tree = expand(context.document, env.main_tree if env is not None else None)
+        if env is not None:
+            tree = with_custom_semantics(tree, env)
         error = creation_error(tree, env)
     except InputError:
         return
