@@ -167,6 +167,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         builtin=tuple(builtin), tick_mode=TICK_MODES["exactly-once"],
+        run_model=env.run_model,
         havoc=tuple(_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),

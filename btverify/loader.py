@@ -78,6 +78,21 @@ def load(path: str | os.PathLike, force_version: int | None = None,
     return _Loader(force_version, sources).document(Path(path))
 
 
+def recorded_sources(files: list[str]) -> TreeSources:
+    """The sources that load a tree again from the other files it was read from
+    (`Document.files` but the tree's own, e.g. the copies a trace carries): a file
+    without `<BehaviorTree>` is a palette, the folders of the others are the search
+    path (includes among them load as includes, whatever the search path says)."""
+    models, folders = [], []
+    for path in files:
+        root = parse_file(Path(path)).root
+        if any(isinstance(c.tag, str) and c.tag == "BehaviorTree" for c in root):
+            folders.append(os.path.dirname(path) or ".")
+        elif any(isinstance(c.tag, str) and c.tag == "TreeNodesModel" for c in root):
+            models.append(path)
+    return TreeSources(tuple(models), tuple(dict.fromkeys(folders)))
+
+
 class _Loader:
     """Loads one document: the root file, then its includes depth-first in place, then
     the palettes and the search path's files of its `TreeSources`."""

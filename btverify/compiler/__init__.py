@@ -54,6 +54,7 @@ from btverify.spec.model import Environment
 
 EVENT_KINDS = ("ticked", "started", "halted")
 ERROR = "error"
+ENDED = "ended"
 
 
 def error_of_kind(kind: str) -> str:
@@ -245,8 +246,39 @@ class Compilation:
             next_state[var.name] = next_expr
             init[var.name] = init_expr
         inputs = self._ordered_inputs()
+        constraint = m.and_(*constraints)
+        if self.env.run_model == "once":
+            constraint = self._ending(state_vars, next_state, init, constraint)
         return TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
-                                m.and_(*constraints))
+                                constraint)
+
+    def _ending(self, state_vars: list[StateVar], next_state: dict, init: dict,
+                constraint: Expr) -> Expr:
+        """The run model "once": `ended` is set by the tick in which the root completes;
+        after it nothing is ticked any more: statuses, memories, the blackboard and the
+        world keep their values, no node is ticked, started, halted or returns, so that
+        properties keep their infinite-run meaning over a finished run. Returns the
+        constraint of a tick, which binds only ticks of a run that has not ended."""
+        m = self.manager
+        ended = m.var(ENDED, BOOL)
+        for var in state_vars:
+            next_state[var.name] = m.ite(ended, self._after_the_run(var),
+                                         next_state[var.name])
+        state_vars.append(StateVar(ENDED, BOOL, "the root has completed: the run is over"))
+        next_state[ENDED] = m.or_(ended, self.context.is_(self._root_result,
+                                                           "SUCCESS", "FAILURE"))
+        init[ENDED] = m.FALSE
+        return m.or_(ended, constraint)
+
+    def _after_the_run(self, var: StateVar) -> Expr:
+        """The value of `var` once the run is over: no events, everything else kept."""
+        m = self.manager
+        kind = var.name.split(".")[1] if var.name.startswith("obs.") else None
+        if kind in EVENT_KINDS:
+            return m.FALSE
+        if kind == "returned":
+            return m.const("NONE", RETURNED)
+        return m.var(var.name, var.sort)
 
     def _error_kinds(self) -> list[str]:
         """The kinds of the error sites, each once, when there are two or more (with one
@@ -355,6 +387,15 @@ class Compilation:
         self._observed_sensors.add(name)
         return self._observe(f"obs.sensor.{name}", sort, f"sample of sensor {name}",
                              self.manager.var(f"sensor.{name}", sort), sort.values()[0])
+
+    def ended(self, location: Location | None = None) -> Expr:
+        """Bool: the run is over (the root completed in this tick or before); only under
+        the run model "once"."""
+        if self.env.run_model != "once":
+            raise InputError("`run.ended` needs the run model \"once\": under \"forever\" "
+                             "the root restarts and the run never ends", location,
+                             hint="set [run] model = \"once\" in the spec")
+        return self.manager.var(ENDED, BOOL)
 
     def error(self, kinds: tuple[str, ...] = ERROR_KINDS) -> Expr:
         """Bool: the last tick raised an error of one of `kinds` (FALSE when none can).

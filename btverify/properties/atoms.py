@@ -4,7 +4,7 @@
 `source` into a boolean `Expr` over the state variables of `compilation.system`:
 
     running(n)  ticked(n)  started(n)  halted(n)    status(n)  returned(n)  returned(n, S)
-    sensor.x    world.x    key / @key (blackboard, root scope)
+    sensor.x    world.x    key / @key (blackboard, root scope)    run.ended
     literals, unary - and !, + - *, && ||, comparison chains, c ? a : b
 
 A bare name or string compared with a status or an enum is a constant of that sort
@@ -130,9 +130,12 @@ class AtomCompiler:
             return self.compilation.sensor(rest, self.at(node))
         if dot and head == "world":
             return self.compilation.world(rest, self.at(node))
+        if node.key == "run.ended":
+            return self.compilation.ended(self.at(node))
         if dot:
             raise self.error(node, f"unknown name `{node.key}`",
-                             hint="dotted names are `sensor.NAME` and `world.NAME`")
+                             hint="dotted names are `sensor.NAME`, `world.NAME` and "
+                                  "`run.ended`")
         if node.root:
             return self.compilation.blackboard("@" + node.key, 0, self.at(node))
         return _Symbol(node.key, node)

@@ -58,7 +58,7 @@ def _tree(report: Report, cached: bool) -> dict:
         "havoc": [_node(n) for n in report.havoc], "notes": [_note(n) for n in report.notes],
         "properties": [_result(r) for r in report.results],
         "builtin_checks": [_result(r) for r in report.builtin],
-        "tick_mode": report.tick_mode,
+        "tick_mode": report.tick_mode, "run_model": report.run_model,
         "coverage": _coverage(report.coverage),
     }
 
@@ -99,6 +99,7 @@ def tree_report(data: dict) -> Report:
         results=tuple(_property_result(p) for p in data["properties"]),
         builtin=tuple(_property_result(p) for p in data.get("builtin_checks", ())),
         tick_mode=data.get("tick_mode", "tickExactlyOnce"),
+        run_model=data.get("run_model", "forever"),
         havoc=tuple(NodeRef(n["path"], n["id"], _location(n), n["xml"]) for n in data["havoc"]),
         notes=tuple(ReportNote(n["message"], _location(n)) for n in data["notes"]),
         state_variables=data["state_variables"], inputs=data["inputs"],

@@ -77,8 +77,9 @@ class Report:
     """Every property checked on one tree. `builtin` holds the verdicts of the built-in
     checks (`btverify.builtin_checks`), reported like properties. `havoc` lists the nodes
     without a model (over-approximated: any outcome), `notes` what the loader and compiler
-    assumed, `tick_mode` the tree's tick loop that was verified. `fail_on` ("vacuous")
-    lists what else makes the exit code 1."""
+    assumed, `tick_mode` the tree's tick loop that was verified, `run_model` the spec's
+    run model ("forever": the root restarts when it completes; "once": the run ends).
+    `fail_on` ("vacuous") lists what else makes the exit code 1."""
 
     tree: str
     spec: str
@@ -92,6 +93,7 @@ class Report:
     extra: dict = field(default_factory=dict)
     builtin: tuple[PropertyResult, ...] = ()
     tick_mode: str = "tickExactlyOnce"
+    run_model: str = "forever"
     fail_on: tuple[str, ...] = ()
     coverage: object = None
     """`btverify.coverage.Coverage` when asked for (`--coverage`), else None."""

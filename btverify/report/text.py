@@ -12,12 +12,16 @@ MARKER = "btverify check report"
 """The first words of every text report (how `--output` recognises a previous one)."""
 
 
+RUN_MODELS = {"forever": "the root restarts each time it completes",
+              "once": "the run ends when the root completes"}
+
 def render_tree(report: Report, cached: bool = False) -> list[str]:
     origin = ", from the cache" if cached else ""
     lines = [f"{MARKER}: {report.tree} (tree {report.main_tree}, spec {report.spec}"
              f"{origin})",
              f"  model: {report.state_variables} state variables, {report.inputs} inputs",
-             f"  tick mode: {report.tick_mode}"]
+             f"  tick mode: {report.tick_mode}",
+             f"  run model: {report.run_model} ({RUN_MODELS[report.run_model]})"]
     if report.havoc:
         lines.append("  havoc (no model: a leaf has any outcome, a node with children ticks "
                      "and halts any of them in any order and returns any status): "

@@ -38,7 +38,7 @@ from btverify.userfile import read_bytes
 DEFAULT_TICK_PERIOD_MS = 100
 
 TOP_LEVEL_KEYS = ("import", "tree", "main_tree", "tick_period_ms", "sensors", "world",
-                  "leaves", "nodes", "blackboard", "assume", "property")
+                  "leaves", "nodes", "blackboard", "assume", "property", "run")
 DOMAIN_KEYS = ("type", "range", "values", "open")
 SENSOR_KEYS = DOMAIN_KEYS + ("initial", "change", "constraint", "description")
 WORLD_KEYS = DOMAIN_KEYS + ("initial", "description")
@@ -51,6 +51,9 @@ LEAF_KEYS = ("kind", "outcomes", "running", "writes", "description",
 OUTCOME_STATUSES = ("SUCCESS", "FAILURE")
 ASSUME_KEYS = ("formula", "description")
 PROPERTY_KEYS = ("formula", "sentence", "nodes", "assumptions")
+RUN_KEYS = ("model",)
+RUN_MODELS = ("forever", "once")
+DEFAULT_RUN_MODEL = "forever"
 NODE_KEYS = ("behaves_as", "ports", "havoc", "kind", "description")
 NODE_KINDS = {"control": NodeKind.CONTROL, "decorator": NodeKind.DECORATOR,
               "action": NodeKind.ACTION, "condition": NodeKind.CONDITION}
@@ -466,6 +469,7 @@ class _Builder:
         self.world: dict[str, WorldVariable] = {}
         self.leaves: dict[str, LeafModel] = {}
         self.custom_nodes: dict[str, CustomNode] = {}
+        self.run_model = DEFAULT_RUN_MODEL
         self.assumptions: dict[str, Assumption] = {}
         self.properties: dict[str, PropertySpec] = {}
         self.defined: dict[tuple[str, str], Location] = {}
@@ -477,7 +481,7 @@ class _Builder:
             "tree": self._tree, "main_tree": self._main_tree,
             "tick_period_ms": self._tick_period, "sensors": self._sensors,
             "world": self._world, "leaves": self._leaves, "nodes": self._nodes,
-            "blackboard": self._blackboard,
+            "blackboard": self._blackboard, "run": self._run,
             "assume": self._assume, "property": self._property,
         }
         for key, entry in top.table(TOP_LEVEL_KEYS, "a spec file").items():
@@ -502,7 +506,7 @@ class _Builder:
             blackboard=self.blackboard, blackboard_domains=self.blackboard_domains,
             sensors=self.sensors, world=self.world, leaves=self.leaves,
             assumptions=self.assumptions, properties=self.properties, files=files,
-            custom_nodes=self.custom_nodes)
+            custom_nodes=self.custom_nodes, run_model=self.run_model)
 
     def _define(self, section: str, name: str, entry: _Entry) -> None:
         """Record a definition; a second one anywhere is a conflict, except over a
@@ -599,6 +603,17 @@ class _Builder:
             entry = section.child(node_id)
             self._define("leaf model", node_id, entry)
             self.leaves[node_id] = _leaf(node_id, entry)
+
+    def _run(self, section: _Entry) -> None:
+        fields = section.table(RUN_KEYS, "[run]")
+        if "model" in fields:
+            entry = fields["model"]
+            self._define("setting", "run.model", entry)
+            model = entry.expect(str, "a string")
+            if model not in RUN_MODELS:
+                raise entry.error(f"unknown run model `{model}`",
+                                  hint=_did_you_mean(model, RUN_MODELS))
+            self.run_model = model
 
     def _nodes(self, section: _Entry) -> None:
         section.expect(dict, "a table of node semantics")

@@ -175,3 +175,7 @@ class Environment:
     properties: Mapping[str, PropertySpec]
     files: tuple[str, ...] = ()
     custom_nodes: Mapping[str, CustomNode] = field(default_factory=dict)
+    run_model: str = "forever"
+    """`[run] model`: "forever" (the application restarts the root each time it
+    completes) or "once" (the run ends when the root completes, as one Nav2 goal or
+    one MoveIt Pro objective)."""

@@ -72,7 +72,7 @@ def _executor_run(trace: Trace, tree, env):
             elif isinstance(event, StatusChange):
                 changes.append((index + 1, event.uid, event.new.name))
         roots.append(None if record.root is None else record.root.name)
-        if record.error is not None:
+        if record.error is not None or trace.steps[index].state.get("ended") is True:
             break
     kinds = {}
     for node in run.executor.nodes:

@@ -35,7 +35,7 @@ from btverify.executor.observer import EventObserver
 from btverify.executor.errors import CreationError
 from btverify.expand import expand
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
-from btverify.loader import load as load_tree
+from btverify.loader import load as load_tree, recorded_sources
 from btverify.nodes.custom import with_custom_semantics
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
@@ -74,15 +74,17 @@ def replay_files(trace: Trace, recorded: bool = False, engine: str = "executor"
     if recorded or "missing" in states.values():
         with tempfile.TemporaryDirectory(prefix="btverify-replay-") as directory:
             paths = _materialise(trace.sources, directory)
-            outcome = _on(engine, trace, paths.get(trace.tree), paths.get(trace.spec))
+            outcome = _on(engine, trace, paths.get(trace.tree), paths.get(trace.spec),
+                          [paths[s.path] for s in trace.sources if s.role == "include"])
         return ReplayOutcome(outcome.reproduced, outcome.tick, outcome.difference,
                              from_copies=True)
-    return _on(engine, trace, trace.tree, trace.spec)
+    return _on(engine, trace, trace.tree, trace.spec,
+               [s.path for s in trace.sources if s.role == "include"])
 
 
-def _on(engine: str, trace: Trace, tree_path: str | None, spec_path: str | None
-        ) -> ReplayOutcome:
-    tree, env = _loaded(trace, tree_path, spec_path)
+def _on(engine: str, trace: Trace, tree_path: str | None, spec_path: str | None,
+        includes: list[str]) -> ReplayOutcome:
+    tree, env = _loaded(trace, tree_path, spec_path, includes)
     outcome = replay(trace, tree, env)
     if engine == "btcpp" and outcome.reproduced:
         from btverify.trace.btcpp import replay_on_btcpp
@@ -113,19 +115,24 @@ def _materialise(sources: Sequence[SourceFile], directory: str) -> dict[str, str
     return paths
 
 
-def _loaded(trace: Trace, tree_path: str | None, spec_path: str | None) -> tuple:
-    """(expanded tree, spec) of the files at these paths."""
+def _loaded(trace: Trace, tree_path: str | None, spec_path: str | None,
+            includes: list[str]) -> tuple:
+    """(expanded tree, spec) of the files at these paths; `includes`, the other files
+    the tree was read from, give its palettes and search path
+    (`btverify.loader.recorded_sources`)."""
     if tree_path is None or spec_path is None:
         raise InputError("the trace does not record its tree and spec among its sources",
                          Location(trace.tree, 1, 1), hint="write it again with btverify check")
     env = load_spec(spec_path)
-    return with_custom_semantics(expand(load_tree(tree_path), trace.main_tree), env), env
+    document = load_tree(tree_path, sources=recorded_sources(includes))
+    return with_custom_semantics(expand(document, trace.main_tree), env), env
 
 
 def loaded_from_copies(trace: Trace, directory: str) -> tuple:
     """(expanded tree, spec) of the trace's recorded copies, written under `directory`."""
     paths = _materialise(trace.sources, directory)
-    return _loaded(trace, paths.get(trace.tree), paths.get(trace.spec))
+    return _loaded(trace, paths.get(trace.tree), paths.get(trace.spec),
+                   [paths[s.path] for s in trace.sources if s.role == "include"])
 
 
 @dataclass
@@ -218,6 +225,8 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
         difference = _difference(step.state, names, view)
         if difference:
             return ReplayOutcome(False, tick, difference)
+        if step.state.get("ended") is True:
+            break  # run model "once": the root completed, the later steps repeat this one
     return ReplayOutcome(True)
 
 
