@@ -7,7 +7,8 @@ v3 `__shared_blackboard`) up to the scope that owns it, `@key` to the root.
 Reads: `{key}` values of input ports, keys named in scripts (`btverify.lint.scripts`).
 Writes: `{key}` values of output and inout ports, SetBlackboard's `output_key`, script
 assignments, literal SubTree remappings (`port="42"` sets the child's entry), and the
-spec's initial blackboard. A `{key}` on a port lint knows nothing about (an unknown
+spec's initial blackboard, and in a Nav2 tree the entries bt_navigator sets
+(`btverify.lint.filled_ports`). A `{key}` on a port lint knows nothing about (an unknown
 custom node, an undeclared port) counts as a write, since it may be an output.
 
 A key nothing writes may still be set by the application before the first tick, or by a
@@ -24,6 +25,7 @@ from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.instance import Instance, InstanceTree, Remapping
 from btverify.lint.context import LintContext, is_subtree
+from btverify.lint.filled_ports import NAVIGATOR_ENTRIES, nav2_nodes
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.outcomes import canonical_id
 from btverify.lint.scripts import names, parse, scripts_of
@@ -120,6 +122,8 @@ def _unwritten_reads(context: LintContext, tree: InstanceTree) -> list[_Read]:
     reads: list[_Read] = []
     if context.environment is not None:
         written.update((ROOT_SCOPE, key) for key in context.environment.blackboard)
+    if any(instance.id in nav2_nodes() for instance in tree.nodes):
+        written.update((ROOT_SCOPE, key) for key in NAVIGATOR_ENTRIES)
     for instance in tree.nodes:
         for scope, key, is_write, how in _accesses(context, instance):
             resolved = scopes.resolve(scope, key)

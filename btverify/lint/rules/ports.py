@@ -15,6 +15,7 @@ from typing import Iterator
 
 from btverify import catalogue
 from btverify.lint.context import LintContext, is_subtree, registration_id
+from btverify.lint.filled_ports import filled_by_nav2
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.values import conversion_error
 
@@ -55,10 +56,14 @@ def check(context: LintContext) -> Iterator[Finding]:
 
 
 def _required(declaration, declared) -> bool:
+    """A port the node cannot do without: a builtin's required port, a port without a
+    default of another declaration, unless the application fills it (a pack port marked
+    `filled`, a port Nav2 fills, `btverify.lint.filled_ports`)."""
     if declaration.builtin is not None:
         spec_port = catalogue.port(declaration.builtin, declared.name)
-        return spec_port is not None and spec_port.required
-    return declared.direction == "input" and declared.default is None
+        return spec_port is not None and spec_port.required and not spec_port.filled
+    return (declared.direction == "input" and declared.default is None
+            and not filled_by_nav2(declaration.id, declared.name))
 
 
 def _unknown(context, node, name, declaration, severity) -> Finding:
