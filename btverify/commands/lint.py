@@ -1,9 +1,12 @@
-"""`btverify lint TREE.xml... [--format text|json|sarif] [--version 3|4] [--spec FILE]`.
+"""`btverify lint TREE.xml... [--format text|json|sarif] [--version 3|4] [--spec FILE]
+[--models FILE] [--search-path DIR] [--ignore RULE] [--fail-on error|warning]`.
 
-Lints each file (with its includes) and prints every finding. Exit code 0 when no
-finding is an error (warnings and notes allowed), 1 when one is, 2 when a file cannot be
-read at all (that file's problem is printed as a finding too, so the other files are
-still linted and reported).
+Lints each file (with its includes, palettes and search path) and prints every finding
+that is not suppressed (`btverify.lint.suppress`: `--ignore`, `[tool.btverify] lint =
+{ ignore = [...] }`, `<!-- btverify-lint: ignore RULE -->` in a file). Exit code 0 when
+no finding is an error (with `--fail-on warning`: an error or a warning), 1 when one is,
+2 when a file cannot be read at all (that file's problem is printed as a finding too,
+so the other files are still linted and reported).
 """
 
 from __future__ import annotations
@@ -15,7 +18,9 @@ from btverify import lint as lint_rules
 from btverify.commands import sources
 from btverify.document import Location
 from btverify.errors import InputError
-from btverify.lint import Finding, has_errors
+from btverify.lint import RULES, Finding
+from btverify.lint.suppress import checked, filtered
+from btverify.project import settings_for
 from btverify.lint.formats import render_json, render_sarif, render_text
 from btverify.loader import load
 from btverify.report.sarif import repository_root
@@ -24,6 +29,7 @@ from btverify.spec.load import load as load_spec
 HELP = "structural checks of behaviour-tree XML files (no spec needed)"
 
 EXIT_CLEAN, EXIT_ERRORS, EXIT_UNREADABLE = 0, 1, 2
+FAIL_ON = ("error", "warning")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,11 +43,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--base-dir", metavar="DIR",
                         help="SARIF file URIs are relative to DIR (default: the repository "
                              "root, else the working directory)")
+    parser.add_argument("--ignore", action="append", default=[], metavar="RULE",
+                        help="suppress the findings of this rule (repeatable; also "
+                             "[tool.btverify] lint = { ignore = [...] })")
+    parser.add_argument("--fail-on", choices=FAIL_ON, default="error", dest="fail_on",
+                        help="exit 1 when a finding is at least this severe "
+                             "(default: error)")
     sources.add_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     environment = load_spec(args.spec) if args.spec else None
+    ignore = checked(args.ignore, RULES, "--ignore")
     findings: list[Finding] = []
     unreadable = False
     for path in args.trees:
@@ -52,11 +65,16 @@ def run(args: argparse.Namespace) -> int:
             unreadable = True
             findings.append(_unreadable(error, path))
             continue
-        findings.extend(lint_rules.lint(document, environment))
+        project = settings_for(path)
+        everywhere = ignore | checked(project.lint_ignore, RULES,
+                                      f"[tool.btverify] lint.ignore of {project.pyproject}")
+        findings.extend(filtered(lint_rules.lint(document, environment), everywhere,
+                                 document.files or (path,), RULES))
     sys.stdout.write(_render(args.format, findings, list(args.trees), args.base_dir))
     if unreadable:
         return EXIT_UNREADABLE
-    return EXIT_ERRORS if has_errors(findings) else EXIT_CLEAN
+    failing = ("error",) if args.fail_on == "error" else ("error", "warning")
+    return EXIT_ERRORS if any(f.severity in failing for f in findings) else EXIT_CLEAN
 
 
 def _unreadable(error: InputError, path: str) -> Finding:

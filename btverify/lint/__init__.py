@@ -12,10 +12,12 @@ from btverify.document import Document
 from btverify.lint.context import LintContext
 from btverify.lint.finding import SEVERITIES, Finding, Rule
 from btverify.lint.rules import MODULES
+from btverify.lint.suppress import LINT_IGNORE
 from btverify.spec.model import Environment
 
 RULES: dict[str, Rule] = {rule.id: rule for module in MODULES for rule in module.RULES}
-"""Every rule lint knows, by id."""
+RULES[LINT_IGNORE.id] = LINT_IGNORE
+"""Every rule lint knows, by id (`lint-ignore`: of `btverify.lint.suppress`)."""
 
 __all__ = ["Finding", "Rule", "RULES", "SEVERITIES", "lint", "has_errors"]
 

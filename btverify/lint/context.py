@@ -1,10 +1,11 @@
 """What lint knows about a document: every node with its tree, and each node's declaration.
 
 A node's *declaration* is what says which ports and how many children it may have. It
-comes, first match wins, from the node registry (`btverify.nodes.resolve`: a BT.CPP
-builtin of the document's format version, or a pack node such as Nav2's that the file's
-`<TreeNodesModel>` does not redeclare with another kind), a `<TreeNodesModel>` entry, or
-a leaf model of the spec. A node none of these declares is an unknown custom node: rules
+comes, first match wins, from the spec's `[nodes.ID] behaves_as` (the target's ports
+under this node's names, `btverify.nodes.custom`), the node registry
+(`btverify.nodes.resolve`: a BT.CPP builtin of the document's format version, or a pack
+node such as Nav2's that the file's `<TreeNodesModel>` does not redeclare with another
+kind), a `<TreeNodesModel>` entry, or a leaf model of the spec. A node none of these declares is an unknown custom node: rules
 that need its declaration say nothing about it.
 """
 
@@ -31,12 +32,14 @@ class DeclaredPort:
     direction: str  # "input" | "output" | "inout"
     type: str | None
     default: str | None
+    required: bool | None = None  # None: an input without a default is required
 
 
 @dataclass(frozen=True, slots=True)
 class Declaration:
     """A node type as lint sees it. `origin` is "builtin", "pack" (a registry pack
-    beyond BT.CPP's), "TreeNodesModel" or "leaf model"; `ports` is None when the origin
+    beyond BT.CPP's), "spec node" (`[nodes.ID] behaves_as`), "TreeNodesModel" or "leaf
+    model"; `ports` is None when the origin
     does not list ports (a leaf model), so that no port is called unknown on its
     account. `builtin` is the registry's entry for builtins and pack nodes."""
 
@@ -124,7 +127,24 @@ class LintContext:
                             for p in spec.ports),
                 min_children=spec.min_children, max_children=spec.max_children,
                 builtin=spec)
+        table.update(self._spec_nodes())
         return table
+
+    def _spec_nodes(self) -> dict[str, Declaration]:
+        """The spec's `behaves_as` nodes, declared as their target under their names."""
+        found = {}
+        for entry in (self.environment.custom_nodes.values() if self.environment else ()):
+            target = (nodes.behaviour_target(entry.behaves_as, self.version)
+                      if entry.behaves_as else None)
+            if target is None:
+                continue
+            theirs = {target_port: mine for mine, target_port in entry.ports.items()}
+            found[entry.node_id] = Declaration(
+                id=entry.node_id, kind=target.kind, origin="spec node",
+                ports=tuple(DeclaredPort(theirs.get(p.name, p.name), p.direction, p.type,
+                                         p.default, p.required) for p in target.ports),
+                min_children=target.min_children, max_children=target.max_children)
+        return found
 
     def _registry_types(self) -> Iterator[nodes.NodeType]:
         """The builtins of the version and the pack nodes the document uses (entries

@@ -2,7 +2,8 @@
 ids its findings carry) and `check(context) -> Iterator[Finding]`."""
 
 from btverify.lint.rules import (blackboard, children, creation, havoc, loader_notes,
-                                 node_ids, ports, reachability, script_syntax, trees)
+                                 node_ids, ports, reachability, refusal, script_syntax,
+                                 trees)
 
 MODULES = (loader_notes, node_ids, children, ports, script_syntax, trees, reachability,
-           blackboard, havoc, creation)
+           blackboard, havoc, creation, refusal)

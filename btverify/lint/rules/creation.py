@@ -23,12 +23,13 @@ from btverify.lint.rules import children, node_ids, ports, script_syntax, trees
 
 CREATION = Rule("creation", "tree BehaviorTree.CPP cannot build", "error")
 RULES = (CREATION,)
-_STRUCTURAL = (node_ids, children, ports, script_syntax, trees)
+STRUCTURAL = (node_ids, children, ports, script_syntax, trees)
+"""The rules whose errors leave the tree too broken to build or check."""
 
 
 def check(context: LintContext) -> Iterator[Finding]:
     if any(finding.severity == "error"
-           for rule in _STRUCTURAL for finding in rule.check(context)):
+           for rule in STRUCTURAL for finding in rule.check(context)):
         return
     env = context.environment
     try:

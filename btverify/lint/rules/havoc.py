@@ -6,7 +6,9 @@ order, each at most once, halt any of them, and return any status); without chil
 and without a leaf model in the spec, a leaf with any outcome that writes any value to
 its output ports. A note at each such node says so (for leaves only when a spec is
 given: without one, every custom leaf is havoc), so that nobody mistakes the
-over-approximation for the node's real behaviour.
+over-approximation for the node's real behaviour. A node the spec gives semantics
+(`[nodes.ID] behaves_as`) is not havoc; one it declares `havoc = true` is, and the note
+says the spec chose it.
 """
 
 from __future__ import annotations
@@ -23,12 +25,21 @@ RULES = (HAVOC_NODE,)
 
 
 def check(context: LintContext) -> Iterator[Finding]:
-    leaf_models = context.environment.leaves if context.environment is not None else {}
+    env = context.environment
+    leaf_models = env.leaves if env is not None else {}
+    custom = env.custom_nodes if env is not None else {}
     for _, node in context.nodes():
         node_id = registration_id(node)
         if is_subtree(node) or has_semantics(node_id, context.document):
             continue
-        if node.children:
+        if node_id in custom and custom[node_id].behaves_as:
+            continue
+        if node_id in custom:
+            yield Finding(node.location, "note",
+                          f"check treats '{node_id}' as havoc, as the spec says "
+                          f"([nodes.{node_id}] havoc = true at {custom[node_id].location})",
+                          HAVOC_NODE.id)
+        elif node.children:
             count = len(node.children)
             yield Finding(node.location, "note",
                           f"check treats '{node_id}' as a havoc control: each tick it may "

@@ -35,7 +35,8 @@ def check(context: LintContext) -> Iterator[Finding]:
         declaration = context.declaration(node)
         if declaration is None or declaration.ports is None:
             continue
-        severity = "error" if declaration.origin == "builtin" else "warning"
+        severity = ("error" if declaration.origin in ("builtin", "spec node")
+                    else "warning")
         given = dict(node.ports)
         for name, value in node.ports:
             declared = declaration.port(name)
@@ -59,6 +60,8 @@ def _required(declaration, declared) -> bool:
     """A port the node cannot do without: a builtin's required port, a port without a
     default of another declaration, unless the application fills it (a pack port marked
     `filled`, a port Nav2 fills, `btverify.lint.filled_ports`)."""
+    if declared.required is not None:
+        return declared.required
     if declaration.builtin is not None:
         spec_port = catalogue.port(declaration.builtin, declared.name)
         return spec_port is not None and spec_port.required and not spec_port.filled
