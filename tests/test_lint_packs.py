@@ -155,3 +155,15 @@ def test_fail_on_warning_fails_on_a_warning_only(tmp_path, capsys):
     assert main(["lint", tree]) == 0
     assert main(["lint", tree, "--fail-on", "warning"]) == 1
     assert main(["lint", tree, "--fail-on", "error"]) == 0
+
+
+def test_nav2_default_trees_with_the_palette_miss_only_what_nav2_logs_as_missing():
+    folder = os.path.join(CORPUS, "ros-navigation__navigation2@HEAD", "nav2_bt_navigator",
+                          "behavior_trees")
+    palette = NAV2_TREES[sorted(NAV2_TREES)[0]]
+    missing = set()
+    for name in sorted(os.listdir(folder)):
+        document = load(os.path.join(folder, name), sources=TreeSources(models=(palette,)))
+        missing |= {f.message for f in lint(document) if f.rule == "missing-port"}
+    # remove_passed_goals_action.cpp: RCLCPP_ERROR_ONCE "Missing [input_waypoint_statuses]"
+    assert missing == {"'RemovePassedGoals' needs input port 'input_waypoint_statuses'"}

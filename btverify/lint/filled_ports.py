@@ -9,13 +9,17 @@ palette alone would make lint call each one missing; Nav2's sources say otherwis
   action name it was registered with) and `server_timeout` with `getInputOrBlackboard`
   (bt_navigator's blackboard entry); every service node (`bt_service_node.hpp`) does
   the same with `service_name` and `server_timeout`;
-* `goal` / `goals` of the goal-update conditions come from the blackboard
+* `goal` / `goals` of the goal-update conditions and decorators come from the blackboard
   (`getInputOrBlackboard`, `condition/goal_updated_condition.cpp`,
-  `condition/globally_updated_goal_condition.cpp`);
+  `condition/globally_updated_goal_condition.cpp`, `decorator/goal_updated_controller.cpp`,
+  `decorator/speed_controller.cpp`);
 * `global_frame` / `robot_base_frame` come from the port or the node's parameter
-  (`deconflictPortAndParamFrame`, e.g. `condition/is_goal_nearby_condition.cpp`);
+  (`deconflictPortAndParamFrame`, e.g. `condition/is_goal_nearby_condition.cpp`,
+  `action/get_current_pose_action.cpp`, `decorator/distance_controller.cpp`);
 * the ports `PORTS` lists per node are read with `getInput` and a fallback when absent
-  (the file named beside each), or have a default in the C++ `providedPorts()` that
+  (`action/compute_path_to_pose_action.cpp`, `action/follow_path_action.cpp`,
+  `action/compute_route_action.cpp`, `decorator/goal_updater_node.cpp`, ...), or have a
+  default in the C++ `providedPorts()` that
   the palette does not state (`time_allowance`, Humble).
 
 bt_navigator writes `NAVIGATOR_ENTRIES` to the root blackboard before it ticks a tree
@@ -46,6 +50,7 @@ _ACTION_PORTS = frozenset({"server_name", "server_timeout", "cancel_timeout"})
 _SERVICE_PORTS = frozenset({"service_name", "server_timeout"})
 _FRAMES = frozenset({"global_frame", "robot_base_frame"})
 _CLEARING = frozenset({"plugins"})  # action/clear_costmap_service.cpp
+_GOALS = frozenset({"goal", "goals"})
 
 PORTS: dict[str, frozenset[str]] = {
     "ComputePathToPose": frozenset({"start", "use_start", "viapoints"}),
@@ -53,9 +58,13 @@ PORTS: dict[str, frozenset[str]] = {
     "FollowPath": frozenset({"goal_checker_id", "progress_checker_id", "path_handler_id"}),
     "ClearEntireCostmap": _CLEARING, "ClearCostmapExceptRegion": _CLEARING,
     "ClearCostmapAroundRobot": _CLEARING, "ClearCostmapAroundPose": _CLEARING,
-    "GoalUpdated": frozenset({"goal", "goals"}),
-    "GlobalUpdatedGoal": frozenset({"goal", "goals"}),
-    "IsGoalNearby": _FRAMES, "TruncatePathLocal": _FRAMES | {"pose"},
+    "GoalUpdated": _GOALS, "GlobalUpdatedGoal": _GOALS,
+    "GoalUpdatedController": _GOALS, "SpeedController": _GOALS,
+    "GoalUpdater": frozenset({"input_goal", "input_goals"}),
+    "ComputeRoute": frozenset({"start", "start_id", "goal_id"}),
+    "IsGoalNearby": _FRAMES, "ArePosesNear": _FRAMES, "GetCurrentPose": _FRAMES,
+    "DistanceController": _FRAMES, "RemovePassedGoals": _FRAMES,
+    "TruncatePathLocal": _FRAMES | {"pose"},
     "WouldAControllerRecoveryHelp": frozenset({"error_codes_to_check"}),
     "WouldAPlannerRecoveryHelp": frozenset({"error_codes_to_check"}),
     "WouldASmootherRecoveryHelp": frozenset({"error_codes_to_check"}),
