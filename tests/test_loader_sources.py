@@ -164,3 +164,14 @@ def test_tree_and_lint_commands_take_the_search_path(capsys):
     assert "PublishMask2D" in capsys.readouterr().out
     assert main(["lint", OBJECTIVE, "--search-path", BASE_OBJECTIVES]) == 0
     assert "[subtree-unknown]" not in capsys.readouterr().out
+
+
+def test_mutants_of_a_tree_and_of_its_search_path_subtree_are_checked():
+    from btverify.mutate import campaign
+
+    found = campaign([OBJECTIVE], SPEC, limit=4, workers=1,
+                     sources=((), (BASE_OBJECTIVES,)))[0]
+    files = {os.path.basename(m.file) for m in found.mutants}
+    assert files == {"segment_image_from_point.xml", "segment_image_from_point_subtree.xml"}
+    assert all("not a tree of this document" not in o.message for o in found.outcomes)
+    assert {o.status for o in found.outcomes} & {"survived", "killed", "equivalent"}

@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from btverify.commands import sources
+
 HELP = "mutation testing: which mistakes in the tree would the spec's properties catch"
 
 
@@ -41,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mutant-timeout", type=_positive_float, metavar="S",
                         help="seconds per property and mutant (then UNKNOWN); --timeout "
                              "bounds the whole command")
+    sources.add_arguments(parser)
     parser.add_argument("--no-equivalence", action="store_true",
                         help="do not look for equivalent mutants among the survivors")
 
@@ -68,7 +71,8 @@ def run(args: argparse.Namespace) -> int:
                          operators=tuple(args.operators) or OPERATORS, limit=args.limit,
                          workers=args.workers, scheduler=args.scheduler,
                          max_states=args.max_states, timeout_s=args.mutant_timeout,
-                         equivalence=not args.no_equivalence)
+                         equivalence=not args.no_equivalence,
+                         sources=sources.flags(args))
     content = RENDERERS[args.format](campaigns)
     if args.output:
         _write(content, args.output, MARKER)

@@ -15,6 +15,7 @@ import os
 from dataclasses import dataclass
 
 from btverify.loader import load
+from btverify.project import sources_for
 from btverify.mutate.job import Job, Outcome
 from btverify.mutate.operators import OPERATORS, Mutant, mutants
 from btverify.mutate.runner import run
@@ -52,17 +53,21 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
              limit: int | None = None, workers: int | None = None,
              scheduler: str | None = None, main_tree: str | None = None,
              max_states: int | None = None, timeout_s: float | None = None,
-             equivalence: bool = True) -> list[TreeCampaign]:
+             equivalence: bool = True,
+             sources: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
+             ) -> list[TreeCampaign]:
     """Mutants of every tree, all checked in one run of jobs. `limit`: at most that
-    many mutants per tree, evenly spread over the generated ones."""
+    many mutants per tree, evenly spread over the generated ones. `sources`: the
+    palettes and search path of the command line (`btverify.project.sources_for`)."""
     plans = []
     jobs: list[Job] = []
     for tree in trees:
         spec_file = find_spec(tree, spec)
         env = load_spec(spec_file)
         chosen = main_tree or env.main_tree
-        files = tuple(os.path.abspath(f) for f in load(tree).files)
-        found = _spread(mutants(tree, chosen, tuple(operators)), limit)
+        tree_sources = sources_for(tree, *sources)
+        files = tuple(os.path.abspath(f) for f in load(tree, sources=tree_sources).files)
+        found = _spread(mutants(tree, chosen, tuple(operators), tree_sources), limit)
         plans.append((tree, spec_file, tuple(env.properties), found))
         jobs += [Job(os.path.abspath(tree), os.path.abspath(spec_file), files, m, chosen,
                      max_states, timeout_s, equivalence) for m in found]

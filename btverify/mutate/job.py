@@ -104,10 +104,15 @@ def _verdict(job: Job, started: float) -> Outcome:
     directory = tempfile.mkdtemp(prefix="btverify-mutant-")
     try:
         tree = _copy(job, directory)
+        copies = [os.path.join(directory, os.path.relpath(os.path.abspath(f), _base(job)))
+                  for f in job.files]
+        copied = _sources(tree, copies)
         try:
             report = verify(tree, job.spec, Options(main_tree=job.main_tree,
                                                     max_states=job.max_states,
-                                                    timeout_s=job.timeout_s, vacuity=False))
+                                                    timeout_s=job.timeout_s, vacuity=False,
+                                                    models=copied.models,
+                                                    search_path=copied.search_path))
         except InputError as error:
             return Outcome(job.mutant.id, "invalid", message=error.message,
                            seconds=time.perf_counter() - started)
@@ -117,7 +122,7 @@ def _verdict(job: Job, started: float) -> Outcome:
             status = "killed"
         elif unknown:
             status = "unknown"
-        elif job.equivalence and _equivalent(job, tree):
+        elif job.equivalence and _equivalent(job, tree, copies):
             status = "equivalent"
         else:
             status = "survived"
@@ -130,7 +135,7 @@ def _verdict(job: Job, started: float) -> Outcome:
 def _copy(job: Job, directory: str) -> str:
     """Copy the tree's files into `directory`, the mutated one changed; returns the
     path of the copied main file."""
-    base = os.path.commonpath([os.path.dirname(os.path.abspath(f)) for f in job.files])
+    base = _base(job)
     for path in job.files:
         target = os.path.join(directory, os.path.relpath(os.path.abspath(path), base))
         os.makedirs(os.path.dirname(target), exist_ok=True)
@@ -142,29 +147,42 @@ def _copy(job: Job, directory: str) -> str:
     return os.path.join(directory, os.path.relpath(os.path.abspath(job.tree), base))
 
 
+def _base(job: Job) -> str:
+    return os.path.commonpath([os.path.dirname(os.path.abspath(f)) for f in job.files])
+
+
+def _sources(tree: str, files: list[str]):
+    """The palettes and search path that load `tree` from `files` (its copies)."""
+    from btverify.loader import recorded_sources
+
+    return recorded_sources([f for f in files if os.path.abspath(f) != os.path.abspath(tree)])
+
+
 _ORIGINALS: dict = {}
 """(tree, spec, main tree) -> the original's observed graph, once per process."""
 
 
-def _equivalent(job: Job, mutant_tree: str) -> bool:
+def _equivalent(job: Job, mutant_tree: str, copies: list[str]) -> bool:
     from btverify.mutate.equivalence import bisimilar, graph
 
     key = (os.path.abspath(job.tree), os.path.abspath(job.spec), job.main_tree)
     if key not in _ORIGINALS:
-        _ORIGINALS[key] = graph(_compiled(job.tree, job))
+        _ORIGINALS[key] = graph(_compiled(job.tree, list(job.files), job))
     original = _ORIGINALS[key]
-    mutant = graph(_compiled(mutant_tree, job))
+    mutant = graph(_compiled(mutant_tree, copies, job))
     return original is not None and mutant is not None and bisimilar(original, mutant)
 
 
-def _compiled(tree: str, job: Job):
+def _compiled(tree: str, files: list[str], job: Job):
+    """The compiled `tree`, read from `files` (its own, includes, palettes, search
+    path's), with the job's spec."""
     from btverify.compiler import compile_tree
     from btverify.expand import expand
     from btverify.loader import load
+    from btverify.nodes.custom import with_custom_semantics
     from btverify.spec.load import load as load_spec
 
-    from btverify.nodes.custom import with_custom_semantics
-
     env = load_spec(job.spec)
-    tree = expand(load(tree), job.main_tree or env.main_tree)
+    tree = expand(load(tree, sources=_sources(tree, files)),
+                  job.main_tree or env.main_tree)
     return compile_tree(with_custom_semantics(tree, env), env)

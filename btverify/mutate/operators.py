@@ -37,6 +37,7 @@ from lxml import etree
 from btverify.document import Location, NodeKind
 from btverify.expand import expand
 from btverify.loader import load
+from btverify.project import TreeSources
 from btverify.script import ScriptSyntaxError, TokenKind, tokenize
 from btverify.xmlsafe import parse_file
 
@@ -87,8 +88,9 @@ _Edit = Callable[[etree._Element], None]
 
 
 def mutants(tree_path: str, main_tree: str | None = None,
-            operators: tuple[str, ...] = OPERATORS) -> list[Mutant]:
-    document = load(tree_path)
+            operators: tuple[str, ...] = OPERATORS,
+            sources: TreeSources | None = None) -> list[Mutant]:
+    document = load(tree_path, sources=sources)
     tree = expand(document, main_tree)
     kinds = {(i.node.location.file, i.node.location.line, i.node.location.column): i.kind
              for i in tree.nodes}
