@@ -201,17 +201,24 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
         report = verify(job.tree, spec, tree_options)
         _write_exports(report)
         if cache:
-            cache.put(job, spec, tree_options, report, _read_files(job.tree, spec))
+            cache.put(job, spec, tree_options, report,
+                      _read_files(job.tree, spec, tree_options))
         return report, False
     except InputError as error:
         return TreeFailure(job.tree, error.message, error.location, error.hint,
                            error.rule), False
 
 
-def _read_files(tree: str, spec: str) -> list[str]:
+def _read_files(tree: str, spec: str, options: Options) -> list[str]:
+    """The files a report depends on: the tree's (includes, palettes, search path's),
+    the spec's, and the `pyproject.toml` whose `[tool.btverify]` applies to the tree."""
     from btverify.loader import load
+    from btverify.project import settings_for, sources_for
     from btverify.spec.load import load as load_spec
-    return list(load(tree).files or (tree,)) + list(load_spec(spec).files or (spec,))
+    sources = sources_for(tree, options.models, options.search_path)
+    project = settings_for(tree).pyproject
+    return (list(load(tree, sources=sources).files or (tree,))
+            + list(load_spec(spec).files or (spec,)) + ([project] if project else []))
 
 
 def _trace_dir(root: str | None, tree: str, many: bool) -> str | None:

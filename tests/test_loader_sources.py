@@ -175,3 +175,18 @@ def test_mutants_of_a_tree_and_of_its_search_path_subtree_are_checked():
     assert files == {"segment_image_from_point.xml", "segment_image_from_point_subtree.xml"}
     assert all("not a tree of this document" not in o.message for o in found.outcomes)
     assert {o.status for o in found.outcomes} & {"survived", "killed", "equivalent"}
+
+
+def test_cached_result_is_dropped_when_a_palette_changes(tmp_path):
+    from btverify.batch import check_all, targets
+
+    tree = write(tmp_path / "t.xml", USES_CUSTOM)
+    palette = write(tmp_path / "palette.xml", PALETTE)
+    spec = write(tmp_path / "s.toml", '[property.p]\nformula = "G true"\n')
+    options = Options(models=(palette,), builtin_checks=False)
+    cache = str(tmp_path / "cache")
+    plan = targets([tree], spec, ())
+    assert check_all(plan, options, 1, cache).cached == ()
+    assert check_all(plan, options, 1, cache).cached == (tree,)
+    write(tmp_path / "palette.xml", PALETTE.replace('name="found"', 'name="lost"'))
+    assert check_all(plan, options, 1, cache).cached == ()
