@@ -43,6 +43,8 @@ from btverify.errors import InputError, InternalError
 from btverify.expand import expand
 from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
+from btverify.nodes.custom import with_custom_semantics
+from btverify.project import sources_for
 from btverify.properties import ast
 from btverify.compiler.atoms import AtomCompiler
 from btverify.properties.translate import Translation, query_for
@@ -66,7 +68,8 @@ class Options:
     refused. `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
     `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`).
     `progress(done, total, property, result)` is called before (result None) and after
-    each property."""
+    each property. `models`, `search_path`: palettes and SubTree folders for the tree,
+    before those of its `[tool.btverify]` (`btverify.project`)."""
 
     properties: tuple[str, ...] = ()
     engine: str = registry.DEFAULT
@@ -81,6 +84,8 @@ class Options:
     vacuity: bool = True
     progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
     certificate_dir: str | None = None
+    models: tuple[str, ...] = ()
+    search_path: tuple[str, ...] = ()
 
 
 @dataclass
@@ -108,9 +113,11 @@ def verify(tree_path: str, spec_path: str | None = None,
         spec_file = find_spec(tree_path, spec_path)
         env = load_spec(spec_file)
     with budget.stage("loading the tree"):
-        document = load_tree(tree_path)
+        document = load_tree(tree_path, sources=sources_for(
+            tree_path, options.models, options.search_path))
     with budget.stage("expanding the tree"):
-        tree = expand(document, options.main_tree or env.main_tree, budget)
+        tree = with_custom_semantics(
+            expand(document, options.main_tree or env.main_tree, budget), env)
         refuse_uncreatable(tree, env)
     with budget.stage("compiling the tree"):
         compilation = compile_tree(tree, env)
@@ -165,6 +172,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     return Report(
         tree=tree_path, spec=spec_file, main_tree=tree.main_tree, results=tuple(results),
         builtin=tuple(builtin), tick_mode=TICK_MODES["exactly-once"],
+        run_model=env.run_model,
         havoc=tuple(node_ref(inst) for inst in compilation.havoc_nodes),
         notes=tuple(notes),
         state_variables=len(system.state_vars), inputs=len(system.inputs),

@@ -54,7 +54,8 @@ from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.scripts import ScriptCompiler
 from btverify.compiler.variables import (
     EVENT_KINDS, Choice, Entry, ErrorFlag, FirstTick, NodeEvent, NodeReturned, NodeStatus,
-    PortWrite, PreviousSample, SensorObserved, SensorSample, Variable, VariableTable, World,
+    PortWrite, PreviousSample, RunEnded, SensorObserved, SensorSample, Variable, VariableTable,
+    World,
 )
 from btverify.document import Document, Location, NodeKind
 from btverify.errors import InputError
@@ -205,6 +206,7 @@ class _Tick:
         root = self.tree.root
         result = c.tick(root, m.TRUE)
         c.set_status(root, c.S("IDLE"), c.is_(result, "SUCCESS", "FAILURE"))
+        self._root_result = result
         self._sensor_constraints()
 
     def _sensor_constraints(self) -> None:
@@ -262,13 +264,46 @@ class _Tick:
             meanings.append(observation)
             next_state[observation.name] = next_expr
             init[observation.name] = m.const(initial, sort)
+        constraint = m.and_(*constraints)
+        if self.env.run_model == "once":
+            constraint = self._ending(state_vars, meanings, next_state, init, constraint)
         inputs = self._ordered_inputs({o.sensor for o in observations
                                        if isinstance(o, SensorObserved)})
         samples = {SensorSample(name).name: SensorSample(name) for name in self.env.sensors}
         meanings += [c.meanings.get(i.name) or samples[i.name] for i in inputs]
         system = TransitionSystem(m, tuple(state_vars), tuple(inputs), init, next_state,
-                                  m.and_(*constraints))
+                                  constraint)
         return system, meanings
+
+    def _ending(self, state_vars: list[StateVar], meanings: list[Variable],
+                next_state: dict, init: dict, constraint: Expr) -> Expr:
+        """The run model "once": `ended` is set by the tick in which the root completes;
+        after it nothing is ticked any more: statuses, memories, the blackboard and the
+        world keep their values, no node is ticked, started, halted or returns, so that
+        properties keep their infinite-run meaning over a finished run. Returns the
+        constraint of a tick, which binds only ticks of a run that has not ended."""
+        m = self.manager
+        flag = RunEnded()
+        ended = m.var(flag.name, BOOL)
+        for var, meaning in zip(state_vars, meanings):
+            next_state[var.name] = m.ite(ended, self._after_the_run(var, meaning),
+                                         next_state[var.name])
+        state_vars.append(StateVar(flag.name, BOOL, "the root has completed: the run is over"))
+        meanings.append(flag)
+        next_state[flag.name] = m.or_(ended, self.context.is_(self._root_result,
+                                                              "SUCCESS", "FAILURE"))
+        init[flag.name] = m.FALSE
+        return m.or_(ended, constraint)
+
+    def _after_the_run(self, var: StateVar, meaning: Variable) -> Expr:
+        """The value of `var` (standing for `meaning`) once the run is over: no events,
+        everything else kept."""
+        m = self.manager
+        if isinstance(meaning, NodeEvent):
+            return m.FALSE
+        if isinstance(meaning, NodeReturned):
+            return m.const("NONE", RETURNED)
+        return m.var(var.name, var.sort)
 
     def _observation(self, observation: Variable) -> tuple[Sort, str, Expr, object]:
         """(sort, label, next-state expression, initial value) of an observation."""
@@ -424,6 +459,15 @@ class Compilation:
             raise InputError(f"unknown sensor \"{name}\"", location,
                              hint=f"declared: {', '.join(sorted(self.env.sensors)) or 'none'}")
         return self.observation(SensorObserved(name))
+
+    def ended(self, location: Location | None = None) -> Expr:
+        """Bool: the run is over (the root completed in this tick or before); only under
+        the run model "once"."""
+        if self.env.run_model != "once":
+            raise InputError("`run.ended` needs the run model \"once\": under \"forever\" "
+                             "the root restarts and the run never ends", location,
+                             hint="set [run] model = \"once\" in the spec")
+        return self.manager.var(RunEnded().name, BOOL)
 
     def error(self, kinds: tuple[str, ...] = ERROR_KINDS) -> Expr:
         """Bool: the last tick raised an error of one of `kinds` (FALSE when none can).

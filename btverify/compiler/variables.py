@@ -234,6 +234,16 @@ class ErrorFlag(Variable):
 
 
 @dataclass(frozen=True)
+class RunEnded(Variable):
+    """The root has completed in this tick or before: the run is over (run model
+    "once")."""
+
+    @property
+    def name(self) -> str:
+        return "ended"
+
+
+@dataclass(frozen=True)
 class _Numbered(Variable):
     """An input that a tick may create several times: the `index`th of its stem."""
 

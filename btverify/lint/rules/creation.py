@@ -16,22 +16,26 @@ from typing import Iterator
 from btverify.creation import creation_error
 from btverify.errors import InputError
 from btverify.expand import expand
+from btverify.nodes.custom import with_custom_semantics
 from btverify.lint.context import LintContext
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.rules import children, node_ids, ports, script_syntax, trees
 
 CREATION = Rule("creation", "tree BehaviorTree.CPP cannot build", "error")
 RULES = (CREATION,)
-_STRUCTURAL = (node_ids, children, ports, script_syntax, trees)
+STRUCTURAL = (node_ids, children, ports, script_syntax, trees)
+"""The rules whose errors leave the tree too broken to build or check."""
 
 
 def check(context: LintContext) -> Iterator[Finding]:
     if any(finding.severity == "error"
-           for rule in _STRUCTURAL for finding in rule.check(context)):
+           for rule in STRUCTURAL for finding in rule.check(context)):
         return
     env = context.environment
     try:
         tree = expand(context.document, env.main_tree if env is not None else None)
+        if env is not None:
+            tree = with_custom_semantics(tree, env)
         error = creation_error(tree, env)
     except InputError:
         return
