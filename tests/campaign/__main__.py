@@ -72,11 +72,11 @@ def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
 
     deadline = time.monotonic() + seconds
     counts: dict[str, int] = {}
-    cases = failed = refused = engine_runs = 0
+    cases = failed = refused = timed_out = engine_runs = 0
     seed = first_seed
     with tempfile.TemporaryDirectory() as workdir:
         while time.monotonic() < deadline:
-            case = random_case(seed)
+            case = random_case(seed, havoc_controls=True)
             try:
                 outcome = check_case(case, workdir)
             except Exception as error:  # the harness's own failure: kept like a finding
@@ -84,6 +84,7 @@ def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
             cases += 1
             engine_runs += outcome.engine_runs
             refused += outcome.refused is not None
+            timed_out += outcome.timed_out
             for verdict in outcome.verdicts.values():
                 counts[verdict] = counts.get(verdict, 0) + 1
             if outcome.findings:
@@ -99,7 +100,7 @@ def check_campaign(first_seed: int, seconds: float, found: Path) -> int:
     pairs = sum(counts.values())
     print(f"check-level differential: seeds {first_seed}..{seed - 1}: {cases} cases, "
           f"{pairs} tree/property pairs judged ({', '.join(f'{v} {k}' for k, v in sorted(counts.items()))}), "
-          f"{refused} cases refused by btverify, {engine_runs} runs replayed on BT.CPP, "
+          f"{refused} cases refused by btverify, {timed_out} cases timed out (all UNKNOWN), {engine_runs} runs replayed on BT.CPP, "
           f"{failed} cases with findings", flush=True)
     return failed
 

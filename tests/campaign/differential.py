@@ -28,6 +28,7 @@ from btverify.check import Options, verify
 from btverify.engines import Verdict
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
+from btverify.limits import LimitReached
 from btverify.loader import load
 from btverify.spec.load import load as load_spec
 from .engine_replay import differences, replay_trace
@@ -40,7 +41,14 @@ ENGINE_RUNS = 12
 MAX_LAYER = 200
 """Most distinct executor states kept per tick; beyond it the search stops there and
 the case counts as searched to that depth (never as searched to DEPTH)."""
-HAVOC_IDS = ("Free",)
+SEARCH_STATES = 4000
+"""Most ticks the executor search runs for one case (a havoc control multiplies them):
+past it the search stops, and the case counts as searched to the ticks it completed."""
+HAVOC_IDS = ("Free", "Mystery", "Enigma")
+CHECK_ENGINE = "explicit"
+CHECK_TIMEOUT_S = 5.0
+"""The engine and time limit of one case's `check` (all its properties). A property it
+leaves UNKNOWN (a case that times out: all of them) is counted, never judged."""
 
 
 @dataclass
@@ -52,6 +60,7 @@ class Outcome:
     built_in: dict[str, str] = field(default_factory=dict)
     """Verdicts of checks btverify adds by itself (never throws, ...): not judged here."""
     refused: str | None = None
+    timed_out: bool = False
     searched_depth: int = 0
     engine_runs: int = 0
     findings: list[str] = field(default_factory=list)
@@ -78,7 +87,12 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     with open(spec_path, "w") as out:
         out.write(case.spec)
     try:
-        report = verify(tree_path, spec_path, Options(max_states=200_000))
+        report = verify(tree_path, spec_path, Options(
+            engine=CHECK_ENGINE, max_states=200_000, timeout_s=CHECK_TIMEOUT_S))
+    except LimitReached:
+        outcome.timed_out = True
+        outcome.verdicts = {name: "UNKNOWN" for name, _, _ in case.properties}
+        return outcome
     except InputError as error:
         outcome.refused = str(error).splitlines()[0]
         return outcome
@@ -108,7 +122,7 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     sensors = sorted(set().union(set(), *(sensors_of(formulas[name])
                                           for name, _, _ in searched)))
     search = explore(tree, env, [monitor for _, _, monitor in searched], depth, sensors,
-                     entries, HAVOC_IDS, max_layer=MAX_LAYER)
+                     entries, HAVOC_IDS, max_layer=MAX_LAYER, max_states=SEARCH_STATES)
     outcome.searched_depth = search.depth
     for k, (name, verdict, _) in enumerate(searched):
         path = search.violations.get(k)

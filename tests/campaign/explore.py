@@ -278,7 +278,11 @@ def run_scripted_tick(state, first: bool, period: float, sensors, entries) -> St
 
 
 def explore(tree, env, monitors: list[PastMonitor], depth: int, extra_sensors=(),
-            entries: tuple[str, ...] = (), havoc_ids=(), max_layer: int = 400) -> Search:
+            entries: tuple[str, ...] = (), havoc_ids=(), max_layer: int = 400,
+            max_states: int | None = None) -> Search:
+    """The search to `depth` ticks; it stops early (`truncated`, `depth` the ticks
+    searched completely) when a tick keeps more than `max_layer` distinct states or
+    the ticks run exceed `max_states`. Violations found before it stopped are real."""
     search = Search(depth)
     start = _start(tree, env, havoc_ids)
     memo = _reachable_immutables(tree, env)
@@ -289,6 +293,10 @@ def explore(tree, env, monitors: list[PastMonitor], depth: int, extra_sensors=()
         for state, monitor_states, path in layer:
             vector: list[int] | None = []
             while vector is not None:
+                if max_states is not None and search.states >= max_states:
+                    search.truncated, search.depth = True, tick
+                    search.finals = [path for _, _, path in layer]
+                    return search
                 copied = copy.deepcopy(state, dict(memo))
                 step, arities = run_tick(copied, vector, tick == 0, env.tick_period_ms,
                                          extra_sensors, entries)

@@ -26,14 +26,19 @@ TICK_MS = 100
 PROPERTIES = 8
 """Properties per case (the last two liveness): they share one compilation and one
 executor search."""
-HAVOC_CONTROLS = False
-"""Generate custom control nodes without a model (`Mystery`, with children). Off until
-btverify over-approximates them (issue 8, item 1) and the executor search can drive
-them: today check reads them as leaves whose children never run."""
+HAVOC_CONTROLS = ("Mystery", "Enigma")
+"""The custom nodes with children and no model (a control node and a decorator), drawn
+when `random_case(seed, havoc_controls=True)` (the campaign command): check
+over-approximates them as havoc controls and the executor search drives them through
+the same oracle choices. They branch so much that the suite's sample leaves them out."""
 
 INT_KEY, BOOL_KEY, STR_KEY = "i0", "b0", "s0"
 STRINGS = ("a", "b", "c")
-ENTRIES = {INT_KEY: ("int", (0, 1, 2, 3)), BOOL_KEY: ("bool",), STR_KEY: ("str", STRINGS)}
+NUMERALS = ("0", "1", "01", " 1", "1.0", "10", "1e1", "-0")
+"""Values of the open string entry `n0`: strings that a Switch compares as integers or
+reals when they are not equal as strings (BT.CPP `SwitchNode`)."""
+ENTRIES = {INT_KEY: ("int", (0, 1, 2, 3)), BOOL_KEY: ("bool",), STR_KEY: ("str", STRINGS),
+           "n0": ("str", NUMERALS)}
 WORLD = {"moving": ("bool",), "w": ("int", (0, 1, 2, 3))}
 SENSORS = {"f": ("bool",), "n": ("int", (0, 1, 2))}
 CUSTOM_KINDS = {"Check": "condition", "Act": "sync_action", "Job": "async_action",
@@ -49,17 +54,29 @@ GUARDS = ("sensor.f", "!sensor.f", "sensor.n > 0", "sensor.n == 2", "world.movin
 EFFECTS = ("world.moving = true", "world.moving = false", "world.w := 1", "world.w := 0",
            "world.w := 3")
 
+ODD_CONDITIONS = ("0 < 0 / 0", "0 / 0 == 0 / 0", "0 / 0 != 0 / 0", "1 / 0 > i0",
+                  "-1 / 0 < i0", "i0 + 0.5 > 1", "s0 == 42", "s0 < 5", "s0 < '5'",
+                  "s0 == i0", "s0 == true", "s0", "i0", "n0 == 1", "n0 < 2")
+"""Conditions BT.CPP evaluates with its own rules: NaN and infinities, strings compared
+with numbers or bools (converted, or thrown at), strings and ints used as conditions."""
+ODD_SCRIPTS = ("i0 := i0 + 1", "i0 := '2'", "i0 := '1e1'", "n0 := '01'", "n0 := '1.0'",
+               "n0 := '1e1'", "n0 := ' 1'", "n0 := '-0'", "b0 := s0", "i0 := 0 / 0")
+"""Scripts that leave a range, store a string into an int entry, or convert."""
 CONTROLS = ("Sequence", "Fallback", "ReactiveSequence", "ReactiveFallback",
             "AsyncSequence", "AsyncFallback", "SequenceWithMemory", "Parallel",
-            "ParallelAll", "IfThenElse", "WhileDoElse", "Switch2", "Switch3")
+            "ParallelAll", "IfThenElse", "WhileDoElse", "Switch2", "Switch3", "Switch4")
 DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailure",
               "Repeat", "RetryUntilSuccessful", "RunOnce", "Precondition", "Delay",
-              "Timeout", "LoopInt", "LoopBool", "LoopString", "SkipUnlessUpdated",
+              "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString", "SkipUnlessUpdated",
               "WaitValueUpdate")
 LEAVES = ("AlwaysSuccess", "AlwaysFailure", "Script", "ScriptCondition", "SetBlackboard",
           "UnsetBlackboard", "WasEntryUpdated", "Sleep", "Check", "Act", "Job", "Job",
           "Free")
 TIMED = ("Delay", "Timeout", "Sleep")
+INT_LITERALS = ("1_0", "3abc", "3.0", "0x3", " 3", "+3", "2 ")
+"""Integer port literals BT.CPP reads its own way (leading digits, refusals)."""
+INT_STRINGS = ("1e1", "2abc", "0x5", " 5", "+5", "3", "4")
+"""Strings SetBlackboard stores into the int entry (converted by BT.CPP's rules)."""
 
 
 @dataclass(frozen=True)
@@ -79,9 +96,10 @@ def _quoted(text: str) -> str:
 
 
 class _Builder:
-    def __init__(self, rng: random.Random, timed: bool):
+    def __init__(self, rng: random.Random, timed: bool, havoc_controls: bool):
         self.rng = rng
         self.timed = timed
+        self.havoc_controls = havoc_controls
         self.names: list[str] = []
         self.leaf_budget = 3        # custom leaf instances: each one multiplies the search
         self.used_custom: set[str] = set()
@@ -98,11 +116,22 @@ class _Builder:
         rng, pairs = self.rng, []
         if rng.random() < 0.15:
             pairs.append((rng.choice(["_skipIf", "_failureIf", "_successIf", "_while"]),
-                          rng.choice(CONDITIONS)))
+                          self.condition()))
         if rng.random() < 0.15:
-            pairs.append((rng.choice(["_onSuccess", "_onFailure", "_post"]),
-                          rng.choice(SCRIPTS)))
+            pairs.append((rng.choice(["_onSuccess", "_onFailure", "_post", "_onHalted"]),
+                          self.script()))
         return pairs
+
+    def condition(self) -> str:
+        return self.rng.choice(ODD_CONDITIONS if self.rng.random() < 0.1 else CONDITIONS)
+
+    def script(self) -> str:
+        return self.rng.choice(ODD_SCRIPTS if self.rng.random() < 0.1 else SCRIPTS)
+
+    def int_port(self, low: int, high: int) -> str:
+        if self.rng.random() < 0.05:
+            return self.rng.choice(INT_LITERALS)
+        return str(self.rng.randint(low, high))
 
     def element(self, tag: str, pairs: list[tuple[str, str]], body: str, indent: str) -> str:
         attributes = "".join(f' {key}="{_quoted(value)}"' for key, value in pairs)
@@ -117,7 +146,7 @@ class _Builder:
             choices += ["control"] * 3 + ["decorator"] * 2
             if set(self.subtrees) - self.instantiated:
                 choices.append("subtree")
-            if HAVOC_CONTROLS:
+            if self.havoc_controls:
                 choices.append("mystery")
         what = rng.choice(choices)
         if what == "leaf":
@@ -128,9 +157,11 @@ class _Builder:
         inner = indent + "  "
         if what == "mystery":
             self.real = False
-            self.used_custom.add("Mystery")
-            body = "".join(self.node(depth - 1, inner) for _ in range(rng.randint(1, 3)))
-            return self.element("Mystery", [("name", name)], body, indent)
+            tag = rng.choice(HAVOC_CONTROLS)
+            self.used_custom.add(tag)
+            count = rng.randint(1, 3) if tag == "Mystery" else 1
+            body = "".join(self.node(depth - 1, inner) for _ in range(count))
+            return self.element(tag, [("name", name)] + self.conditions(), body, indent)
         if what == "decorator":
             tag = rng.choice(DECORATORS)
             pairs = [("name", name)] + self.decorator_ports(tag)
@@ -140,8 +171,10 @@ class _Builder:
             pairs = [("name", name)]
             if tag.startswith("Switch"):
                 cases = int(tag[-1])
-                pairs.append(("variable", "{s0}"))
-                pairs += [(f"case_{k + 1}", rng.choice(STRINGS)) for k in range(cases)]
+                key, values = rng.choice([(STR_KEY, STRINGS), (STR_KEY, STRINGS),
+                                          ("n0", NUMERALS)])
+                pairs.append(("variable", f"{{{key}}}"))
+                pairs += [(f"case_{k + 1}", rng.choice(values)) for k in range(cases)]
                 count = cases + 1
             elif tag in ("IfThenElse", "WhileDoElse"):
                 count = rng.randint(2, 3)
@@ -150,9 +183,9 @@ class _Builder:
                 if tag == "Parallel":
                     for port in ("success_count", "failure_count"):
                         if rng.random() < 0.5:
-                            pairs.append((port, str(rng.randint(-count - 1, count))))
+                            pairs.append((port, str(rng.randint(-count - 3, count + 1))))
                 elif tag == "ParallelAll" and rng.random() < 0.5:
-                    pairs.append(("max_failures", str(rng.randint(-1, count))))
+                    pairs.append(("max_failures", str(rng.randint(-3, count + 1))))
             body = "".join(self.node(depth - 1, inner) for _ in range(count))
         return self.element(tag, pairs + self.conditions(), body, indent)
 
@@ -164,13 +197,13 @@ class _Builder:
     def decorator_ports(self, tag: str) -> list[tuple[str, str]]:
         rng = self.rng
         if tag == "Repeat":
-            return [("num_cycles", str(rng.randint(-1, 3)))]
+            return [("num_cycles", self.int_port(-3, 3))]
         if tag == "RetryUntilSuccessful":
-            return [("num_attempts", str(rng.randint(-1, 3)))]
+            return [("num_attempts", self.int_port(-3, 3))]
         if tag == "RunOnce":
             return [("then_skip", rng.choice(["true", "false"]))]
         if tag == "Precondition":
-            return [("if", rng.choice(CONDITIONS)),
+            return [("if", self.condition()),
                     ("else", rng.choice(["SUCCESS", "FAILURE", "RUNNING", "SKIPPED"]))]
         if tag == "Delay":
             if not self.timed:
@@ -179,15 +212,25 @@ class _Builder:
         if tag == "Timeout":
             return [("msec", self.timer((0, 1, 2, 3)))]
         if tag == "LoopInt":
-            return [("queue", rng.choice(["1;2", "3", "0;1;2"])), ("value", "{l0}")]
+            return [("queue", rng.choice(["1;2", "3", "0;1;2"])), ("value", "{l0}")] \
+                + self.if_empty()
         if tag == "LoopBool":
-            return [("queue", rng.choice(["true;false", "false"])), ("value", "{l1}")]
+            return [("queue", rng.choice(["true;false", "false"])), ("value", "{l1}")] \
+                + self.if_empty()
+        if tag == "LoopDouble":
+            return [("queue", rng.choice(["1.5;2", "0.5"])), ("value", "{l3}")] \
+                + self.if_empty()
         if tag == "LoopString":
             return [("queue", rng.choice(["a;b", "c"])), ("value", "{l2}"),
                     ("if_empty", rng.choice(["SUCCESS", "FAILURE", "SKIPPED"]))]
         if tag in ("SkipUnlessUpdated", "WaitValueUpdate"):
             return [("entry", rng.choice([INT_KEY, BOOL_KEY, "{s0}"]))]
         return []
+
+    def if_empty(self) -> list[tuple[str, str]]:
+        if self.rng.random() < 0.5:
+            return []
+        return [("if_empty", self.rng.choice(["SUCCESS", "FAILURE", "SKIPPED"]))]
 
     def leaf(self, indent: str) -> str:
         rng = self.rng
@@ -202,11 +245,14 @@ class _Builder:
             if tag in ("Job", "Free"):
                 self.async_names.append(name)
         elif tag == "Script":
-            pairs.append(("code", rng.choice(SCRIPTS)))
+            pairs.append(("code", self.script()))
         elif tag == "ScriptCondition":
-            pairs.append(("code", rng.choice(CONDITIONS)))
+            pairs.append(("code", self.condition()))
         elif tag == "SetBlackboard":
-            pairs += [("output_key", "t0"), ("value", rng.choice(["x", "y"]))]
+            key, values = rng.choice([("t0", ("x", "y")), ("t0", ("x", "y")),
+                                      (STR_KEY, STRINGS), (INT_KEY, INT_STRINGS),
+                                      ("n0", NUMERALS)])
+            pairs += [("output_key", key), ("value", rng.choice(values))]
         elif tag == "UnsetBlackboard":
             pairs.append(("key", "t0"))
         elif tag == "WasEntryUpdated":
@@ -227,7 +273,11 @@ class _Builder:
             for key in rng.sample([INT_KEY, BOOL_KEY, STR_KEY], rng.randint(1, 3)):
                 pairs.append((key, rng.choice([f"{{{key}}}", "{=}"])))
             if style == "literal":
-                pairs.append(("s0", rng.choice(STRINGS)))
+                key, value = rng.choice([(STR_KEY, rng.choice(STRINGS)),
+                                         (INT_KEY, str(rng.randint(0, 3))),
+                                         (BOOL_KEY, rng.choice(["true", "false"])),
+                                         ("n0", rng.choice(NUMERALS))])
+                pairs.append((key, value))
                 pairs = list(dict(pairs).items())
         return self.element("SubTree", pairs, "", indent)
 
@@ -286,6 +336,8 @@ t0 = {{ type = "enum", values = ["x", "y", "a", "b", "c"], open = false }}
 l0 = {{ type = "int", range = [0, 3] }}
 l1 = {{ type = "bool" }}
 l2 = {{ type = "enum", values = ["a", "b", "c"], open = false }}
+l3 = {{ type = "enum", values = ["1.5", "2", "0.5"], open = true }}
+n0 = {{ type = "enum", values = [{", ".join(f'"{v}"' for v in NUMERALS)}], open = true, initial = "0" }}
 """
 
 MODELS_XML = """  <TreeNodesModel>
@@ -294,6 +346,7 @@ MODELS_XML = """  <TreeNodesModel>
     <Action ID="Job"/>
     <Action ID="Free"/>
     <Control ID="Mystery"/>
+    <Decorator ID="Enigma"/>
   </TreeNodesModel>
 """
 
@@ -302,10 +355,12 @@ def _toml_string(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def random_case(seed: int) -> Case:
+def random_case(seed: int, havoc_controls: bool = False) -> Case:
+    """The case of `seed`; `havoc_controls` adds custom nodes with children and no model
+    (`HAVOC_CONTROLS`) to the draw."""
     rng = random.Random(seed)
     timed = rng.random() < 0.25
-    builder = _Builder(rng, timed)
+    builder = _Builder(rng, timed, havoc_controls)
     trees = []
     subtree_names: dict[str, list[str]] = {}
     for k in range(rng.choice([0, 0, 1])):
