@@ -10,6 +10,10 @@ statuses, events and entries has the same value on both engines.
 
 from __future__ import annotations
 
+import os
+import pickle
+
+import btcpp_oracle
 from btcpp_oracle import run_btcpp
 from btverify.leafmodels import ScriptedOracle
 from .explore import Step, _start_with, run_scripted_tick, sensor_values
@@ -72,8 +76,9 @@ def _kind(env, node_id: str, declared: str) -> str:
 def differences(xml: str, tree, env, path: list[Step]) -> str | None:
     """None when the real engine shows what the executor showed along `path`; else
     the first difference, for a person."""
-    run = run_btcpp(xml, leaf_scenario(tree, env, path), len(path),
-                    blackboard=dict(env.blackboard))
+    run = isolated_run(xml, leaf_scenario(tree, env, path), len(path), dict(env.blackboard))
+    if run is None:
+        return "the real engine aborted the process during the run"
     if run.create_error is not None:
         return f"the real engine cannot build the tree: {run.create_error}"
     for tick, (ours, theirs) in enumerate(zip(path, run.steps), start=1):
@@ -90,6 +95,48 @@ def differences(xml: str, tree, env, path: list[Step]) -> str | None:
     if len(run.steps) != len(path):
         return f"the real engine ran {len(run.steps)} ticks, the executor {len(path)}"
     return None
+
+
+class _KeepingFactory:
+    """A factory whose trees are kept alive (in `kept`) until the process ends."""
+
+    def __init__(self, factory, kept: list):
+        self._factory, self._kept = factory, kept
+
+    def __getattr__(self, name):
+        return getattr(self._factory, name)
+
+    def create_tree_from_text(self, *args):
+        tree = self._factory.create_tree_from_text(*args)
+        self._kept.append(tree)
+        return tree
+
+
+def isolated_run(xml: str, leaves: dict, ticks: int, blackboard: dict):
+    """`run_btcpp` in a forked child that never destroys the tree, or None when the
+    child died. BT.CPP's `Tree::~Tree` halts every node, which runs every `_onHalted`
+    script, IDLE nodes' too; one that throws there terminates the process
+    (`std::terminate`). That is not a tick, so it is not compared; the child exits
+    without running destructors, and dying during the ticks is told apart."""
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(read_end)
+        kept: list = []
+        factory = btcpp_oracle._Recorder.factory
+        btcpp_oracle._Recorder.factory = lambda self: _KeepingFactory(factory(self), kept)
+        data = b""
+        try:
+            data = pickle.dumps(run_btcpp(xml, leaves, ticks, blackboard=blackboard))
+        finally:
+            with os.fdopen(write_end, "wb") as out:
+                out.write(data)
+            os._exit(0)
+    os.close(write_end)
+    with os.fdopen(read_end, "rb") as source:
+        data = source.read()
+    os.waitpid(pid, 0)
+    return pickle.loads(data) if data else None
 
 
 def replay_trace(tree, env, trace, entries, havoc_ids) -> list[Step]:
