@@ -18,7 +18,7 @@ the compiler shows after that tick is not compared, since the tick did not compl
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from btverify.compiler.context import ErrorSite
 from btverify.document import Location
@@ -88,27 +88,39 @@ def location_of(record: Mapping[str, Any]) -> Location | None:
     return Location(record["file"], record.get("line", 0), record.get("column", 0))
 
 
-def check_ending(record: Mapping[str, Any], error, board, world: Mapping[str, Any]) -> str:
+def check_ending(record: Mapping[str, Any], error, board, world: Mapping[str, Any],
+                 passed: Sequence[Any] = ()) -> str:
     """How the executor's last tick differs from the trace's `ends_with` record ("" when
     it agrees): `error` is what the executor raised in that tick (or None), `board` its
-    root blackboard, `world` the world variables."""
+    root blackboard, `world` the world variables, `passed` the values the record's
+    variable held during the tick (`ending_value` after each node's tick or halt): a
+    value leaves its domain when it does so at any moment of the tick, as the compiled
+    system cuts the run at the write."""
     if record.get("kind") == "runtime":
         if error is None:
             return f"the trace ends with the error \"{record.get('message')}\"; " \
                    "the executor raised none"
         return ""
-    value = _value(record.get("variable") or "", board, world)
+    value = ending_value(record, board, world)
     if value is _UNKNOWN:
         return ""
-    if "range" in record:
-        low, high = record["range"]
-        inside = isinstance(value, int) and not isinstance(value, bool) and low <= value <= high
-    else:
-        inside = value in record.get("values", ())
-    if inside:
+    if all(_inside(record, seen) for seen in [*passed, value] if seen is not _UNKNOWN):
         return (f"the trace ends with {record.get('variable')} leaving its domain; "
                 f"the executor holds {value!r}, which is inside it")
     return ""
+
+
+def ending_value(record: Mapping[str, Any], board, world: Mapping[str, Any]):
+    """The executor's value of the variable of an `ends_with` record (`_UNKNOWN` for
+    a runtime record or an entry of a SubTree scope)."""
+    return _value(record.get("variable") or "", board, world)
+
+
+def _inside(record: Mapping[str, Any], value) -> bool:
+    if "range" in record:
+        low, high = record["range"]
+        return isinstance(value, int) and not isinstance(value, bool) and low <= value <= high
+    return value in record.get("values", ())
 
 
 _UNKNOWN = object()

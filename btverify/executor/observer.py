@@ -4,6 +4,8 @@
 until `clear()`, which nodes were ticked, started (ticked while IDLE), halted while
 RUNNING, and what each returned last: the events the compiled system observes
 (`ticked`, `started`, `halted`, `returned`), for replay and the differential tests.
+`after_node`, when set, is called each time a node's tick or halt returns (replay reads
+the values a tick passes through with it).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ class EventObserver:
     """Per tick: `ticked`, `started`, `halted` (uids) and `returned` (uid -> status)."""
 
     def __init__(self, executor):
+        self.after_node = None
         self.ticked: set[int] = set()
         self.started: set[int] = set()
         self.halted: set[int] = set()
@@ -32,11 +35,15 @@ class EventObserver:
                 self.started.add(node.uid)
             result = execute_tick()
             self.returned[node.uid] = result.name
+            if self.after_node is not None:
+                self.after_node()
             return result
 
         def halted():
             if node.status.name == "RUNNING":
                 self.halted.add(node.uid)
             halt_node()
+            if self.after_node is not None:
+                self.after_node()
 
         node.execute_tick, node.halt_node = ticked, halted

@@ -25,7 +25,7 @@ import tempfile
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from btverify.builtin_checks import check_ending
+from btverify.builtin_checks import check_ending, ending_value
 from btverify.compiler.domains import OTHER
 from btverify.compiler.scripts import domain_sort
 from btverify.document import Location
@@ -197,13 +197,18 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     run = start_run(trace, tree, env)
     _check_nodes(trace, names, {node.uid for node in run.executor.nodes})
     for index, step in enumerate(run.steps):
+        ending = trace.replay.get("ends_with") if index == len(run.steps) - 1 else None
+        passed: list = []
+        if ending is not None:
+            run.observer.after_node = lambda: passed.append(
+                ending_value(ending, run.board, run.world))
         record = tick_run(run, index)
+        run.observer.after_node = None
         tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
         if run.oracle.refused:
             return ReplayOutcome(False, tick, run.oracle.refused)
-        ending = trace.replay.get("ends_with") if index == len(run.steps) - 1 else None
         if ending is not None:
-            difference = check_ending(ending, record.error, run.board, run.world)
+            difference = check_ending(ending, record.error, run.board, run.world, passed)
             return ReplayOutcome(not difference, tick, difference)
         expected_error = step.state.get("error")
         if record.error is not None:
