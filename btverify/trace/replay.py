@@ -168,10 +168,12 @@ def start_run(trace: Trace, tree, env) -> ExecutorRun:
 
 
 def tick_run(run: ExecutorRun, index: int):
+    """Tick `index` of `run`. Its events include what the clock's advance to it did (a
+    Timeout's timer halting its child), as the compiled system counts them."""
+    run.observer.clear()
     if index:
         run.executor.advance(run.period_ms)
     run.oracle.next_tick()
-    run.observer.clear()
     return run.executor.tick()
 
 
