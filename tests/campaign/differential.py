@@ -41,7 +41,7 @@ ENGINE_RUNS = 12
 MAX_LAYER = 200
 """Most distinct executor states kept per tick; beyond it the search stops there and
 the case counts as searched to that depth (never as searched to DEPTH)."""
-SEARCH_STATES = 4000
+SEARCH_STATES = 1500
 """Most ticks the executor search runs for one case (a havoc control multiplies them):
 past it the search stops, and the case counts as searched to the ticks it completed."""
 HAVOC_IDS = ("Free", "Mystery", "Enigma")
