@@ -25,6 +25,7 @@ import os
 from dataclasses import dataclass, field
 
 from btverify.check import Options, verify
+from btverify.compiler.domains import domain_sort
 from btverify.engines import Verdict
 from btverify.errors import InputError, InternalError
 from btverify.expand import expand
@@ -105,7 +106,8 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     env = load_spec(spec_path)
     tree = expand(load(tree_path), env.main_tree)
     formulas = {name: formula for name, formula, _ in case.properties}
-    entries = tuple(ENTRIES)
+    entries = {key: domain_sort(f"bb.{key}", env.blackboard_domains[key]).values()[0]
+               for key in ENTRIES}
     lengths = {}
     for result in report.results:
         if result.name not in formulas:

@@ -21,12 +21,15 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 from enum import Enum
+from types import MappingProxyType
+from typing import Mapping
 
 from btverify.compiler.domains import domain_sort
 from btverify.document import NodeKind
 from btverify.executor import Blackboard, Callback, Executor, StatusChange
 from btverify.leafmodels import initial_world, model_leaves
 from btverify.scenario import render_blackboard
+from btverify.script.values import EMPTY
 from .formulas import Observation, PastMonitor
 
 _PRIMITIVE = (int, float, str, bool, type(None), Enum)
@@ -218,8 +221,16 @@ def _start_with(tree, env, havoc_ids, oracle):
     return executor, world, oracle, probe
 
 
+def _read(entry, unset):
+    """An entry's value as a property reads it: `unset` when it has none."""
+    return unset if entry is None or entry.value is EMPTY else entry.value
+
+
 def observe(executor: Executor, probe: Probe, world: dict, sensors: dict,
-            entries: tuple[str, ...]) -> Observation:
+            entries: Mapping[str, object]) -> Observation:
+    """What the tick showed; `entries` maps each root entry the properties read to the
+    value they read while it is absent or without a value (btverify reads the first
+    value of its domain then, `btverify.compiler.entries`)."""
     name = {node.uid: node.name for node in executor.nodes}
     storage = executor.blackboard(0).storage
     return Observation(
@@ -228,7 +239,7 @@ def observe(executor: Executor, probe: Probe, world: dict, sensors: dict,
         started=frozenset(name[uid] for uid in probe.started),
         halted=frozenset(name[uid] for uid in probe.halted),
         returned={name[uid]: status for uid, status in probe.returned.items()},
-        entries={key: storage[key].value for key in entries if key in storage},
+        entries={key: _read(storage.get(key), unset) for key, unset in entries.items()},
         world=dict(world), sensors=dict(sensors))
 
 
@@ -278,7 +289,8 @@ def run_scripted_tick(state, first: bool, period: float, sensors, entries) -> St
 
 
 def explore(tree, env, monitors: list[PastMonitor], depth: int, extra_sensors=(),
-            entries: tuple[str, ...] = (), havoc_ids=(), max_layer: int = 400,
+            entries: Mapping[str, object] = MappingProxyType({}), havoc_ids=(),
+            max_layer: int = 400,
             max_states: int | None = None) -> Search:
     """The search to `depth` ticks; it stops early (`truncated`, `depth` the ticks
     searched completely) when a tick keeps more than `max_layer` distinct states or

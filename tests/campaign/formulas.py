@@ -11,6 +11,7 @@ table there and nothing else of btverify.
 
 from __future__ import annotations
 
+import operator
 import random
 from dataclasses import dataclass, field
 from typing import Mapping
@@ -92,9 +93,11 @@ def atom_value(f: Formula, obs: Observation) -> bool:
     if len(args) == 1:
         return bool(value)
     comparison, constant = args[1], args[2]
-    return {"==": value == constant, "!=": value != constant, "<": value < constant,
-            "<=": value <= constant, ">": value > constant, ">=": value >= constant
-            }[comparison]
+    return _COMPARISONS[comparison](value, constant)
+
+
+_COMPARISONS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, "<=": operator.le,
+                ">": operator.gt, ">=": operator.ge}
 
 
 def postorder(f: Formula) -> list[Formula]:
