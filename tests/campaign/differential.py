@@ -107,7 +107,7 @@ def check_case(case: Case, workdir: str, depth: int = DEPTH,
     tree = expand(load(tree_path), env.main_tree)
     formulas = {name: formula for name, formula, _ in case.properties}
     entries = {key: domain_sort(f"bb.{key}", env.blackboard_domains[key]).values()[0]
-               for key in ENTRIES}
+               for key in ENTRIES if key in env.blackboard_domains}
     lengths = {}
     for result in report.results:
         if result.name not in formulas:
