@@ -25,7 +25,7 @@ import tempfile
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from btverify.builtin_checks import check_ending
+from btverify.builtin_checks import check_ending, ending_value
 from btverify.compiler.domains import OTHER
 from btverify.compiler.scripts import domain_sort
 from btverify.compiler.variables import (
@@ -180,10 +180,12 @@ def start_run(trace: Trace, tree, env) -> ExecutorRun:
 
 
 def tick_run(run: ExecutorRun, index: int):
+    """Tick `index` of `run`. Its events include what the clock's advance to it did (a
+    Timeout's timer halting its child), as the compiled system counts them."""
+    run.observer.clear()
     if index:
         run.executor.advance(run.period_ms)
     run.oracle.next_tick()
-    run.observer.clear()
     return run.executor.tick()
 
 
@@ -209,14 +211,20 @@ def replay(trace: Trace, tree=None, env=None) -> ReplayOutcome:
     names = _names(trace, trace.meanings or compiled_variables(trace, tree, env))
     run = start_run(trace, tree, env)
     for index, step in enumerate(run.steps):
+        ending = trace.replay.get("ends_with") if index == len(run.steps) - 1 else None
+        passed: list = []
+        variable = names.get(ending.get("variable") or "") if ending is not None else None
+        if ending is not None:
+            run.observer.after_node = lambda: passed.append(
+                ending_value(variable, run.board, run.world))
         record = tick_run(run, index)
+        run.observer.after_node = None
         tick = step.tick if index < len(trace.steps) else f"{step.tick} (second time round)"
         if run.oracle.refused:
             return ReplayOutcome(False, tick, run.oracle.refused)
-        ending = trace.replay.get("ends_with") if index == len(run.steps) - 1 else None
         if ending is not None:
-            variable = names.get(ending.get("variable") or "")
-            difference = check_ending(ending, record.error, run.board, run.world, variable)
+            difference = check_ending(ending, record.error, run.board, run.world, variable,
+                                      passed)
             return ReplayOutcome(not difference, tick, difference)
         expected_error = step.state.get("error")
         if record.error is not None:
