@@ -22,6 +22,9 @@ import re
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from btverify.compiler.controls.havoc import NOTHING as HAVOC_NOTHING
+from btverify.compiler.controls.havoc import RESULTS as HAVOC_RESULTS
+from btverify.compiler.controls.havoc import tick_name
 from btverify.document import Location
 from btverify.errors import InputError
 from btverify.trace.model import (
@@ -43,6 +46,7 @@ RETURNED = ("NONE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
 PRESENCE = ("absent", "empty", "set")
 EVENTS = ("ticked", "started", "halted")
 _UID = re.compile(r"[1-9][0-9]{0,8}\Z")
+_HAVOC_TICK = re.compile(re.escape(tick_name(0)).replace("0", "[0-9]{1,4}"))
 _HINT = "traces are written by `btverify check --trace-dir DIR`; write it again rather " \
         "than editing it"
 
@@ -198,10 +202,19 @@ def _check_choice(choice: _Field) -> None:
         if not _UID.match(uid):
             raise choice.error("outcomes", f"is keyed by `{uid}`, not a node uid", uid)
         if not isinstance(answers, list) or not answers or not all(
-                isinstance(answer, (str, bool)) for answer in answers):
+                _is_answer(answer) for answer in answers):
             raise choice.error("outcomes", f"gives node {uid} {json.dumps(answers)}: each "
                                f"node needs a list of answers ({', '.join(OUTCOMES)}, "
                                "a havoc node's choices, true or false for a reading)", uid)
+
+
+def _is_answer(answer: object) -> bool:
+    """A choice the compiled system makes for a node: a leaf's outcome, a havoc node's
+    child ("none", "tick N"), halt (a boolean) or result (SKIPPED too), a reading."""
+    if isinstance(answer, bool):
+        return True
+    return isinstance(answer, str) and (answer in HAVOC_RESULTS or answer == HAVOC_NOTHING
+                                        or _HAVOC_TICK.fullmatch(answer) is not None)
 
 
 def _sources(top: _Field, base: str) -> tuple[SourceFile, ...]:
