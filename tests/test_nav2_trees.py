@@ -1,7 +1,7 @@
 """Nav2's default trees, as Nav2 ships them (trees/nav2/: navigate-to-pose, consistent
 replanning and follow-point, main and Humble; goal patience, bounds check, the docking
-application example), check with the Nav2 pack and their specs in properties/nav2/:
-every property holds, every property of a main tree's spec is the catch of a mutant
+application example; through-poses, Humble), check with the Nav2 pack and their specs in properties/nav2/:
+every property holds, every property of a spec with mutants is the catch of one
 in trees/mutants/ (whose violation tests/test_mutants.py checks), and the triggers of
 the navigate-to-pose properties happen."""
 
@@ -30,7 +30,10 @@ MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text(
 
 
 OTHER_SPECS = {name: SPEC.with_name(f"{name}.toml") for name in (
-    "follow_point", "follow_point_humble", "goal_patience", "bounds_check", "docking")}
+    "follow_point", "follow_point_humble", "goal_patience", "bounds_check", "docking",
+    "through_poses_humble")}
+WITH_MUTANTS = ("goal_patience", "bounds_check", "docking", "follow_point",
+                "through_poses_humble")
 
 
 def tree_of(spec: pathlib.Path) -> pathlib.Path:
@@ -55,8 +58,7 @@ def test_every_property_holds_on_nav2s_tree_and_not_vacuously(tree, spec):
 
 
 @pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC, *(
-    spec for name, spec in OTHER_SPECS.items() if not name.endswith("_humble"))],
-    ids=["main", "consistent", *(n for n in OTHER_SPECS if not n.endswith("_humble"))])
+    OTHER_SPECS[name] for name in WITH_MUTANTS)], ids=["main", "consistent", *WITH_MUTANTS])
 def test_every_property_is_the_catch_of_a_mutant(spec):
     caught = {entry["property"] for entry in MUTANTS.values()
               if ROOT / entry["spec"] == spec}
