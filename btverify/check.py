@@ -43,7 +43,7 @@ from btverify.errors import InputError, InternalError
 from btverify.expand import expand
 from btverify.limits import Budget, LimitReached
 from btverify.loader import load as load_tree
-from btverify.nodes.custom import with_custom_semantics
+from btverify.custom_nodes import with_custom_semantics
 from btverify.project import sources_for
 from btverify.properties import ast
 from btverify.compiler.atoms import AtomCompiler

@@ -70,7 +70,7 @@ def _regenerated(manifest: dict, system: str):
     from btverify.engines.smt.symbolic import symbolic
     from btverify.expand import expand
     from btverify.loader import load as load_tree
-    from btverify.nodes.custom import with_custom_semantics
+    from btverify.custom_nodes import with_custom_semantics
     from btverify.properties.translate import query_for
     from btverify.spec.load import load as load_spec
 

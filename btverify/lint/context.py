@@ -2,7 +2,7 @@
 
 A node's *declaration* is what says which ports and how many children it may have. It
 comes, first match wins, from the spec's `[nodes.ID] behaves_as` (the target's ports
-under this node's names, `btverify.nodes.custom`), the node registry
+under this node's names, `btverify.custom_nodes`), the node registry
 (`btverify.nodes.resolve`: a BT.CPP builtin of the document's format version, or a pack
 node such as Nav2's that the file's `<TreeNodesModel>` does not redeclare with another
 kind), a `<TreeNodesModel>` entry, or a leaf model of the spec. A node none of these declares is an unknown custom node: rules

@@ -26,7 +26,7 @@ from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.instance import InstanceTree
 from btverify.loader import load
-from btverify.nodes.custom import with_custom_semantics
+from btverify.custom_nodes import with_custom_semantics
 from btverify.monitor.btlog import read_btlog
 from btverify.monitor.evaluate import Evaluator, NotMonitorable, first_violation, observe
 from btverify.monitor.recording import Recording, ticks

@@ -179,7 +179,7 @@ def _compiled(tree: str, files: list[str], job: Job):
     from btverify.compiler import compile_tree
     from btverify.expand import expand
     from btverify.loader import load
-    from btverify.nodes.custom import with_custom_semantics
+    from btverify.custom_nodes import with_custom_semantics
     from btverify.spec.load import load as load_spec
 
     env = load_spec(job.spec)

@@ -40,7 +40,7 @@ from btverify.executor.errors import CreationError
 from btverify.expand import expand
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.loader import load as load_tree, recorded_sources
-from btverify.nodes.custom import with_custom_semantics
+from btverify.custom_nodes import with_custom_semantics
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
 from btverify.trace.model import SourceFile, Trace, sha256

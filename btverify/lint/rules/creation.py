@@ -16,7 +16,7 @@ from typing import Iterator
 from btverify.creation import creation_error
 from btverify.errors import InputError
 from btverify.expand import expand
-from btverify.nodes.custom import with_custom_semantics
+from btverify.custom_nodes import with_custom_semantics
 from btverify.lint.context import LintContext
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.rules import children, node_ids, ports, script_syntax, trees

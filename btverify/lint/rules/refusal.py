@@ -1,5 +1,5 @@
 """What `btverify check` refuses, as far as lint can tell without compiling the tree:
-a spec's node semantics that do not fit the tree (`btverify.nodes.custom`: the tree
+a spec's node semantics that do not fit the tree (`btverify.custom_nodes`: the tree
 declares another kind, the target takes another number of children, a port the target
 does not have), and a decorator or control node btverify has no model for and that has
 no child to make it a havoc control. Each is a warning at the place the check would
@@ -18,7 +18,7 @@ from btverify.expand import expand
 from btverify.lint.context import LintContext, is_subtree, registration_id
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.rules import creation
-from btverify.nodes.custom import with_custom_semantics
+from btverify.custom_nodes import with_custom_semantics
 
 CHECK_REFUSES = Rule("check-refuses", "tree btverify check refuses", "warning")
 RULES = (CHECK_REFUSES,)
