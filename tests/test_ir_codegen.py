@@ -201,3 +201,25 @@ def test_wide_variables_take_several_bytes():
                for item in compiled.successors(state, compiled.limits)}
         assert got == {1000, 1001}
         assert compiled.decode_state(compiled.initial_states()[0]) == {"x": -5, "b": False}
+
+
+def test_unchanged_variables_are_copied_and_few_read_ones_indexed():
+    """Of eight variables (two of them wide) only one is read and only one changes:
+    the successor copies the others' bytes and reads the one by its offset."""
+    m = ExprManager()
+    wide = IntSort(0, 999)
+    names = [f"v{k}" for k in range(8)]
+    sorts = [wide if k in (2, 5) else SMALL for k in range(8)]
+    variables = tuple(StateVar(n, s) for n, s in zip(names, sorts))
+    v5 = m.var("v5", wide)
+    nexts = {n: m.var(n, s) for n, s in zip(names, sorts)}
+    nexts["v3"] = m.ite(m.lt(v5, m.const(500)), m.const(1, SMALL), m.const(2, SMALL))
+    system = TransitionSystem(m, variables, (), {}, nexts, m.TRUE)
+    compiled = compile_system(system)
+    assert "= int.from_bytes(state[6:8]" in compiled.source and "state[0:4]" in compiled.source
+    for v5_value, v3_after in ((499, 1), (500, 2), (999, 2)):
+        values = {n: k % 4 for k, n in enumerate(names)}
+        values.update(v2=777, v5=v5_value)
+        state = compiled.encode_state(values)
+        after = compiled.decode_state(compiled.successors(state, compiled.limits)[0][0])
+        assert after == {**values, "v3": v3_after}

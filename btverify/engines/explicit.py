@@ -92,10 +92,10 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
         raise TypeError(f"not a query: {query!r}")
     budget = _Budget(limits, progress)
     updates = [query.monitor_next[v.name] for v in query.monitor]
-    cut = cone_of_influence(query.system, labels + updates)
+    cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
     on_demand = _free_choices(cut.system) > _ON_DEMAND_FROM
-    if not on_demand:
-        cut = cone_of_influence(query.system, labels + updates + _shared(session, query))
+    if on_demand:
+        cut = cone_of_influence(query.system, labels + updates)
     result = EngineResult(Verdict.HOLDS, engine="explicit", method=_METHOD[product is None],
                           slice=SliceSummary.of(cut))
     too_large = _too_large(cut, query, product, limits)
@@ -183,7 +183,8 @@ class _Core:
         for i in cut.inputs:
             read |= i.guard.support
         drivers = tuple(v for v in cut.state_vars if cut.var(v.name).support & read)
-        outputs = tuple(v for v in cut.state_vars if v not in drivers)
+        driving = {v.name for v in drivers}
+        outputs = tuple(v for v in cut.state_vars if v.name not in driving)
         self.system = TransitionSystem(cut.manager, drivers + outputs, cut.inputs, cut.init,
                                        cut.next, cut.input_constraint)
         self.drivers = drivers
@@ -206,8 +207,9 @@ class _Core:
 
 
 _ON_DEMAND_FROM = 64
-"""Queries whose always-active inputs (guard true) take more valuations than this are
-searched with inputs read on demand (`_OnDemand`); the others enumerate their inputs
+"""Queries whose slice (with the session's other queries) has always-active inputs
+(guard true) of more valuations than this are searched on their own slice, with inputs
+read on demand (`_OnDemand`); the others enumerate their inputs
 (`_Enumerated`), whose evaluation reuses what the earlier inputs computed and whose
 core successors a `Session` shares between queries."""
 
@@ -339,6 +341,8 @@ class _Enumerated:
         self.observer = compile_system(observer, labels)
         self.core = core
         self.outputs = state_bytes([v.sort for v in system.state_vars])
+        self.seen: dict[bytes, dict[bytes, tuple[bytes, int]]] = {}
+        self.cached = 0
 
     def initial_states(self) -> list[bytes]:
         width, outputs = self.core.width, self.outputs
@@ -346,12 +350,23 @@ class _Enumerated:
                                   for s in self.observer.initial_states()))
 
     def observed(self, state: bytes) -> list[tuple[bytes, int]]:
+        """Each core successor observed once per monitor valuation (many states share
+        successors; at most `_CACHED_TRANSITIONS` are kept)."""
         width, outputs, observe = self.core.width, self.outputs, self.observer.successors
         monitors = state[width:]
+        seen = self.seen.get(monitors)
+        if seen is None:
+            seen = self.seen[monitors] = {}
         out = []
         for t, _codes in self.core.successors(state[:width]):
-            u, bits, _, _ = observe(t + monitors, ())[0]
-            out.append((u[:width] + u[outputs:], bits))
+            item = seen.get(t)
+            if item is None:
+                u, bits, _, _ = observe(t + monitors, ())[0]
+                item = (u[:width] + u[outputs:], bits)
+                if self.cached < _CACHED_TRANSITIONS:
+                    seen[t] = item
+                    self.cached += 1
+            out.append(item)
         return out
 
     def moves(self, here: bytes, there: bytes):

@@ -59,6 +59,7 @@ state and the monitors).
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 from typing import Callable, Sequence
@@ -84,6 +85,7 @@ def encode(sort: Sort, value) -> int:
     return sort.index(value)
 
 
+@functools.lru_cache(maxsize=4096)
 def width(sort: Sort) -> int:
     """The bytes of one code of `sort` in a state."""
     return max(1, ((sort_size(sort) - 1).bit_length() + 7) // 8)
@@ -327,28 +329,58 @@ class _Generator:
         return "\n".join(lines) + "\n"
 
     def unpack(self) -> list[str]:
-        """`s0, s1, ... = state`, then the bools read as bools and the ints read with
-        their offset."""
+        """The state variables read, as `sK`: by one tuple unpacking of the state when
+        most are read, else each by its offset; then the bools read as bools and the
+        ints read with their offset."""
         variables = self.system.state_vars
-        if not variables:
+        read = self.read_vars()
+        wanted = [k for k, v in enumerate(variables) if v.name in read]
+        if not wanted:
             return []
-        names = []
-        for k, v in enumerate(variables):
-            w = width(v.sort)
-            names += [f"s{k}"] if w == 1 else [f"s{k}_{b}" for b in range(w)]
-        out = ["    " + "".join(f"{n}, " for n in names) + "= state"]
-        read = {node.value for node in self.order if node.op is Op.VAR}
-        for k, v in enumerate(variables):
-            if v.name not in read:
-                continue
-            w = width(v.sort)
-            if w > 1:
-                out.append(f"    s{k} = " + " | ".join(
-                    f"s{k}_{b}" if b == 0 else f"s{k}_{b} << {8 * b}" for b in range(w)))
+        out = []
+        if 3 * len(wanted) >= len(variables):
+            names = []
+            for k, v in enumerate(variables):
+                w = width(v.sort)
+                names += [f"s{k}"] if w == 1 else [f"s{k}_{b}" for b in range(w)]
+            out.append("    " + "".join(f"{n}, " for n in names) + "= state")
+            for k in wanted:
+                w = width(variables[k].sort)
+                if w > 1:
+                    out.append(f"    s{k} = " + " | ".join(
+                        f"s{k}_{b}" if b == 0 else f"s{k}_{b} << {8 * b}" for b in range(w)))
+        else:
+            offsets = self.offsets()
+            for k in wanted:
+                at, w = offsets[k], width(variables[k].sort)
+                out.append(f"    s{k} = state[{at}]" if w == 1 else
+                           f"    s{k} = int.from_bytes(state[{at}:{at + w}], 'little')")
+        for k in wanted:
+            v = variables[k]
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
                 out.append(f"    s{k} = s{k} + {v.sort.low}")
             elif isinstance(v.sort, BoolSort):
                 out.append(f"    s{k} = s{k} == 1")
+        return out
+
+    def read_vars(self) -> set[str]:
+        """The variables whose value the code computes with (a variable whose next
+        value is itself is copied as bytes, not read)."""
+        read = {a.value for node in self.order for a in node.args if a.op is Op.VAR}
+        for root in self.labels + self.constraint + self.guards:
+            if root.op is Op.VAR:
+                read.add(root.value)
+        for v, nxt in zip(self.system.state_vars, self.nexts):
+            if nxt.op is Op.VAR and nxt.value != v.name:
+                read.add(nxt.value)
+        return read
+
+    def offsets(self) -> list[int]:
+        """The byte offset of each state variable in a state."""
+        out, at = [], 0
+        for v in self.system.state_vars:
+            out.append(at)
+            at += width(v.sort)
         return out
 
     def read_input(self, k: int) -> list[str]:
@@ -379,22 +411,47 @@ class _Generator:
 
     def packed(self) -> tuple[list[str], str, str]:
         """The lines computing the wide codes of the successor, the code of its bytes
-        and the code of its label bits."""
-        lines, packed = [], []
-        for k, (v, nxt) in enumerate(zip(self.system.state_vars, self.nexts)):
+        (runs of variables whose next value is their value copied as slices of the
+        state) and the code of its label bits."""
+        lines, pieces, packed = [], [], []
+        offsets = self.offsets()
+        variables = self.system.state_vars
+        copied: list[int] = []  # [start, end) of the current run of unchanged bytes
+
+        def flush():
+            if packed:
+                pieces.append(f"bytes(({''.join(packed)}))")
+                packed.clear()
+            if copied:
+                pieces.append(f"state[{copied[0]}:{copied[1]}]")
+                copied.clear()
+
+        for k, (v, nxt) in enumerate(zip(variables, self.nexts)):
+            w = width(v.sort)
+            if nxt.op is Op.VAR and nxt.value == v.name:
+                if packed:
+                    flush()
+                if copied and copied[1] == offsets[k]:
+                    copied[1] += w
+                else:
+                    flush()
+                    copied[:] = [offsets[k], offsets[k] + w]
+                continue
+            if copied:
+                flush()
             value = self.ref(nxt)
             if isinstance(v.sort, IntSort) and v.sort.low != 0:
                 value = f"{value} - {v.sort.low}"
-            w = width(v.sort)
             if w == 1:
                 packed.append(value + ", ")
                 continue
             lines.append(f"w{k} = {value}")
             packed += [f"w{k} & 255, " if b == 0 else f"w{k} >> {8 * b} & 255, "
                        for b in range(w)]
+        flush()
         bits = " | ".join(f"({1 << j} if {self.ref(label)} else 0)"
                           for j, label in enumerate(self.labels)) or "0"
-        return lines, f"bytes(({''.join(packed)}))", bits
+        return lines, " + ".join(pieces) or 'b""', bits
 
 
 _OPERATIONS = {
@@ -452,7 +509,7 @@ def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()
     extension of the path read so far."""
     source = _OnDemand(system, list(labels)).source()
     namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
-                       "take": _take}
+                       "reader": _reader(system)}
     exec(compile(source, "<btverify on-demand successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
@@ -462,10 +519,32 @@ _COPIED_SIZE = 3
 """Most operators of an input-level node copied into its users (see `_copied`)."""
 
 
-def _take(trail: list, held: list, k: int) -> None:
-    """Hold input k (at its current code, 0)."""
-    held[k] = True
-    trail.append(k)
+def _reader(system: TransitionSystem) -> Callable:
+    """`reader(ch, held, trail)`: the function `read(k, active)` of one call of an
+    on-demand successor function, the value of input k at its first read on a path:
+    at its code if held, else (when its guard holds) held at code 0, else its first
+    value."""
+    values = []
+    for i in system.inputs:
+        sort = i.sort
+        if isinstance(sort, BoolSort):
+            values.append((1).__eq__)
+        elif isinstance(sort, IntSort) and sort.low != 0:
+            values.append(int(sort.low).__add__)
+        else:
+            values.append(int)
+    first = [_runtime(i.sort, i.sort.values()[0]) for i in system.inputs]
+
+    def reader(ch: list, held: list, trail: list) -> Callable:
+        def read(k: int, active: bool):
+            if held[k]:
+                return values[k](ch[k])
+            if active:
+                held[k] = True
+                trail.append(k)
+            return first[k]
+        return read
+    return reader
 
 
 class _OnDemand(_Generator):
@@ -521,21 +600,11 @@ class _OnDemand(_Generator):
         return self._read(k)
 
     def _read(self, k: int) -> str:
-        sort = self.system.inputs[k].sort
         guard = self.guards[k]
-        first = repr(_runtime(sort, sort.values()[0]))
         if guard.is_false:
-            return first
-        if isinstance(sort, IntSort) and sort.low != 0:
-            value = f"ch[{k}] + {sort.low}"
-        elif isinstance(sort, BoolSort):
-            value = f"ch[{k}] == 1"
-        else:
-            value = f"ch[{k}]"
-        take = f"(take(trail, held, {k}) or {first})"
-        if not guard.is_true:
-            take = f"({take} if {self.ref(guard)} else {first})"
-        return f"(i{k} if i{k} is not None else (i{k} := (({value}) if held[{k}] else {take})))"
+            sort = self.system.inputs[k].sort
+            return repr(_runtime(sort, sort.values()[0]))
+        return f"(i{k} if i{k} is not None else (i{k} := read({k}, {self.ref(guard)})))"
 
     def source(self) -> str:
         inputs = self.system.inputs
@@ -557,6 +626,7 @@ class _OnDemand(_Generator):
         lines += [f"    ch = [0] * {len(inputs)}",
                   f"    held = [False] * {len(inputs)}",
                   "    trail = []",
+                  "    read = reader(ch, held, trail)",
                   "    count = 0",
                   "    while True:"]
         if inputs:
