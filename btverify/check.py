@@ -369,6 +369,11 @@ def _undecided(subject: "_Subject", translation: Translation, reason: str) -> Pr
         nodes=tuple(_ref(inst) for inst in subject.nodes))
 
 
+CERTIFICATE_S = 10.0
+"""At most this (and half the time left) for the smt proof of a property the explicit
+engine proved under `auto`, for its certificate."""
+
+
 def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyResult:
     if subject.builtin and translation.query.bad.is_false:
         return _no_site(subject, translation)
@@ -402,6 +407,13 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
         if options.trace_dir:
             trace_file = os.path.join(options.trace_dir, f"{subject.name}.json")
             write_trace(trace, trace_file)
+    if result.verdict is engines.Verdict.HOLDS and result.certificate is None and \
+            options.certificate_dir and options.engine == "auto":
+        from btverify.engines.portfolio import certificate_for
+        left = run.budget.remaining()
+        slot = CERTIFICATE_S if left is None else min(left / 2, CERTIFICATE_S)
+        why_not = certificate_for(translation.query, result, engines.Limits(None, slot))
+        result.method = "; ".join(p for p in (result.method, why_not) if p)
     if result.certificate is not None and options.certificate_dir:
         from btverify.engines.smt.certificate import save
         save(result.certificate, options.certificate_dir, subject.name,

@@ -94,3 +94,20 @@ def test_a_file_that_is_not_a_certificate_is_never_replaced(tmp_path, capsys):
     assert code == 2
     assert "is not a btverify certificate" in capsys.readouterr().err
     assert mine.read_text() == '{"my": "notes"}\n'
+
+
+def test_auto_writes_the_smt_certificate_of_what_the_explicit_engine_proved(tmp_path, capsys):
+    """Under `auto` the explicit engine decides these properties; the smt engine's proof
+    is then run for the certificate, and `certify` accepts every one written, while
+    the report names the engine that decided."""
+    folder = tmp_path / "auto"
+    code = main(["check", str(DATA / "patrol.xml"), "--spec", str(DATA / "patrol.toml"),
+                 "--engine", "auto", "--certificate", str(folder), "--timeout", "120"])
+    assert code == 1
+    report = capsys.readouterr().out
+    assert "explicit (" in report and "states" in report
+    written = sorted(p.stem for p in folder.glob("*.json"))
+    assert "moves_only_when_clear" in written
+    assert main(["certify", str(folder)]) == 0
+    out = capsys.readouterr().out
+    assert all(f"ACCEPTED  {name}" in out for name in written) and "REJECTED" not in out

@@ -165,7 +165,7 @@ class EngineResult:
         return f"{self.engine} ({detail})" if detail else self.engine
 
 
-_SHOWN_STATISTICS = ("k", "frames", "invariant size", "depth")
+_SHOWN_STATISTICS = ("k", "frames", "invariant size", "reachable", "diameter", "depth")
 
 
 Progress = Callable[[int, int, float], None]

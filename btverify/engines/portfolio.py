@@ -48,6 +48,20 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     return _side_by_side(query, rest, progress, session)
 
 
+def certificate_for(query: Query, decided: EngineResult, limits: Limits) -> str:
+    """For a HOLDS the explicit engine decided (it writes no certificate), run the SMT
+    engine's proof within `limits` (`check --certificate`: half the time left, at most `check.CERTIFICATE_S`) and attach its certificate to `decided`; the two
+    must agree (`InternalError` otherwise). Returns "" when a certificate is attached,
+    else why not."""
+    proof = engine_named("smt").run(query, limits)
+    _agree(decided, proof)
+    if proof.certificate is None:
+        return (f"no certificate: the smt engine did not prove it within "
+                f"{limits.timeout_s or 0:.0f} s ({proof.reason or 'no proof'})")
+    decided.certificate = proof.certificate
+    return ""
+
+
 def _remaining(limits: Limits, started: float) -> Limits:
     if limits.timeout_s is None:
         return limits

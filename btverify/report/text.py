@@ -84,8 +84,8 @@ def _coverage(coverage) -> list[str]:
 
 
 def _headline(result: PropertyResult) -> str:
-    stats = (f"{result.kind}, {result.engine}, {result.states} states, "
-             f"{result.seconds:.2f}s")
+    counted = [f"{result.states} states"] if result.engine.startswith("explicit") else []
+    stats = ", ".join([result.kind, result.engine, *counted, f"{result.seconds:.2f}s"])
     verdict = "HOLDS (vacuous)" if result.vacuous else result.verdict.value
     line = f"{verdict:<9} {result.name}  ({stats})"
     for reason in result.vacuous:
