@@ -10,7 +10,8 @@ Timeout at 20 Hz around the patrol), `shapes` (the SHAPES trees, every property,
 child from loading the XML to the verdict (counterexamples rebuilt and, for `shapes`,
 replayed), with `--timeout` seconds per engine and query; the table gives the verdict,
 what the engine counted (states for explicit; depth, k, diameter or PDR frames for smt),
-the wall time and the child's peak RSS (imports included, about 60 MiB). `--readme`
+the wall time, the child's CPU time (user + system: what the load of a shared
+machine does not inflate) and its peak RSS (imports included, about 60 MiB). `--readme`
 writes the table into benchmarks/README.md.
 """
 
@@ -52,7 +53,8 @@ def _how(result) -> str:
     stats = result.statistics
     if result.engine == "explicit" or "states" in stats:
         return f"{result.engine}: {stats.get('states', 0)} states"
-    shown = ", ".join(f"{k} {stats[k]}" for k in ("depth", "k", "diameter", "frames")
+    shown = ", ".join(f"{k} {stats[k]}" for k in ("reachable", "depth", "k", "diameter",
+                                                  "frames")
                       if k in stats)
     return f"{result.engine} {result.method}: {shown}"
 
@@ -96,6 +98,7 @@ def measure(job, hard_limit: float) -> dict:
     if row is None:
         row = {"verdict": "KILLED", "how": f"past {hard_limit:.0f} s", "seconds": hard_limit}
     row["mib"] = usage.ru_maxrss / 1024
+    row["cpu"] = usage.ru_utime + usage.ru_stime
     return row
 
 
@@ -131,7 +134,8 @@ def cells(timeout: float, sets: set[str], tmp: Path):
 
 
 def run(timeout: float, sets: set[str], engines, cases: list[str] = ()) -> list[str]:
-    lines = ["| set | case | engine | verdict | how | s | MiB |", "|---|---|---|---|---|---|---|"]
+    lines = ["| set | case | engine | verdict | how | s | CPU s | MiB |",
+             "|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines), flush=True)
     hard = 2 * timeout + 60
     with tempfile.TemporaryDirectory() as folder:
@@ -160,7 +164,7 @@ def run(timeout: float, sets: set[str], engines, cases: list[str] = ()) -> list[
 
 def _line(set_name: str, case: str, engine: str, row: dict) -> str:
     return (f"| {set_name} | {case} | {engine} | {row['verdict']} | {row['how']} | "
-            f"{row['seconds']:.2f} | {row['mib']:.0f} |")
+            f"{row['seconds']:.2f} | {row.get('cpu', 0):.2f} | {row['mib']:.0f} |")
 
 
 def write_readme(command: str, table: str) -> None:

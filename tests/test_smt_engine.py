@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 import z3
 
@@ -115,3 +117,46 @@ def test_engines_that_disagree_are_an_internal_error():
         portfolio._combined(holds, violated)
     unknown = EngineResult(Verdict.UNKNOWN, engine="explicit", reason="limit")
     assert portfolio._combined(unknown, violated) is violated
+
+
+def _counter_with_flag(high: int):
+    """x counts up (input `step`) to `high`; `done` is set on the tick x reaches it."""
+    m = ExprManager()
+    sort = IntSort(0, high)
+    x, done, step = m.var("x", sort), m.var("done", BOOL), m.var("step", BOOL)
+    up = m.and_(step, m.lt(x, m.const(high)))
+    system = TransitionSystem(
+        m, (StateVar("x", sort), StateVar("done", BOOL)),
+        (InputVar("step", BOOL, "step", m.TRUE),), {"x": m.const(0), "done": m.FALSE},
+        {"x": m.ite(up, m.add(x, m.const(1)), x),
+         "done": m.or_(done, m.and_(up, m.eq(x, m.const(high - 1))))}, m.TRUE)
+    return m, system, x, done
+
+
+def test_a_long_counter_is_proved_by_intervals_with_a_certificate_that_checks():
+    """done -> x = 10000 needs the counter's value only at its end: the reachable keys
+    with x as an interval prove it without 10000 states; the invariant is accepted by
+    the certificate checker, and the invariant `true` in its place is rejected."""
+    from btverify.engines.smt import certificate
+    m, system, x, done = _counter_with_flag(10_000)
+    result = check(SafetyQuery(system, m.and_(done, m.lt(x, m.const(10_000)))),
+                   Limits(timeout_s=120), engine="smt")
+    assert result.verdict is Verdict.HOLDS
+    assert result.method == "reachable states, counters as intervals"
+    assert result.statistics["reachable"] < 10
+    certificate.check(result.certificate)
+    head = result.certificate.text.split("(define-fun invariant ", 1)[0]
+    signature = result.certificate.text.split("(define-fun invariant ", 1)[1].split(" Bool\n")[0]
+    weakened = dataclasses.replace(
+        result.certificate, text=head + f"(define-fun invariant {signature} Bool\n  true)\n")
+    with pytest.raises(certificate.Rejected, match="safety"):
+        certificate.check(weakened)
+
+
+def test_a_reachable_bad_state_beyond_the_intervals_is_found_exactly():
+    """!done is violated (after 20 ticks): the boxes are too coarse to say so, the exact
+    search finds the shortest run."""
+    m, system, x, done = _counter_with_flag(20)
+    result = check(SafetyQuery(system, done), Limits(timeout_s=120), engine="smt")
+    assert result.verdict is Verdict.VIOLATED and result.method == "reachable states"
+    assert [s.state["x"] for s in result.trace] == list(range(1, 21))
