@@ -151,6 +151,10 @@ def test_a_long_counter_is_proved_by_intervals_with_a_certificate_that_checks():
         result.certificate, text=head + f"(define-fun invariant {signature} Bool\n  true)\n")
     with pytest.raises(certificate.Rejected, match="safety"):
         certificate.check(weakened)
+    not_inductive = dataclasses.replace(
+        result.certificate, text=head + f"(define-fun invariant {signature} Bool\n  (not done))\n")
+    with pytest.raises(certificate.Rejected, match="consecution"):
+        certificate.check(not_inductive)
 
 
 def test_a_reachable_bad_state_beyond_the_intervals_is_found_exactly():
