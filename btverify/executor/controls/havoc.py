@@ -19,19 +19,21 @@ _HALTS = [False, True]
 
 class _Havoc:
     """The choices of a havoc node, asked of `oracle` (`outcome(instance, allowed)`, as
-    a leaf model's are) in the compiler's order: the children to tick, in order ("none"
-    ends the selection), whether to halt each one before its tick (when not IDLE), then
-    whether to halt each child that is not IDLE, then the result."""
+    a leaf model's are) in the compiler's order: the children to tick, in order, each
+    at most once (only those not yet ticked are offered; "none" ends the selection),
+    whether to halt each one before its tick (when not IDLE), then whether to halt
+    each child that is not IDLE, then the result."""
 
     oracle = None
 
     def tick(self: "_Havoc | TreeNode") -> Status:
-        order = list(havoc_order(len(self.children)).values())
+        remaining = list(havoc_order(len(self.children)).values())
         ticks = {tick_name(i): child for i, child in enumerate(self.children)}
         for _ in self.children:
-            picked = self.oracle.outcome(self.instance, order)
+            picked = self.oracle.outcome(self.instance, remaining)
             if picked == NOTHING:
                 break
+            remaining.remove(picked)
             self._may_halt(ticks[picked])
             ticks[picked].execute_tick()
         for child in self.children:
