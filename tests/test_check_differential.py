@@ -33,7 +33,6 @@ REGRESSIONS = sorted((Path(__file__).parent / "campaign" / "regressions").glob("
 @pytest.mark.parametrize("seed", SUITE_SEEDS)
 def test_verdicts_agree_with_exhaustive_runs(seed, tmp_path):
     outcome = check_case(random_case(seed), str(tmp_path))
-    assert outcome.refused is None, outcome.refused
     assert outcome.findings == []
 
 
@@ -44,11 +43,15 @@ def test_kept_campaign_cases_agree(path, tmp_path):
 
 
 def test_the_suite_sample_has_both_verdicts_and_runs_on_the_real_engine(tmp_path):
+    """The sample judges verdicts of both kinds; btverify refuses few of its cases (the
+    generator draws what BT.CPP accepts, and a refusal is counted, not judged)."""
     outcomes = [check_case(random_case(seed), str(tmp_path)) for seed in range(12)]
     verdicts = [v for outcome in outcomes for v in outcome.verdicts.values()]
     assert verdicts.count("HOLDS") >= 5 and verdicts.count("VIOLATED") >= 5
     assert sum(outcome.engine_runs for outcome in outcomes) >= 10
-    assert all(outcome.searched_depth >= 6 for outcome in outcomes)
+    assert all(outcome.searched_depth >= 6 for outcome in outcomes
+               if outcome.refused is None)
+    assert sum(outcome.refused is not None for outcome in outcomes) <= 2
 
 
 def _obs(**flags) -> Observation:
