@@ -14,8 +14,8 @@ goal it received, any value (Humble: `output_goal` only, `GoalUpdaterHumble`).
 
 PauseResumeController (main only) serves its pause and resume services as readings.
 
-Not in these packs yet (no semantics in btverify): PersistentSequence. A tree using them gets what a custom node gets (its
-`<TreeNodesModel>` declaration, no compiled model).
+PersistentSequence (main only) keeps its place in the blackboard entry its
+`current_child_idx` port names (read and written as an `int`).
 """
 
 from __future__ import annotations
@@ -52,6 +52,8 @@ _CONTROL, _DECORATOR = NodeKind.CONTROL, NodeKind.DECORATOR
 _RETRIES = PortSpec("number_of_retries", "input", "int", "1", "Number of retries")
 _WRAP = PortSpec("wrap_around", "input", "bool", "false",
                  "Enable wrap-around to first child after last child fails")
+_CHILD_INDEX = PortSpec("current_child_idx", "inout", "int", None,
+                        "The index of the current child")
 _HZ = PortSpec("hz", "input", "double", "10.0", "Rate")
 _PAUSE_RESUME = (PortSpec("pause_service_name", "input", "std::string", None,
                           "Name of the service to pause"),
@@ -100,6 +102,11 @@ _MAIN = (
            children=(1, None), ports=_PAUSE_RESUME,
            outcomes=lambda children: frozenset().union(*children) - {o.SKIPPED}
            | {o.RUNNING, o.SUCCESS}),
+    _entry("PersistentSequence", _CONTROL, "control/persistent_sequence.cpp",
+           "persistent_sequence", "PersistentSequence", "PERSISTENT_SEQUENCE",
+           ports=(_CHILD_INDEX,), skipping=Skipping(absorbs=True),
+           outcomes=lambda children: frozenset().union(*children) - {o.SKIPPED}
+           | {o.SUCCESS}),
     _entry("RateController", _DECORATOR, "decorator/rate_controller.cpp", "rate_controller",
            "RateController", "RATE_CONTROLLER", ports=(_HZ,), timed=True,
            outcomes=lambda children: children[0] | {o.RUNNING}),
@@ -131,7 +138,7 @@ _HUMBLE_ONLY = {
                           "goal_updater", "GoalUpdaterHumble", "GOAL_UPDATER_HUMBLE",
                           ports=(_GOAL_IN, _GOAL_OUT)),
 }
-_NOT_IN_HUMBLE = ("NonblockingSequence", "PauseResumeController")
+_NOT_IN_HUMBLE = ("NonblockingSequence", "PauseResumeController", "PersistentSequence")
 
 
 @cache
