@@ -18,7 +18,8 @@ environment, and the custom node IDs. The trees use
   variables, writes to an output port (an expression, or any value);
 * pre/post-condition attributes on any node;
 * with `cases(nav2=True)`, also the Nav2 pack (`btverify.nodes.nav2`): PipelineSequence,
-  RecoveryNode, RoundRobin, NonblockingSequence, PauseResumeController, RateController, SingleTrigger, the
+  RecoveryNode, RoundRobin, NonblockingSequence, PauseResumeController, PersistentSequence (its index
+  in an integer entry or a literal), RateController, SingleTrigger, the
   decorators that take readings of the robot (DistanceController, SpeedController,
   GoalUpdatedController, PathLongerOnApproach) and GoalUpdater (writing its goals to
   integer and string entries), drawn as often as all builtins together.
@@ -238,7 +239,10 @@ DECORATORS = ("Inverter", "ForceSuccess", "ForceFailure", "KeepRunningUntilFailu
               "Timeout", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
               "SkipUnlessUpdated", "WaitValueUpdate")
 NAV2_CONTROLS = ("PipelineSequence", "RecoveryNode", "RoundRobin", "NonblockingSequence",
-                 "PauseResumeController")
+                 "PauseResumeController", "PersistentSequence")
+CHILD_INDEX_PORTS = ("{i0}", "{i1}", "{d0}", "1", "x")
+"""PersistentSequence's `current_child_idx`: an entry set from the start, one that starts
+empty, one that may be negative, and literals (one that does not convert)."""
 NAV2_DECORATORS = ("RateController", "SingleTrigger", "DistanceController", "SpeedController",
                    "GoalUpdatedController", "PathLongerOnApproach", "GoalUpdater")
 
@@ -322,6 +326,9 @@ def _node(draw, names: _Names, depth: int, indent: str, subtrees: tuple[str, ...
             body = children(cases + 1, cases + 1)
         elif kind in ("IfThenElse", "WhileDoElse"):
             body = children(2, 3)
+        elif kind == "PersistentSequence":
+            pairs.append(("current_child_idx", draw(st.sampled_from(CHILD_INDEX_PORTS))))
+            body = children(1, 3)
         elif kind == "PauseResumeController":
             body = children(1, 4)
         else:

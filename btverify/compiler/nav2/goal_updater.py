@@ -7,6 +7,7 @@ as a leaf without a model writes), then the child is ticked."""
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.variables import PortWrite
 from btverify.executor.nav2.goal_updater import OUTPUTS_HUMBLE, OUTPUTS_MAIN
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
@@ -26,8 +27,8 @@ class GoalUpdaterCompiler(NodeCompiler):
             if entry is None:
                 continue
             sort = scripts.entries.variable(entry, inst.node.location).sort
-            site = f"write.{inst.uid}.{port}"
-            written = c.input(site, sort, f"goal {inst.path} writes to {port}", g, site=site)
+            written = c.input(PortWrite(inst.uid, port), sort,
+                              f"goal {inst.path} writes to {port}", g)
             scripts.stores.cpp_store(entry, written, scripts.cpp_type_of(written),
                                      scripts.is_local(inst, text, entry), g,
                                      inst.node.location)

@@ -6,11 +6,11 @@ a sound over-approximation of the robot), in the order the executor asks them
 from __future__ import annotations
 
 from btverify.compiler.context import TickContext
+from btverify.compiler.variables import Choice
 from btverify.instance import Instance
 from btverify.ir.expr import BOOL, Expr
 
 
 def reading(c: TickContext, inst: Instance, question: str, g: Expr) -> Expr:
     """The answer to `question` for `inst`, read under `g`."""
-    site = f"choice.{inst.uid}"
-    return c.input(site, BOOL, f"{question} ({inst.path})", g, site=site)
+    return c.input(Choice(inst.uid), BOOL, f"{question} ({inst.path})", g)

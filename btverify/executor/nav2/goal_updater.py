@@ -13,8 +13,9 @@ its status returned. No memory modelled; halt: DecoratorNode::halt (no override)
 from __future__ import annotations
 
 from btverify.executor.errors import runtime_error
-from btverify.executor.node import DecoratorNode, blackboard_key
+from btverify.executor.node import DecoratorNode
 from btverify.executor.status import Status
+from btverify.pointer import remapped_key
 
 OUTPUTS_MAIN = ("output_goal", "output_goals")
 OUTPUTS_HUMBLE = ("output_goal",)
@@ -26,7 +27,7 @@ class GoalUpdater(DecoratorNode):
     def tick(self) -> Status:
         for port in self.outputs:
             raw = self.ports.get(port)
-            if raw is not None and blackboard_key(port, raw) is not None:
+            if raw is not None and remapped_key(port, raw) is not None:
                 self.set_output(port, self._received(port))
         return self.child.execute_tick()
 
