@@ -15,6 +15,7 @@ integer domain in the spec; a literal must convert to an `int` (else every tick 
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
+from btverify.compiler.scripts import Text
 from btverify.convert import ConversionError, integer_from_string
 from btverify.errors import InputError
 from btverify.executor.nav2.persistent_sequence import MISSING, NEGATIVE, PORT
@@ -69,7 +70,7 @@ class PersistentSequenceCompiler(NodeCompiler):
             return m.const(0), m.FALSE, None
         scripts = c.scripts
         value, readable = scripts.port_reading(inst, text)
-        if hasattr(value, "text"):
+        if isinstance(value, Text):
             try:
                 return m.const(integer_from_string(value.text, "int")), m.TRUE, None
             except ConversionError:
