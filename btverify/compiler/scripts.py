@@ -38,7 +38,6 @@ import math
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from btverify import catalogue
 from btverify.compiler.context import TickContext
 from btverify.convert import cases_match, stod, stoi
 from btverify.compiler.domains import OTHER, domain_sort, value_of
@@ -55,6 +54,7 @@ from btverify.compiler.entries import (
 )
 from btverify.document import Location
 from btverify.errors import InputError
+from btverify.executor.build import manifest_of
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
 from btverify.pointer import pointer_key, remapped_key
@@ -124,13 +124,12 @@ class ScriptCompiler:
         self.stores = Stores(self)
 
     def port_type(self, inst: Instance, port: str) -> str | None:
-        """The C++ type BT.CPP gives port `port` of `inst` (builtin table, else the
-        document's model), None when untyped."""
-        spec = catalogue.builtin(inst.id, 4)
-        ports = spec.ports if spec is not None else \
-            (self.tree.document.models[inst.id].ports
-             if inst.id in self.tree.document.models else ())
-        return next((p.type for p in ports if p.name == port), None)
+        """The C++ type BT.CPP gives port `port` of `inst`, None when untyped: the ports
+        the executor builds the node with (`btverify.executor.manifest_of`: its node
+        type of the registry, BT.CPP builtin or pack, else the document's model)."""
+        manifest = manifest_of(self.tree.document, inst)
+        info = manifest.get(port) if manifest is not None else None
+        return info.type if info is not None else None
 
     # ---- names
     def resolve(self, scope: int, key: str, root: bool, where: Location | None):
