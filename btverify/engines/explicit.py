@@ -45,7 +45,7 @@ from btverify.ir.codegen import (
     DeadlineReached, compile_on_demand, compile_system, decode, state_bytes, unpack,
 )
 from btverify.ir.coi import Slice, cone_of_influence
-from btverify.ir.expr import Expr, evaluate_all, sort_size, substitute_all
+from btverify.ir.expr import Expr, evaluate_all, free_vars, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
 _PROGRESS_EVERY_S = 1.0
@@ -270,7 +270,13 @@ class _CoreSuccessors(_Core):
 
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
-        self.compiled = compile_system(self.system)
+        system = self.system
+        self._order = _sensors_last(system)
+        if self._order is not None:
+            system = TransitionSystem(
+                system.manager, system.state_vars, tuple(system.inputs[k] for k in self._order),
+                system.init, system.next, system.input_constraint)
+        self.compiled = compile_system(system)
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
         self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
         self.cached = 0
@@ -282,8 +288,13 @@ class _CoreSuccessors(_Core):
             return known
         distinct: dict[bytes, tuple[bytes, tuple]] = {}
         compiled = self.compiled
-        for t, _bits, codes, _active in compiled.successors(
-                state + self._pad, compiled.limits, self.deadline):
+        found = compiled.successors(state + self._pad, compiled.limits, self.deadline)
+        if self._order is not None:
+            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
+                           key=_by_codes)
+        else:
+            found = [(t, codes) for t, _, codes, _ in found]
+        for t, codes in found:
             if t not in distinct:
                 distinct[t] = (t, codes)
         known = list(distinct.values())
@@ -291,6 +302,37 @@ class _CoreSuccessors(_Core):
             self.known[state] = known
             self.cached += len(known)
         return known
+
+
+    def _unpermuted(self, codes: tuple) -> tuple:
+        """Input codes of the compiled (permuted) order in the slice's order."""
+        out = [0] * len(codes)
+        for at, k in enumerate(self._order):
+            out[k] = codes[at]
+        return tuple(out)
+
+
+def _by_codes(item: tuple[bytes, tuple]) -> tuple:
+    return item[1]
+
+
+def _sensors_last(system: TransitionSystem) -> list[int] | None:
+    """An order of the inputs for the enumeration with the always-active ones (guard
+    true: sensor samples) and the inputs whose guard reads one of them last, each
+    group in the system's order (so a guard still reads earlier inputs only); None
+    when that is the system's order. The odometer grows the last input first and
+    recomputes what follows the input that changed: with the sensors last, a sensor's
+    next value recomputes only what reads the sensors. Every valuation is enumerated
+    either way, once; sorted by their codes in the system's order they come out as
+    the system's order would enumerate them."""
+    inputs = system.inputs
+    late: set[str] = set()
+    for i in inputs:
+        if i.guard.is_true or (late and any(v.value in late for v in free_vars(i.guard))):
+            late.add(i.name)
+    order = ([k for k, i in enumerate(inputs) if i.name not in late]
+             + [k for k, i in enumerate(inputs) if i.name in late])
+    return None if order == list(range(len(inputs))) else order
 
 
 _CACHED_TRANSITIONS = 2_000_000
@@ -536,26 +578,31 @@ class _Search:
                 queue.append((s, 0))
         self.sample = states[0] if states else None
         budget = self.budget
-        observed: dict[bytes, list[tuple[bytes, int]]] = {}
+        observed: dict[bytes, list[tuple[bytes, int, int]]] = {}
+        steps: dict[tuple[int, int], tuple[tuple[bytes, int], ...]] = {}
+        suffix = [bytes([q]) for q in range(product.pre + 1)]
+        transitions = 0
         while queue:
             s, depth = queue.popleft()
             self.depth = max(self.depth, depth)
             here = ids[s]
             out = edges[here]
-            moves = out_edges[s[-1]]
+            q = s[-1]
             system_state = s[:-1 - fair_width]
             following = observed.get(system_state)
             if following is None:
-                following = observed[system_state] = self._observed(system_state)
-            for t, bits in following:
-                fair = bits >> guard_count
-                t += fair.to_bytes(fair_width, "little")
-                fair <<= sets
-                for guard, dst in moves:
-                    if not bits >> guard & 1:
-                        continue
-                    self.transitions += 1
-                    u = t + bytes([dst])
+                following = observed[system_state] = [
+                    (t + (bits >> guard_count).to_bytes(fair_width, "little"), bits,
+                     (bits >> guard_count) << sets)
+                    for t, bits in self._observed(system_state)]
+            for t, bits, fair in following:
+                step = steps.get((q, bits))
+                if step is None:
+                    step = steps[q, bits] = tuple((suffix[dst], dst) for guard, dst
+                                                  in out_edges[q] if bits >> guard & 1)
+                transitions += len(step)
+                for tail, dst in step:
+                    u = t + tail
                     k = ids.get(u)
                     if k is None:
                         k = len(states)
@@ -567,8 +614,10 @@ class _Search:
                         queue.append((u, depth + 1))
                     out.append(k)
             if not budget.check(len(states), self.depth):
+                self.transitions = transitions
                 self.states = len(states)
                 return None, None
+        self.transitions = transitions
         self.states = len(states)
         for component in _tarjan(edges):
             members = set(component)
