@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from btverify import engines
+from btverify.engines import explicit
 from btverify.ir.coi import cone_of_influence
 from btverify.properties import ast
 from btverify.compiler.atoms import AtomCompiler
@@ -100,7 +101,7 @@ class Probes:
             reasons.append("its slice keeps no state variable: it holds whatever the "
                            "tree does")
         for never, probe in zip(self.nevers, self.queries(query.system)):
-            answer = engines.check(probe, limits, engine="explicit", session=session)
+            answer = explicit.check(probe, limits, None, session, trace=False)
             if answer.verdict is engines.Verdict.HOLDS:
                 reasons.append(never.reason)
         return replace(result, vacuous=tuple(reasons)) if reasons else result

@@ -30,6 +30,22 @@ def test_shortest_counterexample_to_a_safety_property():
     assert all(s.inputs["step"] is True for s in result.trace)
 
 
+def test_a_verdict_asked_without_its_trace_is_the_same_verdict():
+    """`trace=False` (the vacuity probes) answers VIOLATED after the same search, with
+    no counterexample rebuilt."""
+    from btverify.engines import Session, explicit
+    m, system, x = counter_system()
+    with_trace = explicit.check(SafetyQuery(system, m.eq(x, m.const(5))), session=Session())
+    bare = explicit.check(SafetyQuery(system, m.eq(x, m.const(5))), session=Session(),
+                          trace=False)
+    assert bare.verdict is with_trace.verdict is Verdict.VIOLATED
+    assert bare.trace == [] and with_trace.trace
+    assert bare.statistics == with_trace.statistics
+    held = explicit.check(SafetyQuery(system, m.lt(m.const(7), x)), session=Session(),
+                          trace=False)
+    assert held.verdict is Verdict.HOLDS
+
+
 def test_safety_holds_when_the_bad_state_is_unreachable():
     """x moves by 2 from 0 within 0..4: x == 1 is never reached, 3 states are."""
     m = ExprManager()

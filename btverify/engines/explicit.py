@@ -81,7 +81,10 @@ class _Budget:
 
 
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
-          session: Session | None = None) -> EngineResult:
+          session: Session | None = None, *, trace: bool = True) -> EngineResult:
+    """The explicit engine's answer to `query`; with `trace=False` a violation comes
+    without its counterexample (for callers that need the verdict only: the vacuity
+    probes), so none is rebuilt."""
     if isinstance(query, SafetyQuery):
         product = None
         labels = [query.bad]
@@ -117,7 +120,7 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
                                  targets[len(labels):], targets[:len(labels)])
     search = _Search(core, successors, budget)
     try:
-        _search(query, core, search, product, budget, result)
+        _search(query, core, search, product, budget, result, trace)
     except (DeadlineReached, RebuildTimeout):
         budget.exceeded = f"timeout of {limits.timeout_s} s reached"
         result.verdict, result.trace, result.trace_init = Verdict.HOLDS, [], None
@@ -132,16 +135,19 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
 
 
 def _search(query: Query, core: "_Core", search: "_Search", product, budget: _Budget,
-            result: EngineResult) -> None:
-    """Search, and for a violation rebuild the counterexample into `result`."""
+            result: EngineResult, trace: bool) -> None:
+    """Search, and for a violation rebuild the counterexample into `result` (when
+    `trace`)."""
     if product is None:
         path = search.reach_bad()
         loop_start = None
-        steps = search.safety_steps(path) if path is not None else None
     else:
         path, loop_start = search.fair_lasso(product)
-        steps = search.lasso_steps(path, product) if path is not None else None
-    if path is not None:
+    if path is not None and not trace:
+        result.verdict = Verdict.VIOLATED
+    elif path is not None:
+        steps = search.safety_steps(path) if product is None else \
+            search.lasso_steps(path, product)
         result.trace_init, result.trace, result.loop_start = rebuild(
             query.system, core.system, core.decode(path[0][:core.width]),
             steps, loop_start, budget.deadline)
