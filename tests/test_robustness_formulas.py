@@ -115,7 +115,8 @@ def test_a_bad_formula_is_an_error_at_its_line(tmp_path, capsys, formula):
 ])
 def test_a_formula_within_the_limits_is_checked(tmp_path, capsys, formula, verdicts):
     spec, _ = spec_with(tmp_path, formula)
-    code = main(["check", str(TREE), "--spec", str(spec), "--max-states", "3000"])
+    code = main(["check", str(TREE), "--spec", str(spec), "--max-states", "3000",
+                 "--timeout", "20"])
     err = capsys.readouterr().err
     assert "internal error" not in err and code in verdicts, err
 

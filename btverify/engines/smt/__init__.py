@@ -7,7 +7,7 @@ prove the property, for a Büchi query on its liveness-to-safety system (`l2s`).
 carries its `certificate`.
 
 Every Z3 call gets the time left (`Limits.timeout_s`); a timeout or an `unknown` answer
-is UNKNOWN, never HOLDS. `Limits.max_states` does not apply. Counterexamples are runs
+is UNKNOWN, never HOLDS. `Limits.max_states` bounds only the reachability search. Counterexamples are runs
 of the slice, rebuilt on the full system by `engines.rebuild`.
 """
 
@@ -58,9 +58,15 @@ class _Unknown(Exception):
 
 
 class _Clock:
+    """The run's deadline, and how many states the reachability search may find: the
+    caller's `max_states` when it gives one (a state bound it set for the run), else
+    `_REACH_STATES`; without a deadline that bound is all that ends the search before
+    the depth-first methods get their turn."""
+
     def __init__(self, limits: Limits):
         self.start = time.perf_counter()
         self.deadline = None if limits.timeout_s is None else self.start + limits.timeout_s
+        self.reach_states = min(_REACH_STATES, limits.max_states or _REACH_STATES)
 
     def left(self) -> float | None:
         if self.deadline is None:
@@ -108,7 +114,7 @@ def _safety(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) ->
 
 def _reachability(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> bool:
     """Decide by enumerating the reachable states (`reach`), first with the integer
-    variables of more than `_WIDE` values as intervals, then exactly, within `_REACH_STATES` states and
+    variables of more than `_WIDE` values as intervals, then exactly, within `clock.reach_states` states and
     `_REACH_SHARE` of the time left; False when that did not decide."""
     left = clock.left()
     budget = None if left is None else time.perf_counter() + _REACH_SHARE * left
@@ -122,7 +128,7 @@ def _reachability(query: Query, sym: Symbolic, clock: _Clock, result: EngineResu
     wide = frozenset(n for n in sym.key
                      if isinstance(sorts[n], IntSort) and _size(sorts[n]) > _WIDE)
     for boxed in ([wide] if wide else []) + [frozenset()]:
-        outcome = Reachability(sym, boxed).run(_REACH_STATES, seconds_left)
+        outcome = Reachability(sym, boxed).run(clock.reach_states, seconds_left)
         if outcome.status == "proved":
             method = "reachable states" + (", counters as intervals" if boxed else "")
             _proved(result, method, {"reachable": outcome.states, "depth": outcome.depth},
