@@ -161,9 +161,10 @@ def _uses_nav2_plugins(tree: Path) -> bool:
     from btverify import catalogue
     root = etree.parse(str(tree)).getroot()
     return any(len(element) and catalogue.builtin(element.tag, 4) is None
-               for element in root.iter("*")
+               for tree_element in root.iter("BehaviorTree")
+               for element in tree_element.iter("*")
                if isinstance(element.tag, str)
-               and element.tag not in ("root", "BehaviorTree", "TreeNodesModel", "SubTree"))
+               and element.tag not in ("BehaviorTree", "SubTree"))
 
 
 @pytest.mark.parametrize("name,entry", mutants(), ids=[name for name, _ in mutants()])

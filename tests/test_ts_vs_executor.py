@@ -31,6 +31,7 @@ from btverify.compiler.variables import EVENT_KINDS, NodeEvent, NodeReturned
 from btverify.compiler.domains import OTHER, domain_sort
 from btverify.errors import InputError
 from btverify.executor import Blackboard, Executor
+from btverify.creation import creation_error
 from btverify.executor.errors import CreationError
 from btverify.executor.observer import EventObserver
 from btverify.expand import expand
@@ -181,10 +182,23 @@ def executor_entry(executor: Executor, name: str):
     return "set", entry.value
 
 
+def _literal_refusal(tree, env) -> bool:
+    """Whether the compiler refuses the tree as the factory does (a port literal BT.CPP
+    cannot convert): those refusals are compared message for message below."""
+    try:
+        compile_tree(tree, env)
+    except InputError as error:
+        return "can not be converted" in error.message
+    return False
+
+
 def run_case(tree, env, picks, custom_ids=()) -> str:
     """Walk the system along `picks` and replay on the executor, comparing every tick.
     Returns how the comparison ended ("end", "error", "range", "create": both refuse
-    a port literal BT.CPP cannot convert, with its message)."""
+    a port literal BT.CPP cannot convert, with its message; "uncreatable": BT.CPP's
+    factory refuses the tree, which `check` refuses before compiling it)."""
+    if creation_error(tree, env) is not None and not _literal_refusal(tree, env):
+        return "uncreatable"
     try:
         comp = compile_tree(tree, env)
     except InputError as error:
