@@ -11,21 +11,10 @@ is consumed in the tick that sets it). Halt: DecoratorNode::halt (no override).
 
 from __future__ import annotations
 
-from btverify.executor.nav2.readings import reading
-from btverify.executor.node import DecoratorNode
-from btverify.executor.status import Status
+from btverify.executor.nav2.readings import ReadingGate
 
 QUESTION = "the goal was updated"
 
 
-class GoalUpdatedController(DecoratorNode):
-    def tick(self) -> Status:
-        starting = self.status is Status.IDLE
-        self.set_status(Status.RUNNING)
-        if starting or self.child.status is Status.RUNNING or reading(self, QUESTION):
-            return self.child.execute_tick()
-        return self.status
-
-    def halt(self) -> None:
-        """DecoratorNode::halt: the child is halted."""
-        super().halt()
+class GoalUpdatedController(ReadingGate):
+    question = QUESTION

@@ -8,7 +8,8 @@ its `choice.<uid>` inputs, `btverify.compiler.nav2.readings`)."""
 from __future__ import annotations
 
 from btverify.executor.errors import runtime_error
-from btverify.executor.node import TreeNode
+from btverify.executor.node import DecoratorNode, TreeNode
+from btverify.executor.status import Status
 
 ANSWERS = [False, True]
 
@@ -20,3 +21,23 @@ def reading(node: TreeNode, question: str) -> bool:
         raise runtime_error(f"{node.name}: nothing answers the robot reading "
                             f"\"{question}\" (run the tree with an oracle)")
     return bool(oracle.outcome(node.instance, ANSWERS))
+
+
+class ReadingGate(DecoratorNode):
+    """A decorator that ticks its child when it starts from IDLE, while the child is
+    RUNNING, and when the reading `question` says yes (asked only when it decides);
+    otherwise it returns RUNNING without ticking the child (GoalUpdatedController,
+    SpeedController). Halt: DecoratorNode::halt."""
+
+    question = ""
+
+    def tick(self) -> Status:
+        starting = self.status is Status.IDLE
+        self.set_status(Status.RUNNING)
+        if starting or self.child.status is Status.RUNNING or reading(self, self.question):
+            return self.child.execute_tick()
+        return self.status
+
+    def halt(self) -> None:
+        """DecoratorNode::halt: the child is halted."""
+        super().halt()

@@ -13,14 +13,15 @@ DecoratorNode::halt (no override).
 from __future__ import annotations
 
 from btverify.executor.errors import runtime_error
-from btverify.executor.nav2.readings import reading
-from btverify.executor.node import DecoratorNode, PortError
-from btverify.executor.status import Status
+from btverify.executor.nav2.readings import ReadingGate
+from btverify.executor.node import PortError
 
 QUESTION = "the speed-dependent period passed or the goal changed"
 
 
-class SpeedController(DecoratorNode):
+class SpeedController(ReadingGate):
+    question = QUESTION
+
     def __init__(self, instance, context):
         super().__init__(instance, context)
         for port, default in (("min_rate", 0.1), ("max_rate", 1.0)):
@@ -30,14 +31,3 @@ class SpeedController(DecoratorNode):
                 rate = default
             if rate <= 0.0:
                 raise runtime_error("SpeedController node cannot have rate <= 0.0")
-
-    def tick(self) -> Status:
-        starting = self.status is Status.IDLE
-        self.set_status(Status.RUNNING)
-        if starting or self.child.status is Status.RUNNING or reading(self, QUESTION):
-            return self.child.execute_tick()
-        return self.status
-
-    def halt(self) -> None:
-        """DecoratorNode::halt: the child is halted."""
-        super().halt()
