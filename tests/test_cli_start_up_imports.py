@@ -46,6 +46,14 @@ def test_a_command_line_builds_without_the_machinery_of_its_command(command):
     assert imported_after(code) == set()
 
 
+def test_the_mutate_command_line_imports_only_the_operator_names():
+    code = "from btverify.cli import build_parser\nbuild_parser(('mutate',))"
+    assert imported_after(code) <= {"btverify.mutate"}
+    assert "swap-control" in subprocess.run(
+        [sys.executable, "-m", "btverify", "mutate", "--help"], capture_output=True,
+        text=True, timeout=120).stdout
+
+
 def test_the_checker_leaves_networkx_and_z3_to_who_needs_them():
     assert imported_after("import btverify.check") & {"networkx", "z3"} == set()
 

@@ -18,7 +18,7 @@ HELP = "mutation testing: which mistakes in the tree would the spec's properties
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from btverify.mutate.operators import OPERATORS
+    from btverify.mutate.names import OPERATORS
 
     parser.add_argument("trees", nargs="+", metavar="TREE.xml", help="the trees to mutate")
     parser.add_argument("--spec", metavar="FILE",

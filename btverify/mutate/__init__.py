@@ -13,14 +13,13 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from btverify.loader import load
-from btverify.project import sources_for
-from btverify.mutate.job import Job, Outcome
-from btverify.mutate.operators import OPERATORS, Mutant, mutants
-from btverify.mutate.runner import run
-from btverify.spec.discover import find_spec
-from btverify.spec.load import load as load_spec
+from btverify.mutate.names import OPERATORS
+
+if TYPE_CHECKING:
+    from btverify.mutate.job import Job, Outcome
+    from btverify.mutate.operators import Mutant
 
 SCORED = ("killed", "survived")
 
@@ -59,6 +58,14 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
     """Mutants of every tree, all checked in one run of jobs. `limit`: at most that
     many mutants per tree, evenly spread over the generated ones. `sources`: the
     palettes and search path of the command line (`btverify.project.sources_for`)."""
+    from btverify.loader import load
+    from btverify.mutate.job import Job
+    from btverify.mutate.operators import mutants
+    from btverify.mutate.runner import run
+    from btverify.project import sources_for
+    from btverify.spec.discover import find_spec
+    from btverify.spec.load import load as load_spec
+
     plans = []
     jobs: list[Job] = []
     for tree in trees:

@@ -37,6 +37,7 @@ from lxml import etree
 from btverify.document import Location, NodeKind
 from btverify.expand import expand
 from btverify.loader import load
+from btverify.mutate.names import OPERATORS
 from btverify.project import TreeSources
 from btverify.script import ScriptSyntaxError, TokenKind, tokenize
 from btverify.xmlsafe import parse_file
@@ -57,9 +58,6 @@ SCRIPT_ATTRIBUTES = {"Script": ("code",), "ScriptCondition": ("code",),
 SCRIPT_CONDITIONS = GUARDS + ("_onSuccess", "_onFailure", "_onHalted", "_post")
 OPERATOR_SWAPS = {"==": "!=", "!=": "==", "<": "<=", "<=": "<", ">": ">=", ">=": ">",
                   "&&": "||", "||": "&&", "+": "-", "-": "+"}
-OPERATORS = ("swap-control", "parallel-threshold", "retry-count", "duration", "drop-child",
-             "drop-decorator", "reorder-children", "negate-condition", "guard",
-             "subtree-remap", "script")
 
 
 @dataclass(frozen=True)
