@@ -17,9 +17,7 @@ from __future__ import annotations
 
 from btverify.document import NodeKind
 from btverify.errors import InputError
-from btverify.executor import Blackboard, Executor
-from btverify.executor.errors import CreationError
-from btverify.executor.registry import BUILTIN_NODES
+from btverify.executor import BUILTIN_NODES, Blackboard, CreationError, Executor
 from btverify.instance import InstanceTree
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.spec.model import Environment

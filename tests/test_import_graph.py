@@ -81,3 +81,26 @@ def test_the_property_language_depends_on_no_engine_and_no_compiler():
     assert not nx.has_path(graph, "properties", "engines")
     assert not nx.has_path(graph, "properties", "compiler")
     assert not nx.has_path(graph, "ir", "compiler")
+
+
+EXECUTOR_INTERNALS_SHARED_WITH = ("compiler/nav2/",)
+"""The Nav2 compiler models read the constants of the Nav2 executor nodes they mirror."""
+
+
+def test_the_executor_is_used_through_its_public_package():
+    users = {}
+    for path in PACKAGE.rglob("*.py"):
+        where = str(path.relative_to(PACKAGE))
+        if _component(path) == "executor" or where.startswith(EXECUTOR_INTERNALS_SHARED_WITH):
+            continue
+        internal = sorted(name for name in imported_modules(path)
+                          if name.startswith("btverify.executor.")
+                          and name.split(".")[2] not in _public_names("btverify.executor"))
+        if internal:
+            users[where] = internal
+    assert not users, f"import these from btverify.executor instead: {users}"
+
+
+def _public_names(package: str) -> set[str]:
+    import importlib
+    return set(importlib.import_module(package).__all__)

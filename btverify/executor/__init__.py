@@ -14,6 +14,8 @@ Public API (everything else in this package is internal):
   `StatefulActionNode` and register the class in a `LeafFactory` under the node ID;
   `scripted_leaves(scenario_leaves)` builds the leaves a scenario describes.
 * `Status`: IDLE, RUNNING, SUCCESS, FAILURE, SKIPPED.
+* `EventObserver(executor)`: which nodes the last tick ticked, started and halted, and
+  what each returned (trace replay and the differential tests compare these).
 
 For the layers that add leaves of their own (`btverify.leafmodels`: spec leaf models;
 `btverify.scenario`: the conformance scenario format):
@@ -43,6 +45,7 @@ from btverify.executor.leaves import (
     ConditionNode, LeafFactory, SimpleActionNode, StatefulActionNode, SyncActionNode,
 )
 from btverify.executor.node import NodeContext
+from btverify.executor.observer import EventObserver
 from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.scripted import SCRIPTED_CHOICES, check_scripted_leaves, scripted_leaves
 from btverify.executor.scripting import BlackboardEnvironment
@@ -50,8 +53,8 @@ from btverify.executor.status import Status
 
 __all__ = [
     "BUILTIN_NODES", "Blackboard", "BlackboardEnvironment", "Callback", "Clock",
-    "ConditionNode", "CreationError", "EngineError", "Executor", "LeafFactory",
-    "NodeContext", "SCRIPTED_CHOICES", "SimpleActionNode", "StatefulActionNode", "Status",
+    "ConditionNode", "CreationError", "EngineError", "EventObserver", "Executor",
+    "LeafFactory", "NodeContext", "SCRIPTED_CHOICES", "SimpleActionNode", "StatefulActionNode", "Status",
     "StatusChange", "SyncActionNode", "TickError", "TickRecord", "check_portless_leaf",
     "check_scripted_leaves", "havoc_node", "is_condition", "runtime_error",
     "scripted_leaves",

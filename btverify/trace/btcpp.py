@@ -31,8 +31,7 @@ from lxml import etree
 
 from btverify.document import CONDITION_ATTRIBUTES, Location
 from btverify.errors import InputError
-from btverify.executor.events import Callback, StatusChange
-from btverify.executor.leaves import ConditionNode, StatefulActionNode
+from btverify.executor import Callback, ConditionNode, StatefulActionNode, StatusChange
 from btverify.trace.btlog import decode
 from btverify.trace.model import Trace
 from btverify.trace.replay import ReplayOutcome, start_run, tick_run

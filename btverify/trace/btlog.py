@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 from lxml import etree
 
-from btverify.executor.events import StatusChange
+from btverify.executor import StatusChange
 from btverify.outputfile import write_output
 from btverify.trace.model import InstanceRef, Trace
 from btverify.trace.replay import loaded_from_copies, records

@@ -34,9 +34,7 @@ from btverify.compiler.variables import (
 )
 from btverify.document import Location
 from btverify.errors import InputError
-from btverify.executor import Blackboard, Executor
-from btverify.executor.observer import EventObserver
-from btverify.executor.errors import CreationError
+from btverify.executor import Blackboard, CreationError, EventObserver, Executor
 from btverify.expand import expand
 from btverify.leafmodels import ScriptedOracle, initial_world, model_leaves
 from btverify.loader import load as load_tree, recorded_sources
