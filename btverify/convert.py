@@ -41,7 +41,15 @@ BOUNDED_TYPES = {
 """Types `convertFromString` reads as `int64` and then bound-checks."""
 INT64_TYPES = frozenset({"long", "int64_t", "long long"})
 UINT64_TYPES = frozenset({"unsigned long", "uint64_t", "unsigned long long", "size_t"})
-INTEGER_TYPES = frozenset(BOUNDED_TYPES) | INT64_TYPES | UINT64_TYPES | {"char"}
+NOT_FROM_STRING = {"char": (-(2**7), 2**7 - 1)}
+"""Integer types without a `convertFromString` specialization (`char` is neither
+`int8_t` nor `uint8_t`): BT.CPP's generic template throws for any text, yet `Any`
+casts numbers to them (x86-64: `char` is signed)."""
+INTEGER_BOUNDS = {**BOUNDED_TYPES, **dict.fromkeys(INT64_TYPES, INT64),
+                  **dict.fromkeys(UINT64_TYPES, UINT64), **NOT_FROM_STRING}
+"""Every C++ integer type name, as BT.CPP demangles it, with its range: the one table
+of the executor, the compiler and lint."""
+INTEGER_TYPES = frozenset(INTEGER_BOUNDS)
 REAL_TYPES = frozenset({"double", "float"})
 STRING_TYPE = "std::string"
 UNTYPED = frozenset({None, "BT::AnyTypeAllowed", "BT::Any"})
@@ -133,13 +141,16 @@ def _hex_value(sign: str, digits: str, exponent: str | None) -> Fraction:
 
 def integer_from_string(text: str, cpp_type: str = "int") -> int:
     """`convertFromString<T>` for an integer type `cpp_type`."""
+    if cpp_type in NOT_FROM_STRING:
+        raise ConversionError("You didn't implement the template specialization of "
+                              f"convertFromString for this type: {cpp_type}")
     if cpp_type in UINT64_TYPES:
         number = from_chars_unsigned(text)
     else:
         number = from_chars_signed(text)
     if number is None:
         raise ConversionError(f"Can't convert string [{text}] to integer")
-    low, high = BOUNDED_TYPES.get(cpp_type, INT64 if cpp_type not in UINT64_TYPES else UINT64)
+    low, high = INTEGER_BOUNDS[cpp_type]
     if not low <= number <= high:
         raise ConversionError(f"Value out of bound when converting [{text}] to integer")
     return number

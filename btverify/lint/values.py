@@ -1,7 +1,8 @@
 """Whether a port's literal value converts to the port's declared C++ type.
 
 Follows BT.CPP `convertFromString` (src/basic_types.cpp): in v4 integers must be whole
-(`std::from_chars`, bound-checked, `0x` hex accepted), in v3 `std::stoi` reads a leading
+(`std::from_chars`, bound-checked as `btverify.convert.INTEGER_BOUNDS` says, `0x` hex
+accepted; `char` has no converter at all), in v3 `std::stoi` reads a leading
 number and ignores the rest; doubles go through `std::stod`, which reads the longest
 numeric prefix; bools are `0 1 true false TRUE FALSE True False`; a NodeStatus is spelt
 as BT.CPP prints it. A `{key}` value is a blackboard reference, not a literal
@@ -14,20 +15,9 @@ from __future__ import annotations
 
 import re
 
+from btverify.convert import INTEGER_BOUNDS, NOT_FROM_STRING
 from btverify.pointer import skips_creation_check
 
-_INTEGER_BOUNDS = {
-    "int": (-2**31, 2**31 - 1), "int32_t": (-2**31, 2**31 - 1),
-    "short": (-2**15, 2**15 - 1), "int16_t": (-2**15, 2**15 - 1),
-    "int8_t": (-2**7, 2**7 - 1), "char": (-2**7, 2**7 - 1),
-    "long": (-2**63, 2**63 - 1), "long int": (-2**63, 2**63 - 1),
-    "long long": (-2**63, 2**63 - 1), "int64_t": (-2**63, 2**63 - 1),
-    "unsigned": (0, 2**32 - 1), "unsigned int": (0, 2**32 - 1), "uint32_t": (0, 2**32 - 1),
-    "unsigned short": (0, 2**16 - 1), "uint16_t": (0, 2**16 - 1),
-    "unsigned char": (0, 2**8 - 1), "uint8_t": (0, 2**8 - 1),
-    "unsigned long": (0, 2**64 - 1), "unsigned long long": (0, 2**64 - 1),
-    "uint64_t": (0, 2**64 - 1), "size_t": (0, 2**64 - 1), "std::size_t": (0, 2**64 - 1),
-}
 _FLOATS = {"double", "float"}
 _BOOLS = {"bool"}
 _STATUSES = {"BT::NodeStatus", "NodeStatus"}
@@ -45,7 +35,9 @@ def conversion_error(value: str, type_name: str | None, version: int) -> str | N
     if type_name is None or value == "" or skips_creation_check(value):
         return None
     name = type_name.strip()
-    if name in _INTEGER_BOUNDS:
+    if name in NOT_FROM_STRING:
+        return f"BehaviorTree.CPP has no convertFromString<{name}>: no text converts to it"
+    if name in INTEGER_BOUNDS:
         return _integer_error(value, name, version)
     if name in _FLOATS:
         if not _LEADING_DOUBLE.match(value):
@@ -64,7 +56,7 @@ def conversion_error(value: str, type_name: str | None, version: int) -> str | N
 
 
 def _integer_error(value: str, type_name: str, version: int) -> str | None:
-    low, high = _INTEGER_BOUNDS[type_name]
+    low, high = INTEGER_BOUNDS[type_name]
     if version == 3:
         match = _LEADING_INTEGER.match(value)
         if match is None:
