@@ -27,7 +27,7 @@ from btverify.expand import expand
 from btverify.loader import load
 from btverify.project import TreeSources
 from btverify.script.values import EMPTY
-from btverify.userfile import parse_json, read_bytes
+from btverify.userfile import read_json
 
 ENGINE = {"btverify": __version__, "model_of": "BT.CPP 4.8.2"}
 
@@ -55,7 +55,7 @@ class Scenario:
 
 
 def load_scenario(path: str) -> Scenario:
-    raw = parse_json(read_bytes(path, "scenario"), path, "scenario")
+    raw, _ = read_json(path, "scenario")
     return parse_scenario(raw, path)
 
 

@@ -130,30 +130,42 @@ def _refuse_duplicates(pairs: list[tuple[str, object]]) -> dict:
     return result
 
 
-def parse_json(data: bytes, path: str, what: str) -> object:
+def read_json(path: str, what: str, limit: int = MAX_INPUT_BYTES, hint: str | None = None
+              ) -> tuple[object, str]:
+    """The JSON document in the file `path` (a `what`) and its text: read as
+    `read_bytes` reads (`limit`, `hint` when it cannot be opened), parsed by
+    `parse_json`."""
+    data = read_bytes(path, what, limit, hint=hint)
+    return parse_json(data, path, what), data.decode("utf-8")
+
+
+def parse_json(data: bytes, path: str, what: str, hint: str | None = None) -> object:
     """The JSON document `data` (the content of the `what` at `path`). Invalid UTF-8 or
     JSON, nesting too deep for the parser, a number of more digits than Python
     converts, and a key written twice in one object (which JSON readers resolve
-    differently: the last wins in Python) are `InputError`s at their line."""
+    differently: the last wins in Python) are `InputError`s at their line, with `hint`
+    when given."""
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as error:
         line = data[:error.start].count(b"\n") + 1
-        raise InputError(f"the {what} is not valid UTF-8", Location(path, line, 1)) from None
+        raise InputError(f"the {what} is not valid UTF-8", Location(path, line, 1),
+                         hint=hint) from None
     try:
         return json.loads(text, object_pairs_hook=_refuse_duplicates)
     except json.JSONDecodeError as error:
-        raise InputError(f"not JSON: {error.msg}",
-                         Location(path, error.lineno, error.colno)) from None
+        raise InputError(f"the {what} is not JSON: {error.msg}",
+                         Location(path, error.lineno, error.colno), hint=hint) from None
     except RecursionError:
         raise InputError(f"the {what} nests arrays or objects too deeply",
-                         Location(path, 1, 1)) from None
+                         Location(path, 1, 1), hint=hint) from None
     except _DuplicateKey as duplicate:
-        raise InputError(f"key {json.dumps(duplicate.key)} is written twice in one object",
+        raise InputError(f"the key {json.dumps(duplicate.key)} appears twice in one object",
                          _second_occurrence(text, duplicate.key, path),
-                         hint="keep one of them") from None
+                         hint=hint or "keep one of them") from None
     except ValueError as error:  # a number of more digits than Python converts
-        raise InputError(f"not JSON: {error}", Location(path, 1, 1)) from None
+        raise InputError(f"the {what} is not JSON: {error}", Location(path, 1, 1),
+                         hint=hint) from None
 
 
 def _second_occurrence(text: str, key: str, path: str) -> Location:

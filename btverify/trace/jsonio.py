@@ -37,7 +37,7 @@ from btverify.errors import InputError
 from btverify.trace.model import (
     ROLES, InstanceRef, NodeRef, SourceFile, Trace, TraceStep, Variable, sha256,
 )
-from btverify.userfile import MAX_INPUT_BYTES, read_bytes
+from btverify.userfile import MAX_INPUT_BYTES, read_json
 
 TRACE_FORMAT = "btverify-trace"
 TRACE_VERSION = 2
@@ -353,49 +353,17 @@ def _instances(top: _Field, base: str) -> tuple[InstanceRef, ...]:
     return tuple(instances)
 
 
-def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
-    keys = [key for key, _ in pairs]
-    if len(set(keys)) != len(keys):
-        duplicate = next(key for key in keys if keys.count(key) > 1)
-        raise _Duplicate(duplicate)
-    return dict(pairs)
-
-
-class _Duplicate(ValueError):
-    def __init__(self, key: str):
-        super().__init__(key)
-        self.key = key
-
-
 def read_trace(path: str, variables: Callable[[Trace], VariableTable] | None = None
                ) -> Trace:
-    raw = read_bytes(path, "trace", limit=MAX_TRACE_BYTES,
-                     hint="traces are written by `btverify check --trace-dir DIR`")
-    try:
-        text = raw.decode("utf-8")
-        data = json.loads(text, object_pairs_hook=_no_duplicates)
-    except UnicodeDecodeError:
-        raise InputError("not a JSON trace file: it is not valid UTF-8",
-                         Location(path, 1, 1)) from None
-    except json.JSONDecodeError as error:
-        raise InputError(f"not a JSON trace file: {error.msg}",
-                         Location(path, error.lineno, error.colno)) from None
-    except _Duplicate as duplicate:
-        raise InputError(f"malformed trace file: the key `{duplicate.key}` appears twice "
-                         "in one object", _Text(path, text).at(duplicate.key),
-                         hint=_HINT) from None
-    except RecursionError:
-        raise InputError("not a btverify trace file: it nests arrays or objects too deeply",
-                         Location(path, 1, 1)) from None
-    except ValueError as error:  # a number of more digits than Python converts
-        raise InputError(f"not a JSON trace file: {error}", Location(path, 1, 1)) from None
+    data, text = read_json(path, "trace", limit=MAX_TRACE_BYTES,
+                           hint="traces are written by `btverify check --trace-dir DIR`")
     return from_json(data, path, text, variables)
 
 
 def is_trace_file(path: str) -> bool:
     """Whether the file at `path` is a trace btverify wrote (any version)."""
     try:
-        data = json.loads(read_bytes(path, "trace", limit=MAX_TRACE_BYTES))
-    except (InputError, ValueError, RecursionError):
+        data, _ = read_json(path, "trace", limit=MAX_TRACE_BYTES)
+    except InputError:
         return False
     return isinstance(data, dict) and data.get("format") == TRACE_FORMAT
