@@ -89,6 +89,17 @@ def test_an_unknown_event_is_refused():
         NodeEvent(1, "finished")
 
 
+def test_the_executor_observes_every_event_kind_the_compiler_declares(tmp_path):
+    from btverify.compiler.variables import EVENT_KINDS
+    from btverify.executor import EventObserver, Executor
+
+    path = tmp_path / "tree.xml"
+    path.write_text('<root BTCPP_format="4" main_tree_to_execute="M"><BehaviorTree ID="M">'
+                    '<AlwaysSuccess/></BehaviorTree></root>')
+    observer = EventObserver(Executor(expand(load(str(path)))))
+    assert all(isinstance(getattr(observer, kind), set) for kind in EVENT_KINDS)
+
+
 def test_descriptors_are_frozen_and_compare_by_meaning():
     assert NodeStatus(3) == NodeStatus(3) and NodeStatus(3) != NodeReturned(3)
     assert Entry(0, "a") != EntryPresence(0, "a")
