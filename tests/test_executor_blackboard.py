@@ -22,7 +22,7 @@ def test_string_entry_is_untyped_until_next_write():
     board = Blackboard()
     board.set("s", "text")
     board.set("s", 3)
-    assert board.get_entry("s").type == "int"
+    assert board.get_entry("s").declared == "int"
     with pytest.raises(EngineError):
         board.set("s", "again")
 

@@ -27,17 +27,19 @@ from btverify.script.values import EMPTY
 
 @dataclass
 class Entry:
-    """`type`: declared type (None: not strongly typed); `value_type`: the C++ type of
-    the value held (`long` for a script integer, `int` for one written with set<int>)."""
+    """A stored entry, named as the script's snapshot of one (`btverify.script.types.Entry`):
+    `declared`: the type it was declared with (None: not strongly typed); `cpp_type`: the
+    C++ type of the value held (`long` for a script integer, `int` for one written with
+    set<int>); `sequence_id` counts its writes."""
 
-    type: str | None
+    declared: str | None
     value: object = EMPTY
-    value_type: str | None = None
+    cpp_type: str | None = None
     sequence_id: int = 0
 
-    def write(self, value: object, value_type: str | None) -> None:
+    def write(self, value: object, cpp_type: str | None) -> None:
         self.value = value
-        self.value_type = value_type
+        self.cpp_type = cpp_type
         self.sequence_id += 1
 
 
@@ -84,11 +86,11 @@ class Blackboard:
             return self.root.create_entry(key[1:], cpp_type)
         existing = self.storage.get(key)
         if existing is not None:
-            if (existing.type != cpp_type and is_strongly_typed(existing.type)
+            if (existing.declared != cpp_type and is_strongly_typed(existing.declared)
                     and is_strongly_typed(cpp_type)):
                 raise logic_error(
                     f"Blackboard entry [{key}]: once declared, the type of a port shall not "
-                    f"change. Previously declared type [{existing.type}], current type "
+                    f"change. Previously declared type [{existing.declared}], current type "
                     f"[{cpp_type}]")
             return existing
         forward = self._forward(key)
@@ -110,13 +112,13 @@ class Blackboard:
             declared = None if cpp_type == STRING_TYPE else cpp_type
             self.create_entry(key, declared).write(value, cpp_type)
             return
-        if not is_strongly_typed(entry.type):
-            entry.type = cpp_type
+        if not is_strongly_typed(entry.declared):
+            entry.declared = cpp_type
             entry.write(value, cpp_type)
             return
-        if entry.type != cpp_type and entry.type != value_type(value):
+        if entry.declared != cpp_type and entry.declared != value_type(value):
             if isinstance(value, str):
-                cpp_type = entry.type
+                cpp_type = entry.declared
             value = self._converted(key, entry, value, cpp_type)
         entry.write(value, cpp_type)
 
@@ -132,28 +134,28 @@ class Blackboard:
         if entry is None:
             self.create_entry(key, held_type).write(value, held_type)
             return
-        if not is_strongly_typed(entry.type):
-            entry.type = ANY_TYPE
+        if not is_strongly_typed(entry.declared):
+            entry.declared = ANY_TYPE
             entry.write(value, held_type)
             return
-        if entry.type != held_type:
+        if entry.declared != held_type:
             raise logic_error(
                 f"Blackboard::set({key}): once declared, the type of a port shall not "
-                f"change. Previously declared type [{entry.type}], current type [{ANY_TYPE}]")
+                f"change. Previously declared type [{entry.declared}], current type [{ANY_TYPE}]")
         entry.write(value, held_type)
 
     @staticmethod
     def _converted(key: str, entry: Entry, value: object, cpp_type: str | None) -> object:
         if isinstance(value, str):
             try:
-                return from_string(value, entry.type)
+                return from_string(value, entry.declared)
             except ConversionError as error:
                 raise runtime_error(str(error)) from None
-        if casting_is_safe(entry.type, value):
+        if casting_is_safe(entry.declared, value):
             return value
         raise logic_error(
             f"Blackboard::set({key}): once declared, the type of a port shall not change. "
-            f"Previously declared type [{entry.type}], current type [{cpp_type}]")
+            f"Previously declared type [{entry.declared}], current type [{cpp_type}]")
 
     def unset(self, key: str) -> None:
         """BT.CPP `Blackboard::unset`: removes a *local* entry only."""

@@ -169,11 +169,11 @@ class TreeBuilder:
             if existing is None:
                 blackboard.create_entry(key, port_type)
                 continue
-            if (is_strongly_typed(existing.type) and is_strongly_typed(port_type)
-                    and existing.type != port_type and existing.type != STRING_TYPE):
+            if (is_strongly_typed(existing.declared) and is_strongly_typed(port_type)
+                    and existing.declared != port_type and existing.declared != STRING_TYPE):
                 raise CreationError(
                     f"The creation of the tree failed because the port [{key}] was "
-                    f"initially created with type [{existing.type}] and, later type "
+                    f"initially created with type [{existing.declared}] and, later type "
                     f"[{port_type}] was used somewhere else.")
 
 

@@ -33,7 +33,7 @@ class BlackboardEnvironment:
         found = self.blackboard.get_entry(self._key(key, root))
         if found is None:
             return None
-        return ScriptEntry(found.value, found.value_type, found.type)
+        return ScriptEntry(found.value, found.cpp_type, found.declared)
 
     def store(self, key: str, root: bool, entry: ScriptEntry) -> None:
         name = self._key(key, root)
@@ -42,7 +42,7 @@ class BlackboardEnvironment:
             target = self.blackboard.create_entry(name, entry.declared)
             if entry.value is EMPTY:
                 return
-        target.type = entry.declared
+        target.declared = entry.declared
         target.write(entry.value, entry.cpp_type)
 
     def enum_value(self, name: str) -> int | None:

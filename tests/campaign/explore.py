@@ -185,7 +185,7 @@ def _fingerprint(executor: Executor, scopes: list[int], world: dict) -> tuple:
     nodes = tuple(tuple(sorted((key, form) for key, value in vars(node).items()
                                if (form := _canonical(value)) is not _OPAQUE))
                   for node in executor.nodes)
-    boards = tuple(tuple(sorted((key, entry.type, repr(entry.value), entry.value_type,
+    boards = tuple(tuple(sorted((key, entry.declared, repr(entry.value), entry.cpp_type,
                                  entry.sequence_id)
                                 for key, entry in executor.blackboard(scope).storage.items()))
                    for scope in scopes)

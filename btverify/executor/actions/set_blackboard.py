@@ -35,18 +35,18 @@ class SetBlackboard(BuiltinSyncAction):
             if source is None:
                 raise runtime_error("Can't find the port referred by [value]")
             if destination is None:
-                destination = self.blackboard.create_entry(output_key, source.type)
-            value, value_type = source.value, source.value_type
+                destination = self.blackboard.create_entry(output_key, source.declared)
+            value, value_type = source.value, source.cpp_type
         else:
             value, value_type = raw_value, STRING_TYPE
         if value is EMPTY:
             return Status.FAILURE
-        if (destination is not None and destination.type != STRING_TYPE
+        if (destination is not None and destination.declared != STRING_TYPE
                 and isinstance(value, str)):
             try:
-                value, value_type = parse_string(destination.type, value)
+                value, value_type = parse_string(destination.declared, value)
             except ConversionError as error:
-                shown = destination.type or "BT::AnyTypeAllowed"
+                shown = destination.declared or "BT::AnyTypeAllowed"
                 raise logic_error(f"Can't convert string [{value}] to type [{shown}]: "
                                   f"{error}") from None
         self.blackboard.set_any(output_key, value, value_type)
