@@ -5,7 +5,9 @@ traces) reaches memory. Only a regular file is read, so that a directory, a FIFO
 writer or a device such as `/dev/zero` is refused at once instead of failing obscurely,
 blocking, or filling the memory; and at most `limit` bytes are ever read, whatever the
 file claims its size is. A name the operating system cannot take (a NUL character in it)
-is an input error like a missing file.
+is an input error like a missing file. `read_json(path, what, limit)` is the one reader
+of JSON inputs (scenarios, traces): `read_bytes`, then `parse_json`, whose errors are
+`InputError`s at the file and line of the fault.
 """
 
 from __future__ import annotations
