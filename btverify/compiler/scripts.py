@@ -54,7 +54,7 @@ from btverify.compiler.entries import (
 )
 from btverify.document import Location
 from btverify.errors import InputError
-from btverify.executor.build import manifest_of
+from btverify.executor import manifest_of
 from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
 from btverify.pointer import pointer_key, remapped_key

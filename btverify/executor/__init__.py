@@ -27,14 +27,16 @@ For the layers that add leaves of their own (`btverify.leafmodels`: spec leaf mo
 * `BUILTIN_NODES` (the builtin node IDs), `is_condition(node)`,
   `check_portless_leaf(instance)` (the creation error of a port on a leaf registered
   without ports), `check_scripted_leaves(leaves)` and `SCRIPTED_CHOICES` (the scenario's
-  leaf descriptions).
+  leaf descriptions);
+* `manifest_of(document, instance)`: the ports (with their C++ types) the builder
+  registers a node with, read by the compiler so that both type a port alike.
 
 One node kind per module: `controls/`, `decorators/`, `actions/`; each module's
 docstring states the semantics of its node and cites the BT.CPP source it follows.
 """
 
 from btverify.executor.blackboard import Blackboard
-from btverify.executor.build import check_portless_leaf
+from btverify.executor.build import check_portless_leaf, manifest_of
 from btverify.executor.builtin_leaf import is_condition
 from btverify.executor.clock import Clock
 from btverify.executor.controls.havoc import havoc_node
@@ -56,6 +58,6 @@ __all__ = [
     "ConditionNode", "CreationError", "EngineError", "EventObserver", "Executor",
     "LeafFactory", "NodeContext", "SCRIPTED_CHOICES", "SimpleActionNode", "StatefulActionNode", "Status",
     "StatusChange", "SyncActionNode", "TickError", "TickRecord", "check_portless_leaf",
-    "check_scripted_leaves", "havoc_node", "is_condition", "runtime_error",
+    "check_scripted_leaves", "havoc_node", "is_condition", "manifest_of", "runtime_error",
     "scripted_leaves",
 ]
