@@ -51,33 +51,68 @@ def narrow_strings(env):
     return dataclasses.replace(env, blackboard_domains=domains)
 
 
+OUTSIDE_WRITER = LeafModel("Job", "sync_action", HERE, outcomes=(Outcome("SUCCESS"),),
+                           writes={"out": None})
+"""`Job` writes any string of its entry's domain into `out`: a string from outside the
+tree, which `<other>` stands for when the domain does not list it."""
+
+
+def from_outside(env):
+    """`env` where `Job` is `OUTSIDE_WRITER`."""
+    return dataclasses.replace(env, leaves={**env.leaves, "Job": OUTSIDE_WRITER})
+
+
 def test_other_compared_with_an_unlisted_constant_may_be_equal(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'c'"/>
+      <Job out="{s0}"/>
       <ScriptCondition code="s0 == 'c'"/>
     </Sequence>""")
-    assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS", "FAILURE"}
+    env = from_outside(narrow_strings(environment({})))
+    assert root_results(tree, env, seeds=range(40)) == {"SUCCESS", "FAILURE"}
 
 
 def test_switch_on_other_may_take_an_unlisted_case(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'c'"/>
+      <Job out="{s0}"/>
       <Switch2 variable="{s0}" case_1="c" case_2="a">
         <AlwaysSuccess/><AlwaysFailure/><AlwaysFailure/>
       </Switch2>
     </Sequence>""")
-    assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS", "FAILURE"}
+    env = from_outside(narrow_strings(environment({})))
+    assert root_results(tree, env, seeds=range(40)) == {"SUCCESS", "FAILURE"}
 
 
-def test_two_others_may_be_different_strings(tmp_path):
+UNLISTED = "s0 != 'a' &amp;&amp; s0 != 'b' &amp;&amp; s1 != 'a' &amp;&amp; s1 != 'b'"
+
+
+@pytest.mark.parametrize("relation", ["==", "!="])
+def test_two_others_may_be_the_same_string_or_different_ones(tmp_path, relation):
+    tree = tree_of(tmp_path, f"""
+    <Sequence>
+      <Job out="{{s0}}"/>
+      <Job out="{{s1}}"/>
+      <ScriptCondition code="{UNLISTED} &amp;&amp; s0 {relation} s1"/>
+    </Sequence>""")
+    env = with_domains(from_outside(environment({})), s0=EnumDomain(("a", "b")),
+                       s1=EnumDomain(("a", "b")))
+    assert "SUCCESS" in root_results(tree, env, seeds=range(200))
+
+
+def test_a_string_the_tree_stores_is_that_string(tmp_path):
+    """A literal the tree writes is listed in every open domain
+    (`btverify.compiler.stored_strings`): read back, it is compared as itself, not as
+    any unlisted string, in a script and in a Switch alike."""
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'x'; s1 := 'y'"/>
-      <ScriptCondition code="s0 == s1"/>
+      <Script code="s0 := 'c'"/>
+      <ScriptCondition code="s0 == 'c'"/>
+      <Switch2 variable="{s0}" case_1="1" case_2="c">
+        <AlwaysFailure/><AlwaysSuccess/><AlwaysFailure/>
+      </Switch2>
     </Sequence>""")
-    assert root_results(tree, environment({})) == {"SUCCESS", "FAILURE"}
+    assert root_results(tree, narrow_strings(environment({}))) == {"SUCCESS"}
 
 
 def test_a_listed_string_is_compared_exactly(tmp_path):
@@ -94,11 +129,11 @@ def show_model(effect: str) -> LeafModel:
                      effects={"on_success": Source.script(effect, HERE)})
 
 
-def world_after_one_tick(tree, env) -> set:
+def world_after_one_tick(tree, env, seeds=range(6)) -> set:
     comp = compile_tree(tree, env)
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     return {concrete.step(concrete.initial(), random.Random(seed))[0]["world.screen"]
-            for seed in range(6)}
+            for seed in seeds}
 
 
 def screens(env):
@@ -154,12 +189,15 @@ def test_a_concatenation_of_known_strings_is_known(tmp_path):
 
 
 def test_a_concatenation_with_other_is_not_decided(tmp_path):
+    """s0 lists 'a', 'b' and 'c': `<other>` .. 'b' is never 'ab', but the system does
+    not decide concatenations with `<other>`: it may say so."""
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'x'"/>
-      <ScriptCondition code="s0 .. 'b' == 'ab'"/>
+      <Job out="{s0}"/>
+      <ScriptCondition code="s0 != 'a' &amp;&amp; s0 .. 'b' == 'ab'"/>
     </Sequence>""")
-    assert root_results(tree, environment({})) == {"SUCCESS", "FAILURE"}
+    env = from_outside(environment({}))
+    assert root_results(tree, env, seeds=range(60)) == {"SUCCESS", "FAILURE"}
 
 
 def test_a_concatenation_is_stored_as_its_domain_value(tmp_path):
@@ -172,11 +210,12 @@ def test_a_concatenation_is_stored_as_its_domain_value(tmp_path):
 def test_a_string_built_from_other_may_be_stored_as_any_value(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'x'"/>
+      <Job out="{s0}"/>
+      <ScriptCondition code="s0 != 'a' &amp;&amp; s0 != 'b' &amp;&amp; s0 != 'c'"/>
       <Act/>
     </Sequence>""")
-    env = screens(environment({"Act": show_model("world.screen = s0 .. 'nu'")}))
-    assert world_after_one_tick(tree, env) == {"home", "menu", "<other>"}
+    env = screens(from_outside(environment({"Act": show_model("world.screen = s0 .. 'nu'")})))
+    assert world_after_one_tick(tree, env, seeds=range(60)) == {"home", "menu", "<other>"}
 
 
 def test_a_choice_between_two_strings(tmp_path):
@@ -227,13 +266,22 @@ COPY_B = """
       <ScriptCondition code="s1 == 'b'"/>
     </Sequence>"""
 
+COPY_OUTSIDE = """
+    <Sequence>
+      <Job out="{s0}"/>
+      <ScriptCondition code="s0 != 'a'"/>
+      <Script code="s1 := s0"/>
+      <ScriptCondition code="s1 == 'b'"/>
+    </Sequence>"""
+"""s0 gets a string from outside the tree; where it is not 'a', it is copied into s1."""
+
 
 def test_other_of_a_narrower_domain_may_be_a_string_the_wider_one_lists(tmp_path):
     """s0 lists only 'a': its <other> may be 'b', which s1 lists."""
-    tree = tree_of(tmp_path, COPY_B)
-    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
-    assert executor_root_result(tree, env) == "SUCCESS"
-    assert root_results(tree, env) == {"SUCCESS", "FAILURE"}
+    tree = tree_of(tmp_path, COPY_OUTSIDE)
+    env = with_domains(from_outside(environment({})), s0=EnumDomain(("a",)),
+                       s1=EnumDomain(("a", "b")))
+    assert root_results(tree, env, seeds=range(40)) == {"SUCCESS", "FAILURE"}
 
 
 def test_other_of_a_narrower_domain_is_never_a_string_it_lists(tmp_path):
@@ -263,12 +311,14 @@ def test_comparing_entries_of_two_domains_is_exact_where_both_list_the_string(tm
 def test_other_compared_with_a_string_the_other_domain_lists_is_not_decided(tmp_path):
     tree = tree_of(tmp_path, """
     <Sequence>
-      <Script code="s0 := 'b'; s1 := 'b'"/>
+      <Job out="{s0}"/>
+      <ScriptCondition code="s0 != 'a'"/>
+      <Script code="s1 := 'b'"/>
       <ScriptCondition code="s0 == s1"/>
     </Sequence>""")
-    env = with_domains(environment({}), s0=EnumDomain(("a",)), s1=EnumDomain(("a", "b")))
-    assert executor_root_result(tree, env) == "SUCCESS"
-    assert root_results(tree, env) == {"SUCCESS", "FAILURE"}
+    env = with_domains(from_outside(environment({})), s0=EnumDomain(("a",)),
+                       s1=EnumDomain(("a", "b")))
+    assert root_results(tree, env, seeds=range(40)) == {"SUCCESS", "FAILURE"}
 
 
 def test_a_listed_string_missing_from_a_closed_domain_leaves_it(tmp_path):
@@ -281,19 +331,19 @@ def test_a_listed_string_missing_from_a_closed_domain_leaves_it(tmp_path):
 
 
 def test_other_into_a_closed_domain_may_leave_it(tmp_path):
-    tree = tree_of(tmp_path, COPY_B)
-    env = with_domains(environment({}), s0=EnumDomain(("a",)),
+    tree = tree_of(tmp_path, COPY_OUTSIDE)
+    env = with_domains(from_outside(environment({})), s0=EnumDomain(("a",)),
                        s1=EnumDomain(("a", "b"), open=False))
     assert range_errors(tree, env)
     comp = compile_tree(tree, env, [NodeReturned(tree.root.uid)])
     concrete = ConcreteSystem(comp.system, comp.context.constraints)
     site = next(e for e in comp.error_sites if e.kind == "range")
     outcomes = set()
-    for seed in range(16):
+    for seed in range(60):
         state, inputs, _ = concrete.step(concrete.initial(), random.Random(seed))
         left = values_of([site.condition], {**concrete.initial(), **inputs})[site.condition.uid]
         outcomes.add("range" if left else state[f"obs.returned.{tree.root.uid}"])
-    assert outcomes == {"range", "SUCCESS"}
+    assert outcomes == {"range", "SUCCESS", "FAILURE"}
 
 
 # ---- closed string domains

@@ -83,8 +83,9 @@ def test_an_open_domain_compared_with_others_lists_their_strings(tmp_path):
     env = env_with("G (s0 == s1 || s1 != mode)", s0=EnumDomain(("a",), open=False),
                    s1=EnumDomain(("b",)), mode=EnumDomain(("c",)))
     sorts = compile_tree(tree, env).context.state_vars
+    # its own strings, then those the tree stores (b, c, a), then the compared ones'
     assert sorts["bb.s1"].sort.values_ == ("b", "c", "a", "<other>")
-    assert sorts["bb.mode"].sort.values_ == ("c", "a", "b", "<other>")
+    assert sorts["bb.mode"].sort.values_ == ("c", "b", "a", "<other>")
     assert sorts["bb.s0"].sort.values_ == ("a",)
 
 
@@ -92,8 +93,8 @@ def test_a_name_the_other_domain_lists_is_a_string_not_an_entry(tmp_path):
     tree = tree_of(tmp_path, '<Script code="s0 := \'a\'; s1 := \'a\'"/>')
     env = env_with("G (s0 == s1)", s0=EnumDomain(("s1",)), s1=EnumDomain(("z",)))
     sorts = compile_tree(tree, env).context.state_vars
-    assert sorts["bb.s0"].sort.values_ == ("s1", "<other>")
-    assert sorts["bb.s1"].sort.values_ == ("z", "<other>")
+    assert sorts["bb.s0"].sort.values_ == ("s1", "a", "<other>")
+    assert sorts["bb.s1"].sort.values_ == ("z", "a", "<other>")
 
 
 def test_two_open_domains_are_refused_at_the_comparison(tmp_path):

@@ -334,6 +334,19 @@ def test_a_string_assigned_to_the_any_entry_set_blackboard_left_is_a_type_error(
     assert run_case(expand(load(str(path))), environment({}), [0]) == "error"
 
 
+@pytest.mark.parametrize("picks", [[0, 0, 0], [1, 2, 3], [9999, 17, 4242]])
+def test_a_string_the_tree_writes_is_not_matched_as_an_unknown_string(tmp_path, picks):
+    """`s0` (open domain a, b, c) starts as 'a'; the Switch's default branch writes 'd',
+    which no case matches ('b', and "1" three times). BT.CPP fails every tick; the
+    system must not let `d`, read back, match case "1" as an unlisted string could."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document(
+        '<Switch6 name="n1" variable="{s0}" case_3="b" case_4="1" case_5="1" case_6="1">'
+        + '<AlwaysSuccess/>' * 6
+        + '<Inverter><Script code="s0 := \'d\'"/></Inverter></Switch6>'))
+    assert run_case(expand(load(str(path))), environment({}), picks) == "end"
+
+
 def _fixed_cases():
     yield DATA / "reactive_goto.xml", DATA / "reactive_goto.toml"
     yield DATA / "patrol_n3_k2.xml", DATA / "patrol_k2.toml"

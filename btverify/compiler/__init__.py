@@ -51,7 +51,9 @@ from btverify.compiler.context import (
 from btverify.compiler.controls.havoc import HAVOC_CONTROL
 from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.domains import domain_sort, value_of
+from btverify.compiler.parsed import ParsedScripts
 from btverify.compiler.scripts import ScriptCompiler
+from btverify.compiler.stored_strings import stored_strings, with_stored_strings
 from btverify.compiler.variables import (
     EVENT_KINDS, Choice, Entry, ErrorFlag, FirstTick, NodeEvent, NodeReturned, NodeStatus,
     PortWrite, PreviousSample, RunEnded, SensorObserved, SensorSample, Variable, VariableTable,
@@ -90,6 +92,8 @@ class _Tick:
 
     def __init__(self, tree: InstanceTree, env: Environment):
         self.tree = tree
+        parsed = ParsedScripts()
+        env = with_stored_strings(env, stored_strings(tree, parsed))
         self.env = env = with_compared_domains(env)
         self.manager = ExprManager()
         self.havoc_nodes: list[Instance] = []
@@ -97,7 +101,7 @@ class _Tick:
         self._kinds: dict[str, NodeCompiler] = {}
         c = TickContext(self.manager, self._model)
         self.context = c
-        self.scripts = ScriptCompiler(c, tree, env)
+        self.scripts = ScriptCompiler(c, tree, env, parsed)
         c.scripts = self.scripts
         self._declare_environment()
         c.declare_tree(tree.root)

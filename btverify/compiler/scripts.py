@@ -42,6 +42,7 @@ from btverify.compiler.context import TickContext
 from btverify.convert import cases_match, stod, stoi
 from btverify.compiler.domains import OTHER, domain_sort, value_of
 from btverify.compiler.literals import check_port_literals
+from btverify.compiler.parsed import ParsedScripts
 from btverify.compiler.stores import Stores
 from btverify.compiler.strings import (
     OUTSIDE, Strings, cases_of, choice, concat, equal_texts, listed, stored_candidates,
@@ -59,8 +60,6 @@ from btverify.instance import Instance, InstanceTree
 from btverify.ir.expr import BOOL, BoolSort, EnumSort, Expr, IntSort, Sort
 from btverify.pointer import pointer_key, remapped_key
 from btverify.script import ast
-from btverify.script.lexer import Dialect
-from btverify.script.parser import parse_expression, parse_script
 from btverify.spec.model import Environment, Source
 
 __all__ = ["OTHER", "ScriptCompiler", "Text", "domain_sort", "value_of"]
@@ -102,14 +101,15 @@ def _location(base: Location | None, text: str, offset: int) -> Location | None:
 class ScriptCompiler:
     """Symbolic scripts for one compilation (one tree, one environment)."""
 
-    def __init__(self, c: TickContext, tree: InstanceTree, env: Environment):
+    def __init__(self, c: TickContext, tree: InstanceTree, env: Environment,
+                 parsed: ParsedScripts):
         check_port_literals(tree)
         self.c = c
         self.tree = tree
         self.env = env
         self.sensor_reads: dict[str, Expr] = {}
         self.subtrees = {inst.uid: inst for inst in tree.nodes if inst.remapping is not None}
-        self._parsed: dict[tuple[str, str], object] = {}
+        self.parsed = parsed
         self._conditions: dict[int, Expr] = {}  # id of a Ternary node -> its condition
         self.previous = None  # sensor name -> Expr of its previous sample, in constraints
         self.ports_of: Instance | None = None  # the leaf whose `port.x` a model script reads
@@ -401,13 +401,7 @@ class ScriptCompiler:
 
     # ---- expressions
     def parse(self, text: str, where: Location | None, statements: bool):
-        key = (text, "program" if statements else "expression")
-        tree = self._parsed.get(key)
-        if tree is None:
-            tree = (parse_script(text, where, Dialect.SPEC) if statements
-                    else parse_expression(text, where, Dialect.SPEC))
-            self._parsed[key] = tree
-        return tree
+        return self.parsed.parse(text, where, statements)
 
     def run(self, scope: int, text: str, g: Expr, where: Location | None):
         """Run a script of the tree under `g`; returns the value of its last statement."""

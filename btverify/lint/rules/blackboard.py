@@ -4,7 +4,7 @@ Works on the instantiated tree (`btverify.expand`), so that each key is resolved
 blackboard it lives in: through SubTree remappings (`port="{parent_key}"`, `_autoremap`,
 v3 `__shared_blackboard`) up to the scope that owns it, `@key` to the root.
 
-Reads: `{key}` values of input ports, keys named in scripts (`btverify.lint.scripts`).
+Reads: `{key}` values of input ports, keys named in scripts (`btverify.lint.scripts`, `btverify.script.sites`).
 Writes: `{key}` values of output and inout ports, SetBlackboard's `output_key`, script
 assignments, literal SubTree remappings (`port="42"` sets the child's entry), and the
 spec's initial blackboard, and in a Nav2 tree the entries bt_navigator sets
@@ -28,7 +28,8 @@ from btverify.lint.context import LintContext, is_subtree
 from btverify.lint.filled_ports import NAVIGATOR_ENTRIES, nav2_nodes
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.outcomes import canonical_id
-from btverify.lint.scripts import names, parse, scripts_of
+from btverify.lint.scripts import names, parse
+from btverify.script.sites import scripts_of
 from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptSyntaxError
 

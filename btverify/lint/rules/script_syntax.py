@@ -8,7 +8,8 @@ from typing import Iterator
 from btverify.lint.context import LintContext
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.outcomes import canonical_id
-from btverify.lint.scripts import parse, scripts_of
+from btverify.lint.scripts import parse
+from btverify.script.sites import scripts_of
 from btverify.script.errors import ScriptSyntaxError
 
 SCRIPT_SYNTAX = Rule("script-syntax", "script that does not parse", "error")
