@@ -100,14 +100,27 @@ class Node:
 
 
 @dataclass(frozen=True, slots=True)
-class PortModel:
-    """A port declared in a `<TreeNodesModel>` (or a SubTree's model)."""
+class PortDeclaration:
+    """A port a node type declares, whoever declares it: a `<TreeNodesModel>` (or a
+    SubTree's model), a node kind's `providedPorts()` in the registry (`btverify.nodes`),
+    a spec's `behaves_as` node (its target's ports under its own names).
+
+    `direction` is "input", "output" or "inout"; `type` the C++ type (None: untyped);
+    `default` the default value as a string (None: none). `required` and `filled` are
+    what the registry knows and a model does not say (False there): `required`, an input
+    the node's `tick()` cannot do without (BT.CPP has no such flag; ports a node reads
+    only if present are not required); `filled`, a port the application fills when the
+    tree leaves it out (Nav2 reads `goal`, `server_timeout`, frames... from its
+    parameters or bt_navigator's blackboard), so leaving it out is not a mistake.
+    """
 
     name: str
-    direction: str  # "input" | "output" | "inout"
+    direction: str
     type: str | None = None
     default: str | None = None
     description: str | None = None
+    required: bool = False
+    filled: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,7 +129,7 @@ class NodeModel:
 
     id: str
     kind: NodeKind
-    ports: tuple[PortModel, ...]
+    ports: tuple[PortDeclaration, ...]
     location: Location
 
 

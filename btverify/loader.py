@@ -40,7 +40,7 @@ from lxml import etree
 
 from btverify import catalogue
 from btverify.document import (CONDITION_ATTRIBUTES, Document, Location, Node, NodeKind,
-                               NodeModel, Note, PortModel, TreeDef)
+                               NodeModel, Note, PortDeclaration, TreeDef)
 from btverify.errors import InputError
 from btverify.project import TreeSources, settings_for
 from btverify.xmlsafe import ParsedXml, parse_file
@@ -355,9 +355,9 @@ class _Loader:
                     raise InputError(f"<{port.tag}> of model \"{model_id}\" has no name",
                                      parsed.location(port), rule="xml-structure")
                 text = (port.text or "").strip() or None
-                ports.append(PortModel(name=name, direction=direction, type=port.get("type"),
-                                       default=port.get("default"),
-                                       description=port.get("description") or text))
+                ports.append(PortDeclaration(name=name, direction=direction,
+                                             type=port.get("type"), default=port.get("default"),
+                                             description=port.get("description") or text))
             self.models[model_id] = NodeModel(model_id, kind, tuple(ports), where)
 
 

@@ -25,16 +25,17 @@ from __future__ import annotations
 
 from btverify.nodes import btcpp
 from btverify.nodes.registry import FORMAT_VERSIONS, builtin, builtins
-from btverify.nodes.types import NodeType, PortSpec
+from btverify.document import PortDeclaration
+from btverify.nodes.types import NodeType
 
 BuiltinSpec = NodeType
 """A builtin is the registry's record of its kind."""
 
-__all__ = ["FORMAT_VERSIONS", "BuiltinSpec", "PortSpec", "builtin", "builtins", "port",
+__all__ = ["FORMAT_VERSIONS", "BuiltinSpec", "builtin", "builtins", "port",
            "replacement", "renamed_port"]
 
 
-def port(spec: NodeType, name: str) -> PortSpec | None:
+def port(spec: NodeType, name: str) -> PortDeclaration | None:
     """The port `name` of `spec`, or None if it declares no such port."""
     return spec.port(name)
 

@@ -15,11 +15,11 @@ from typing import Mapping
 
 from btverify import nodes
 from btverify.convert import checked_at_creation
-from btverify.document import Document, NodeKind
+from btverify.document import Document, NodeKind, PortDeclaration
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import CreationError, EngineError
 from btverify.executor.leaves import LeafFactory
-from btverify.executor.node import NodeContext, PortInfo, TreeNode
+from btverify.executor.node import NodeContext, TreeNode
 from btverify.executor.registry import BUILTIN_NODES
 from btverify.executor.runtime import Runtime
 from btverify.executor.types import (
@@ -29,16 +29,15 @@ from btverify.instance import Instance, InstanceTree
 from btverify.pointer import remapped_key, skips_creation_check
 
 
-def manifest_of(document: Document, instance: Instance) -> Mapping[str, PortInfo] | None:
+def manifest_of(document: Document,
+                instance: Instance) -> Mapping[str, PortDeclaration] | None:
     """The ports BT.CPP knows for this node, or None (custom node without a model)."""
     spec = _node_type(document, instance)
     if spec is not None and instance.kind is not NodeKind.SUBTREE:
-        return {port.name: PortInfo(port.direction, port.type, port.default)
-                for port in spec.ports}
+        return {port.name: port for port in spec.ports}
     model = document.models.get(instance.id)
     if model is not None and instance.kind is not NodeKind.SUBTREE:
-        return {port.name: PortInfo(port.direction, port.type, port.default)
-                for port in model.ports}
+        return {port.name: port for port in model.ports}
     return None
 
 
@@ -135,7 +134,7 @@ class TreeBuilder:
         return instance.id in BUILTIN_NODES or instance.id in self.tree.document.models
 
     @staticmethod
-    def check_ports(instance: Instance, manifest: Mapping[str, PortInfo]) -> None:
+    def check_ports(instance: Instance, manifest: Mapping[str, PortDeclaration]) -> None:
         """Every XML port is in the manifest, and a literal of a strongly typed port
         converts to its type (`convertFromString`, as `createNodeFromXML` tries it)."""
         for name, raw in instance.node.ports:
@@ -157,7 +156,7 @@ class TreeBuilder:
                     path=instance.path, location=instance.node.location) from None
 
     @staticmethod
-    def declare_entries(ports: Mapping[str, str], manifest: Mapping[str, PortInfo],
+    def declare_entries(ports: Mapping[str, str], manifest: Mapping[str, PortDeclaration],
                         blackboard: Blackboard) -> None:
         for name, raw in ports.items():
             key = remapped_key(name, raw)

@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from btverify.document import Location
+from btverify.document import Location, PortDeclaration
 from btverify.executor.blackboard import Blackboard
 from btverify.executor.errors import EngineError, TickError, logic_error, runtime_error
 from btverify.executor.events import StatusChange
@@ -31,15 +31,6 @@ from btverify.script.values import EMPTY
 PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
 
 
-@dataclass(frozen=True)
-class PortInfo:
-    """A port of a node's manifest: direction, C++ type (None: any), default string."""
-
-    direction: str
-    type: str | None = None
-    default: str | None = None
-
-
 @dataclass
 class NodeContext:
     """What the builder gives a node: the shared runtime, its blackboard scope, its raw
@@ -48,7 +39,7 @@ class NodeContext:
     runtime: Runtime
     blackboard: Blackboard
     ports: Mapping[str, str] = field(default_factory=dict)
-    manifest: Mapping[str, PortInfo] | None = None
+    manifest: Mapping[str, PortDeclaration] | None = None
 
 
 class PortError(Exception):
@@ -160,7 +151,7 @@ class TreeNode:
 
     # --- ports ----------------------------------------------------------------------
 
-    def _port_info(self, name: str) -> PortInfo | None:
+    def _port_info(self, name: str) -> PortDeclaration | None:
         return (self.manifest or {}).get(name)
 
     def raw_port(self, name: str) -> str | None:

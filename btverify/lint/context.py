@@ -11,12 +11,13 @@ that need its declaration say nothing about it.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Iterator
 
 from btverify import nodes
-from btverify.document import Document, Node, NodeKind, TreeDef
+from btverify.document import Document, Node, NodeKind, PortDeclaration, TreeDef
 from btverify.spec.model import Environment
 
 
@@ -24,15 +25,9 @@ _LEAF_MODEL_KINDS = {"condition": NodeKind.CONDITION, "sync_action": NodeKind.AC
                      "async_action": NodeKind.ACTION}
 
 
-@dataclass(frozen=True, slots=True)
-class DeclaredPort:
-    """A port as a declaration states it, whatever the declaration's origin."""
-
-    name: str
-    direction: str  # "input" | "output" | "inout"
-    type: str | None
-    default: str | None
-    required: bool | None = None  # None: an input without a default is required
+REGISTRY_ORIGINS = frozenset({"builtin", "pack", "spec node"})
+"""Origins of declarations whose ports say `required` and `filled`: the registry's (and
+a spec node's, which are its target's); a model's ports do not say."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,12 +41,12 @@ class Declaration:
     id: str
     kind: NodeKind
     origin: str
-    ports: tuple[DeclaredPort, ...] | None
+    ports: tuple[PortDeclaration, ...] | None
     min_children: int
     max_children: int | None
     builtin: nodes.NodeType | None = None
 
-    def port(self, name: str) -> DeclaredPort | None:
+    def port(self, name: str) -> PortDeclaration | None:
         for candidate in self.ports or ():
             if candidate.name == name:
                 return candidate
@@ -116,15 +111,13 @@ class LintContext:
             low, high = _children_for(model.kind)
             table[model.id] = Declaration(
                 id=model.id, kind=model.kind, origin="TreeNodesModel",
-                ports=tuple(DeclaredPort(p.name, p.direction, p.type, p.default)
-                            for p in model.ports),
+                ports=model.ports,
                 min_children=low, max_children=high)
         for spec in self._registry_types():
             table[spec.id] = Declaration(
                 id=spec.id, kind=spec.kind,
                 origin="builtin" if spec.id in nodes.builtins(self.version) else "pack",
-                ports=tuple(DeclaredPort(p.name, p.direction, p.type, p.default)
-                            for p in spec.ports),
+                ports=spec.ports,
                 min_children=spec.min_children, max_children=spec.max_children,
                 builtin=spec)
         table.update(self._spec_nodes())
@@ -141,8 +134,8 @@ class LintContext:
             theirs = {target_port: mine for mine, target_port in entry.ports.items()}
             found[entry.node_id] = Declaration(
                 id=entry.node_id, kind=target.kind, origin="spec node",
-                ports=tuple(DeclaredPort(theirs.get(p.name, p.name), p.direction, p.type,
-                                         p.default, p.required) for p in target.ports),
+                ports=tuple(dataclasses.replace(p, name=theirs.get(p.name, p.name))
+                            for p in target.ports),
                 min_children=target.min_children, max_children=target.max_children)
         return found
 

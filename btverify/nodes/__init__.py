@@ -12,8 +12,8 @@ from btverify.nodes.registry import (
     PACKS, behaviour_names, behaviour_target, behaviour_targets, builtin, builtins,
     engine_type, extension_packs, pack, resolve,
 )
-from btverify.nodes.types import Implementation, NodeType, PortSpec, Skipping
+from btverify.nodes.types import Implementation, NodeType, Skipping
 
-__all__ = ["PACKS", "Implementation", "NodeType", "PortSpec", "Skipping",
+__all__ = ["PACKS", "Implementation", "NodeType", "Skipping",
            "behaviour_names", "behaviour_target", "behaviour_targets", "builtin",
            "builtins", "engine_type", "extension_packs", "pack", "resolve"]

@@ -19,7 +19,8 @@ from typing import Mapping
 
 from btverify.document import NodeKind
 from btverify.nodes import outcomes as o
-from btverify.nodes.types import Implementation, NodeType, PortSpec, Skipping
+from btverify.document import PortDeclaration
+from btverify.nodes.types import Implementation, NodeType, Skipping
 
 _X = "btverify.executor."
 _C = "btverify.compiler."
@@ -135,12 +136,12 @@ def data(version: int) -> dict:
     return json.loads(text)
 
 
-def _port(entry: dict) -> PortSpec:
+def _port(entry: dict) -> PortDeclaration:
     required = (entry["direction"] in ("input", "inout") and "default" not in entry
                 and not entry.get("optional", False))
-    return PortSpec(name=entry["name"], direction=entry["direction"], type=entry.get("type"),
-                    default=entry.get("default"), description=entry.get("description", ""),
-                    required=required)
+    return PortDeclaration(name=entry["name"], direction=entry["direction"],
+                           type=entry.get("type"), default=entry.get("default"),
+                           description=entry.get("description", ""), required=required)
 
 
 @cache

@@ -24,9 +24,9 @@ from functools import cache
 from types import MappingProxyType
 from typing import Mapping
 
-from btverify.document import NodeKind
+from btverify.document import NodeKind, PortDeclaration
 from btverify.nodes import outcomes as o
-from btverify.nodes.types import Implementation, NodeType, PortSpec, Skipping
+from btverify.nodes.types import Implementation, NodeType, Skipping
 
 _PLUGINS = "nav2_behavior_tree/plugins/"
 
@@ -49,43 +49,43 @@ def _entry(node_id: str, kind: NodeKind, file: str, module: str, executor: str,
 
 _CONTROL, _DECORATOR = NodeKind.CONTROL, NodeKind.DECORATOR
 
-_RETRIES = PortSpec("number_of_retries", "input", "int", "1", "Number of retries")
-_WRAP = PortSpec("wrap_around", "input", "bool", "false",
-                 "Enable wrap-around to first child after last child fails")
-_CHILD_INDEX = PortSpec("current_child_idx", "inout", "int", None,
-                        "The index of the current child")
-_HZ = PortSpec("hz", "input", "double", "10.0", "Rate")
-_PAUSE_RESUME = (PortSpec("pause_service_name", "input", "std::string", None,
-                          "Name of the service to pause"),
-                 PortSpec("resume_service_name", "input", "std::string", None,
-                          "Name of the service to resume"))
-_GOALS = (PortSpec("goals", "input", "nav_msgs::msg::Goals", None,
-                   "Vector of navigation goals", filled=True),
-          PortSpec("goal", "input", "geometry_msgs::msg::PoseStamped", None,
-                   "Navigation goal", filled=True))
-_DISTANCE = (PortSpec("distance", "input", "double", "1.0", "Distance"),
-             PortSpec("global_frame", "input", "std::string", None, "Global frame",
-                      filled=True),
-             PortSpec("robot_base_frame", "input", "std::string", None, "Robot base frame",
-                      filled=True))
-_SPEED = (PortSpec("min_rate", "input", "double", "0.1", "Minimum rate"),
-          PortSpec("max_rate", "input", "double", "1.0", "Maximum rate"),
-          PortSpec("min_speed", "input", "double", "0.0", "Minimum speed"),
-          PortSpec("max_speed", "input", "double", "0.5", "Maximum speed")) + _GOALS
-_APPROACH = (PortSpec("path", "input", "nav_msgs::msg::Path", None, "Planned Path"),
-             PortSpec("prox_len", "input", "double", "3.0",
-                      "Proximity length (m) for the path to be longer on approach"),
-             PortSpec("length_factor", "input", "double", "2.0",
-                      "Length multiplication factor to check if the path is significantly "
-                      "longer"))
-_GOAL_IN = PortSpec("input_goal", "input", "geometry_msgs::msg::PoseStamped", None,
-                    "Original Goal")
-_GOAL_OUT = PortSpec("output_goal", "output", "geometry_msgs::msg::PoseStamped", None,
-                     "Received Goal by subscription")
-_UPDATER = (_GOAL_IN, PortSpec("input_goals", "input", "nav_msgs::msg::Goals", None,
-                               "Original Goals"),
-            _GOAL_OUT, PortSpec("output_goals", "output", "nav_msgs::msg::Goals", None,
-                                "Received Goals by subscription"))
+_RETRIES = PortDeclaration("number_of_retries", "input", "int", "1", "Number of retries")
+_WRAP = PortDeclaration("wrap_around", "input", "bool", "false",
+                        "Enable wrap-around to first child after last child fails")
+_CHILD_INDEX = PortDeclaration("current_child_idx", "inout", "int", None,
+                               "The index of the current child")
+_HZ = PortDeclaration("hz", "input", "double", "10.0", "Rate")
+_PAUSE_RESUME = (PortDeclaration("pause_service_name", "input", "std::string", None,
+                                 "Name of the service to pause"),
+                 PortDeclaration("resume_service_name", "input", "std::string", None,
+                                 "Name of the service to resume"))
+_GOALS = (PortDeclaration("goals", "input", "nav_msgs::msg::Goals", None,
+                          "Vector of navigation goals", filled=True),
+          PortDeclaration("goal", "input", "geometry_msgs::msg::PoseStamped", None,
+                          "Navigation goal", filled=True))
+_DISTANCE = (PortDeclaration("distance", "input", "double", "1.0", "Distance"),
+             PortDeclaration("global_frame", "input", "std::string", None, "Global frame",
+                             filled=True),
+             PortDeclaration("robot_base_frame", "input", "std::string", None,
+                             "Robot base frame", filled=True))
+_SPEED = (PortDeclaration("min_rate", "input", "double", "0.1", "Minimum rate"),
+          PortDeclaration("max_rate", "input", "double", "1.0", "Maximum rate"),
+          PortDeclaration("min_speed", "input", "double", "0.0", "Minimum speed"),
+          PortDeclaration("max_speed", "input", "double", "0.5", "Maximum speed")) + _GOALS
+_APPROACH = (PortDeclaration("path", "input", "nav_msgs::msg::Path", None, "Planned Path"),
+             PortDeclaration("prox_len", "input", "double", "3.0",
+                             "Proximity length (m) for the path to be longer on approach"),
+             PortDeclaration("length_factor", "input", "double", "2.0",
+                             "Length multiplication factor to check if the path is "
+                             "significantly longer"))
+_GOAL_IN = PortDeclaration("input_goal", "input", "geometry_msgs::msg::PoseStamped", None,
+                           "Original Goal")
+_GOAL_OUT = PortDeclaration("output_goal", "output", "geometry_msgs::msg::PoseStamped", None,
+                            "Received Goal by subscription")
+_UPDATER = (_GOAL_IN, PortDeclaration("input_goals", "input", "nav_msgs::msg::Goals", None,
+                                      "Original Goals"),
+            _GOAL_OUT, PortDeclaration("output_goals", "output", "nav_msgs::msg::Goals", None,
+                                       "Received Goals by subscription"))
 
 _MAIN = (
     _entry("PipelineSequence", _CONTROL, "control/pipeline_sequence.cpp",

@@ -1,4 +1,4 @@
-"""The record of one node kind: `NodeType`, with its ports (`PortSpec`), where its two
+"""The record of one node kind: `NodeType`, with its ports (`PortDeclaration`), where its two
 implementations live (`Implementation`), and when it may return SKIPPED (`Skipping`).
 
 A `NodeType` is immutable and complete: its registration ID and kind, its ports with
@@ -16,32 +16,10 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Callable
 
-from btverify.document import NodeKind
+from btverify.document import NodeKind, PortDeclaration
 
 StatusSet = frozenset
 """A set of the statuses "SUCCESS", "FAILURE", "RUNNING", "SKIPPED"."""
-
-
-@dataclass(frozen=True)
-class PortSpec:
-    """A port a node kind declares in `providedPorts()`.
-
-    `direction` is "input", "output" or "inout"; `type` is the C++ type (None when the
-    port is untyped); `default` is the default value as a string, None when there is
-    none. `required`: an input or inout port with no default that the node's `tick()`
-    cannot do without (BT.CPP has no such flag; ports a node reads only if present are
-    not required). `filled`: a port the application fills when the tree leaves it out
-    (Nav2 reads `goal`, `server_timeout`, frames... from its parameters or from
-    bt_navigator's blackboard), so leaving it out is not a mistake.
-    """
-
-    name: str
-    direction: str
-    type: str | None
-    default: str | None
-    description: str
-    required: bool = False
-    filled: bool = False
 
 
 @dataclass(frozen=True)
@@ -90,7 +68,7 @@ class NodeType:
 
     id: str
     kind: NodeKind
-    ports: tuple[PortSpec, ...]
+    ports: tuple[PortDeclaration, ...]
     min_children: int
     max_children: int | None
     source: str
@@ -105,7 +83,7 @@ class NodeType:
     replaced_by: str | None = None
     unsupported: str = ""
 
-    def port(self, name: str) -> PortSpec | None:
+    def port(self, name: str) -> PortDeclaration | None:
         for candidate in self.ports:
             if candidate.name == name:
                 return candidate

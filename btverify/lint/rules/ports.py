@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Iterator
 
 from btverify import catalogue
-from btverify.lint.context import LintContext, is_subtree, registration_id
+from btverify.lint.context import REGISTRY_ORIGINS, LintContext, is_subtree, registration_id
 from btverify.lint.filled_ports import filled_by_nav2
 from btverify.lint.finding import Finding, Rule
 from btverify.lint.values import conversion_error
@@ -57,14 +57,12 @@ def check(context: LintContext) -> Iterator[Finding]:
 
 
 def _required(declaration, declared) -> bool:
-    """A port the node cannot do without: a builtin's required port, a port without a
-    default of another declaration, unless the application fills it (a pack port marked
-    `filled`, a port Nav2 fills, `btverify.lint.filled_ports`)."""
-    if declared.required is not None:
-        return declared.required
-    if declaration.builtin is not None:
-        spec_port = catalogue.port(declaration.builtin, declared.name)
-        return spec_port is not None and spec_port.required and not spec_port.filled
+    """A port the node cannot do without: what the registry says of a builtin's or a
+    pack node's port (and of a spec node's, its target's), else an input without a
+    default of a model; unless the application fills it (a pack port marked `filled`,
+    a port Nav2 fills, `btverify.lint.filled_ports`)."""
+    if declaration.origin in REGISTRY_ORIGINS:
+        return declared.required and not declared.filled
     return (declared.direction == "input" and declared.default is None
             and not filled_by_nav2(declaration.id, declared.name))
 
