@@ -157,7 +157,7 @@ def test_optional_ports_are_not_required(tmp_path):
 
 @pytest.mark.parametrize("inner, problem", [
     ('<Repeat num_cycles="three"><AlwaysSuccess/></Repeat>', "not an integer"),
-    ('<Repeat num_cycles="2.5"><AlwaysSuccess/></Repeat>', "not an integer"),
+    ('<Repeat num_cycles="+2"><AlwaysSuccess/></Repeat>', "not an integer"),
     ('<Delay delay_msec="-5"><AlwaysSuccess/></Delay>', "out of range"),
     ('<RunOnce then_skip="yes"><AlwaysSuccess/></RunOnce>', "not a bool"),
     ('<Precondition if="true" else="DONE"><AlwaysSuccess/></Precondition>',
