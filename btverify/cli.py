@@ -212,37 +212,69 @@ def _child_code(status: int) -> int:
     return EXIT_INTERNAL_ERROR
 
 
+class _Command:
+    """The command, run in the worker thread, and the exit code it answers. A limit or
+    an interrupt is raised in the worker (`interrupt`) only while the command has not
+    answered, so that none arrives after it, outside every handler (a traceback)."""
+
+    def __init__(self, args: argparse.Namespace):
+        self.args = args
+        self.code: int | None = None
+        self._lock = threading.Lock()
+        self._answered = False
+
+    def __call__(self) -> None:
+        code = None
+        try:
+            code = _run(self.args)
+            with self._lock:
+                self._answered = True
+        except LimitReached as reached:  # it arrived between `_run`'s handlers and here
+            if code is None:
+                print(f"btverify: UNKNOWN: {reached}", file=sys.stderr)
+                code = EXIT_INCONCLUSIVE
+        except KeyboardInterrupt:
+            code = EXIT_INTERRUPTED if code is None else code
+        self.code = code
+
+    def interrupt(self, worker: threading.Thread, exception: type[BaseException],
+                  arguments: tuple) -> None:
+        with self._lock:
+            if not self._answered:
+                _raise_in(worker, exception, arguments)
+
+
 def _supervise(args: argparse.Namespace, budget: Budget, standalone: bool) -> int:
-    outcome: list[int] = []
+    command = _Command(args)
     previous_limit = sys.getrecursionlimit()
     previous_stack = threading.stack_size(STACK_BYTES)
     if standalone:
         budget.cap_address_space(reserved=STACK_BYTES)
     try:
         sys.setrecursionlimit(max(previous_limit, RECURSION_LIMIT))
-        worker = threading.Thread(target=lambda: outcome.append(_run(args)),
-                                  name="btverify", daemon=True)
+        worker = threading.Thread(target=command, name="btverify", daemon=True)
         worker.start()
         try:
-            _watch(worker, budget, standalone)
+            _watch(command, worker, budget, standalone)
         except KeyboardInterrupt:
-            _stop(worker, KeyboardInterrupt, standalone, "btverify: interrupted",
+            _stop(command, worker, KeyboardInterrupt, standalone, "btverify: interrupted",
                   EXIT_INTERRUPTED)
             print("btverify: interrupted", file=sys.stderr)
             return EXIT_INTERRUPTED
     finally:
         threading.stack_size(previous_stack)
         sys.setrecursionlimit(previous_limit)
-    return outcome[0] if outcome else EXIT_INTERNAL_ERROR
+    return command.code if command.code is not None else EXIT_INTERNAL_ERROR
 
 
-def _watch(worker: threading.Thread, budget: Budget, standalone: bool) -> None:
+def _watch(command: _Command, worker: threading.Thread, budget: Budget,
+           standalone: bool) -> None:
     """Wait for the worker; raise `LimitReached` in it once a limit is passed."""
     while worker.is_alive():
         worker.join(WATCH_EVERY_S)
         limit = _passed(budget) if worker.is_alive() else None
         if limit is not None:
-            _stop(worker, LimitReached, standalone,
+            _stop(command, worker, LimitReached, standalone,
                   f"btverify: UNKNOWN: {limit} reached while {budget.current}",
                   EXIT_INCONCLUSIVE, (limit, budget.current))
             return
@@ -257,11 +289,11 @@ def _passed(budget: Budget) -> str | None:
     return limit if limit == budget.memory_limit() else None
 
 
-def _stop(worker: threading.Thread, exception: type[BaseException], standalone: bool,
-          message: str, code: int, arguments: tuple = ()) -> None:
+def _stop(command: _Command, worker: threading.Thread, exception: type[BaseException],
+          standalone: bool, message: str, code: int, arguments: tuple = ()) -> None:
     """Raise `exception` in the worker and wait for it to unwind; a worker that does not
     (it is inside a long C call) ends the process when it is the command's own."""
-    _raise_in(worker, exception, arguments)
+    command.interrupt(worker, exception, arguments)
     worker.join(STOP_GRACE_S)
     if worker.is_alive() and standalone:
         print(printable(message), file=sys.__stderr__, flush=True)

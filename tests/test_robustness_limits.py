@@ -4,6 +4,8 @@ UNKNOWN naming the stage, outputs that would block are refused before any work, 
 what is printed cannot drive the terminal."""
 
 import os
+import sys
+import threading
 
 import pytest
 
@@ -110,3 +112,33 @@ def test_an_escape_in_an_option_is_printed_escaped(tmp_path, capsys):
                  "--property", "\x1b[2J"])
     captured = capsys.readouterr()
     assert code == 2 and "\x1b" not in captured.err and "\\x1b[2J" in captured.err
+
+
+def test_a_limit_arriving_after_the_command_answered_is_no_traceback(monkeypatch, capsys):
+    """The watcher raises a limit in the worker thread; when it lands just after the
+    command's own handlers (the command had answered: an input error printed, say), the
+    run still ends with one exit code and no traceback of the thread."""
+    import btverify.cli as cli
+
+    def answered_then_stopped(args):
+        print("t.xml:1:1: error: too deep", file=sys.stderr)
+        raise LimitReached("time limit of 10 s", "starting")
+
+    monkeypatch.setattr(cli, "_run", answered_then_stopped)
+    code = main(["tree", "t.xml"])
+    err = capsys.readouterr().err
+    assert code == 3
+    assert "Traceback" not in err and "Exception in thread" not in err
+    assert "UNKNOWN: time limit of 10 s reached while starting" in err
+
+
+def test_no_limit_is_raised_in_a_command_that_has_answered(monkeypatch):
+    import btverify.cli as cli
+
+    raised = []
+    monkeypatch.setattr(cli, "_raise_in", lambda *arguments: raised.append(arguments))
+    monkeypatch.setattr(cli, "_run", lambda args: 0)
+    command = cli._Command(None)
+    command()
+    command.interrupt(threading.current_thread(), LimitReached, ("time limit", "x"))
+    assert command.code == 0 and raised == []
