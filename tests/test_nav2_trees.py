@@ -33,7 +33,7 @@ OTHER_SPECS = {name: SPEC.with_name(f"{name}.toml") for name in (
     "follow_point", "follow_point_humble", "goal_patience", "bounds_check", "docking",
     "through_poses_humble")}
 WITH_MUTANTS = ("goal_patience", "bounds_check", "docking", "follow_point",
-                "through_poses_humble")
+                "follow_point_humble", "through_poses_humble")
 
 
 def tree_of(spec: pathlib.Path) -> pathlib.Path:
@@ -57,8 +57,9 @@ def test_every_property_holds_on_nav2s_tree_and_not_vacuously(tree, spec):
     assert not [note for note in report.notes if "vacuity not decided" in note.message]
 
 
-@pytest.mark.parametrize("spec", [SPEC, CONSISTENT_SPEC, *(
-    OTHER_SPECS[name] for name in WITH_MUTANTS)], ids=["main", "consistent", *WITH_MUTANTS])
+@pytest.mark.parametrize("spec", [SPEC, HUMBLE_SPEC, CONSISTENT_SPEC, CONSISTENT_HUMBLE_SPEC, *(
+    OTHER_SPECS[name] for name in WITH_MUTANTS)],
+    ids=["main", "humble", "consistent", "consistent-humble", *WITH_MUTANTS])
 def test_every_property_is_the_catch_of_a_mutant(spec):
     caught = {entry["property"] for entry in MUTANTS.values()
               if ROOT / entry["spec"] == spec}

@@ -1,0 +1,24 @@
+<!-- Mutant of trees/nav2/follow_point_humble.xml: KeepRunningUntilFailure (FollowPath) before the planner in the PipelineSequence: the robot drives before any path exists, and the planner is never reached while FollowPath keeps running. -->
+<!-- Copied verbatim from ros-navigation/navigation2 (Apache-2.0), nav2_bt_navigator/behavior_trees/follow_point.xml at commit 3c3db59d6969d8ecee8e68468693d006397f4a0c. -->
+
+<!--
+  This Behavior Tree follows a dynamic pose to a certain distance
+-->
+
+<root main_tree_to_execute="MainTree">
+  <BehaviorTree ID="MainTree">
+    <PipelineSequence name="NavigateWithReplanning">
+      <KeepRunningUntilFailure>
+        <FollowPath path="{truncated_path}" controller_id="FollowPath"/>
+      </KeepRunningUntilFailure>
+      <RateController hz="1.0">
+        <Sequence>
+          <GoalUpdater input_goal="{goal}" output_goal="{updated_goal}">
+            <ComputePathToPose goal="{updated_goal}" path="{path}" planner_id="GridBased"/>
+          </GoalUpdater>
+         <TruncatePath distance="1.0" input_path="{path}" output_path="{truncated_path}"/>
+        </Sequence>
+      </RateController>
+    </PipelineSequence>
+  </BehaviorTree>
+</root>
