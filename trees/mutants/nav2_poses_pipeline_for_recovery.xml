@@ -1,4 +1,4 @@
-<!-- Mutant of trees/nav2/navigate_through_poses_w_replanning_and_recovery_humble.xml: a Parallel where the outer RecoveryNode belongs: the recovery behaviours run beside the navigation instead of after its failure. -->
+<!-- Mutant of trees/nav2/navigate_through_poses_w_replanning_and_recovery_humble.xml: a PipelineSequence where the outer RecoveryNode belongs: the recovery behaviours run after the navigation succeeds instead of after it fails, and the PipelineSequence ticks the navigation again, which drives off, while a recovery still runs. -->
 <!-- Copied verbatim from ros-navigation/navigation2 (Apache-2.0), nav2_bt_navigator/behavior_trees/navigate_through_poses_w_replanning_and_recovery.xml at commit 3c3db59d6969d8ecee8e68468693d006397f4a0c. -->
 
 
@@ -8,7 +8,7 @@
 -->
 <root main_tree_to_execute="MainTree">
   <BehaviorTree ID="MainTree">
-    <Parallel success_count="1" failure_count="2" name="NavigateRecovery">
+    <PipelineSequence name="NavigateRecovery">
       <PipelineSequence name="NavigateWithReplanning">
         <RateController hz="0.333">
           <RecoveryNode number_of_retries="1" name="ComputePathThroughPoses">
@@ -36,6 +36,6 @@
           <BackUp backup_dist="0.30" backup_speed="0.05"/>
         </RoundRobin>
       </ReactiveFallback>
-    </Parallel>
+    </PipelineSequence>
   </BehaviorTree>
 </root>
