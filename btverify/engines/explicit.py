@@ -45,6 +45,7 @@ from btverify.ir.codegen import (
     DeadlineReached, compile_on_demand, compile_system, decode, state_bytes, unpack,
 )
 from btverify.ir.coi import Slice, cone_of_influence
+from btverify.ir.image import compile_image
 from btverify.ir.expr import Expr, evaluate_all, free_vars, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
@@ -277,16 +278,21 @@ class _CoreSuccessors(_Core):
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
         system = self.system
+        self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
+        self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
+        self.cached = 0
+        self.deadline: float | None = None
+        import os
+        self.layered = os.environ.get("BTV_LAYERED") == "1"
+        if self.layered:
+            self.compiled = compile_image(system)
+            return
         self._order = _sensors_last(system)
         if self._order is not None:
             system = TransitionSystem(
                 system.manager, system.state_vars, tuple(system.inputs[k] for k in self._order),
                 system.init, system.next, system.input_constraint)
         self.compiled = compile_system(system)
-        self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
-        self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
-        self.cached = 0
-        self.deadline: float | None = None
 
     def successors(self, state: bytes) -> list[tuple[bytes, tuple]]:
         known = self.known.get(state)
@@ -295,7 +301,9 @@ class _CoreSuccessors(_Core):
         distinct: dict[bytes, tuple[bytes, tuple]] = {}
         compiled = self.compiled
         found = compiled.successors(state + self._pad, compiled.limits, self.deadline)
-        if self._order is not None:
+        if self.layered:
+            found = [(t, codes) for t, _, codes in found]
+        elif self._order is not None:
             found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
         else:
