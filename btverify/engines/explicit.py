@@ -42,7 +42,8 @@ from btverify.engines import (
 from btverify.engines.rebuild import RebuildTimeout, SliceMove, rebuild
 from btverify.errors import InternalError
 from btverify.ir.codegen import (
-    DeadlineReached, compile_on_demand, compile_system, decode, state_bytes, unpack,
+    CompiledSystem, DeadlineReached, TooManyPaths, compile_on_demand, compile_system, decode,
+    state_bytes, unpack,
 )
 from btverify.ir.coi import Slice, cone_of_influence
 from btverify.ir.image import compile_image
@@ -273,50 +274,61 @@ class _OnDemand:
 class _CoreSuccessors(_Core):
     """A `_Core` with the generated enumeration of its slice's successors, and the
     distinct successors (next drivers and outputs, input codes) of the states expanded
-    so far, kept for the session's next query over the same slice."""
+    so far, kept for the session's next query over the same slice. Once one state has
+    `_LAYERED_FROM` input valuations, every state's successors come from the slice's
+    layered image (`btverify.ir.image`) instead: the same list, without walking every
+    valuation."""
 
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
         system = self.system
-        self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
-        self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
-        self.cached = 0
-        self.deadline: float | None = None
-        import os
-        self.layered = os.environ.get("BTV_LAYERED") == "1"
-        if self.layered:
-            self.compiled = compile_image(system)
-            return
         self._order = _sensors_last(system)
         if self._order is not None:
             system = TransitionSystem(
                 system.manager, system.state_vars, tuple(system.inputs[k] for k in self._order),
                 system.init, system.next, system.input_constraint)
         self.compiled = compile_system(system)
+        self.layers: CompiledSystem | None = None
+        self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
+        self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
+        self.cached = 0
+        self.deadline: float | None = None
 
     def successors(self, state: bytes) -> list[tuple[bytes, tuple]]:
         known = self.known.get(state)
         if known is not None:
             return known
-        distinct: dict[bytes, tuple[bytes, tuple]] = {}
-        compiled = self.compiled
-        found = compiled.successors(state + self._pad, compiled.limits, self.deadline)
-        if self.layered:
-            found = [(t, codes) for t, _, codes in found]
-        elif self._order is not None:
-            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
-                           key=_by_codes)
-        else:
-            found = [(t, codes) for t, _, codes, _ in found]
-        for t, codes in found:
-            if t not in distinct:
-                distinct[t] = (t, codes)
-        known = list(distinct.values())
+        if self.layers is None:
+            try:
+                known = self._enumerated(state)
+            except TooManyPaths:
+                self.layers = compile_image(self.system)
+        if self.layers is not None:
+            layers = self.layers
+            known = [(t, codes) for t, _, codes in
+                     layers.successors(state + self._pad, layers.limits, self.deadline)]
         if self.cached < _CACHED_TRANSITIONS:
             self.known[state] = known
             self.cached += len(known)
         return known
 
+    def _enumerated(self, state: bytes) -> list[tuple[bytes, tuple]]:
+        """The distinct successors of `state` by the enumeration, each with its first
+        input valuation in the slice's order; `TooManyPaths` past `_LAYERED_FROM`
+        valuations."""
+        compiled = self.compiled
+        found = compiled.successors(state + self._pad, compiled.limits, self.deadline,
+                                    _LAYERED_FROM)
+        if self._order is not None:
+            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
+                           key=_by_codes)
+        else:
+            found = [(t, codes) for t, _, codes, _ in found]
+        distinct: dict[bytes, tuple[bytes, tuple]] = {}
+        for t, codes in found:
+            if t not in distinct:
+                distinct[t] = (t, codes)
+        return list(distinct.values())
 
     def _unpermuted(self, codes: tuple) -> tuple:
         """Input codes of the compiled (permuted) order in the slice's order."""
@@ -348,6 +360,12 @@ def _sensors_last(system: TransitionSystem) -> list[int] | None:
              + [k for k, i in enumerate(inputs) if i.name in late])
     return None if order == list(range(len(inputs))) else order
 
+
+_LAYERED_FROM = 4096
+"""Input valuations of one state from which a core computes every state's successors
+by layers (`btverify.ir.image`): its walk costs the distinct partial ticks of each
+input, not the valuations, but costs more than the enumeration where a state has few
+(measured in benchmarks/README.md)."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are

@@ -3,14 +3,16 @@
 The explicit engine spends its time computing successors, so each transition system is
 turned into one generated function instead of being interpreted node by node:
 
-    successors(state: bytes, limits: list[int], deadline: float | None = None)
+    successors(state: bytes, limits: list[int], deadline: float | None = None,
+               most: int | None = None)
         -> list[tuple[bytes, int, tuple[int, ...], tuple[bool, ...]]]
 
 A state is a `bytes` object: a Bool is 0/1, an Int its value minus its lower bound, an
 Enum the index of its value, each *code* in `width(sort)` bytes, little-endian (one byte
 for a sort of at most 256 values, the common case, two up to 65,536, and so on), the
 variables one after the other. `deadline` (a `time.perf_counter()` value) bounds the enumeration of the inputs:
-past it, `DeadlineReached` is raised (checked every `_CHECK_EVERY` valuations). The function returns each successor with a bit mask of `labels`
+past it, `DeadlineReached` is raised (checked every `_CHECK_EVERY` valuations); `most`
+bounds their number: reaching it raises `TooManyPaths` (checked as often). The function returns each successor with a bit mask of `labels`
 (boolean expressions over the state variables, evaluated on the successor), the code of
 every input in the transition, and for every input whether it was active (its guard
 held; an inactive input is at code 0, its first value). A successor reached by several
@@ -170,13 +172,19 @@ class DeadlineReached(Exception):
     """The deadline given to a successor function passed during its enumeration."""
 
 
+class TooManyPaths(Exception):
+    """A successor function given `most` enumerated that many input valuations (it
+    looks every `_CHECK_EVERY` valuations) without finishing."""
+
+
 def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                    lazy: bool = False) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
     source = _Generator(system, label_exprs, lazy).source()
-    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached}
+    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
+                       "TooManyPaths": TooManyPaths}
     exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
@@ -300,7 +308,7 @@ class _Generator:
             checks.setdefault(self.level[c.uid], []).append(c)
         done = "return" if self.lazy else "return out"
 
-        lines = ["def successors(state, limits, deadline=None):"]
+        lines = ["def successors(state, limits, deadline=None, most=None):"]
         lines += self.unpack()
         lines.append("    out = []")
         for node in by_level.get(_STATE, []):
@@ -471,8 +479,11 @@ _OPERATIONS = {
 
 _ODOMETER = """\
 count += 1
-if deadline is not None and not count % {every} and clock() > deadline:
-    raise DeadlineReached()
+if not count % {every}:
+    if deadline is not None and clock() > deadline:
+        raise DeadlineReached()
+    if most is not None and count >= most:
+        raise TooManyPaths()
 k = top
 while k >= 0:
     if act[k] and ch[k] < limits[k]:

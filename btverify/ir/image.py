@@ -67,24 +67,24 @@ class _Layers(_Generator):
 
     def frontiers(self) -> list[list[Expr]]:
         """For each input k, the nodes of level 0..k (locals and input variables) that a
-        node of a later level or a root reads, in creation order."""
+        later level or the successor reads, in creation order."""
         count = len(self.system.inputs)
+        level = self.level
         last_use: dict[int, int] = {}
         for node in self.order:
             for a in node.args:
-                if self.level[a.uid] != _STATE:
-                    last_use[a.uid] = max(last_use.get(a.uid, -1), self.level[node.uid])
-        for root in self.nexts + self.labels:
-            if self.level[root.uid] != _STATE:
-                last_use[root.uid] = count
+                if level[a.uid] != _STATE and level[a.uid] < level[node.uid]:
+                    last_use[a.uid] = max(last_use.get(a.uid, -1), level[node.uid])
         for k, guard in enumerate(self.guards):
-            if self.level[guard.uid] != _STATE:
+            if level[guard.uid] != _STATE:
                 last_use[guard.uid] = max(last_use.get(guard.uid, -1), k)
-        by_uid = {node.uid: node for node in self.order}
-        out: list[list[Expr]] = []
-        for k in range(count):
-            out.append([by_uid[uid] for uid in sorted(last_use)
-                        if self.level[uid] <= k < last_use[uid]])
+        for root in self.nexts + self.labels:
+            if level[root.uid] != _STATE:
+                last_use[root.uid] = count
+        out: list[list[Expr]] = [[] for _ in range(count)]
+        for node in self.order:
+            for k in range(level[node.uid], last_use.get(node.uid, -1)):
+                out[k].append(node)
         return out
 
     def source(self) -> str:
