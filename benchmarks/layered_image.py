@@ -8,9 +8,10 @@ child, twice: *enumeration only* (the explicit engine as before the layered imag
 `explicit._LAYERED_FROM = None`, every input valuation walked) and *automatic* (the
 default: a core switches to the layered image, `btverify.ir.image`, once a state has
 `_LAYERED_FROM` valuations). Each child gets `--cpu` seconds of CPU (beyond, it is
-stopped and its row says so; the run's own time limit is set a little below). Printed:
-one Markdown row per case and way, CPU seconds of the child (imports excluded), peak
-RSS, the verdicts, and the ratio of the enumeration's CPU time to the automatic one's.
+stopped and its row says so; the run's own time limit, wall-clock time, is set far
+beyond, since the machine is shared). Printed: one Markdown row per case and way, CPU
+seconds of the child (imports excluded), peak RSS, the verdicts, and the ratio of the
+enumeration's CPU time to the automatic one's.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ def _child(tree: Path, spec: Path, enumeration_only: bool, cpu: float, connectio
     if enumeration_only:
         explicit._LAYERED_FROM = None
     start = time.process_time()
-    report = verify(str(tree), str(spec), Options(engine="explicit", timeout_s=cpu * 0.95))
+    report = verify(str(tree), str(spec), Options(engine="explicit", timeout_s=cpu * 100))
     verdicts: dict[str, int] = {}
     for result in report.results:
         verdicts[result.verdict.value] = verdicts.get(result.verdict.value, 0) + 1
