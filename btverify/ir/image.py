@@ -42,7 +42,7 @@ from typing import Sequence
 from btverify.ir.codegen import (
     CompiledSystem, DeadlineReached, _Generator, _runtime, _STATE,
 )
-from btverify.ir.expr import BoolSort, Expr, IntSort, Op, sort_size, substitute
+from btverify.ir.expr import BoolSort, Expr, IntSort, sort_size, substitute
 from btverify.ir.system import TransitionSystem
 
 _CHECK_EVERY = 1024
@@ -67,7 +67,8 @@ class _Layers(_Generator):
 
     def frontiers(self) -> list[list[Expr]]:
         """For each input k, the nodes of level 0..k (locals and input variables) that a
-        later level or the successor reads, in creation order."""
+        later level or the successor reads (the key of the layer after input k), in
+        the order of `postorder`."""
         count = len(self.system.inputs)
         level = self.level
         last_use: dict[int, int] = {}
@@ -155,8 +156,8 @@ class _Layers(_Generator):
         if guard.is_true:
             return [f"{pad}for c{k} in range(limits[{k}] + 1):", f"{pad}    i{k} = {value}"]
         return [f"{pad}active = {self.ref(guard)}",
-                        f"{pad}for c{k} in (range(limits[{k}] + 1) if active else (0,)):",
-                        f"{pad}    i{k} = ({value}) if active else {default}"]
+                f"{pad}for c{k} in (range(limits[{k}] + 1) if active else (0,)):",
+                f"{pad}    i{k} = ({value}) if active else {default}"]
 
     def finish(self, last: list[Expr]) -> list[str]:
         """Each entry of the last layer as a successor, its label bits and its path."""
