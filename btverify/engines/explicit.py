@@ -274,10 +274,11 @@ class _OnDemand:
 class _CoreSuccessors(_Core):
     """A `_Core` with the generated enumeration of its slice's successors, and the
     distinct successors (next drivers and outputs, input codes) of the states expanded
-    so far, kept for the session's next query over the same slice. Once one state has
-    `_LAYERED_FROM` input valuations, every state's successors come from the slice's
+    so far, kept for the session's next query over the same slice. A state with
+    `_LAYERED_FROM` input valuations or more has its successors from the slice's
     layered image (`btverify.ir.image`) instead: the same list, without walking every
-    valuation."""
+    valuation. Once the layers took less CPU time for such a state than its first
+    `_LAYERED_FROM` valuations had, every later state goes to the layers directly."""
 
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
@@ -289,6 +290,7 @@ class _CoreSuccessors(_Core):
                 system.init, system.next, system.input_constraint)
         self.compiled = compile_system(system)
         self.layers: CompiledSystem | None = None
+        self.layered_only = False
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
         self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
         self.cached = 0
@@ -298,19 +300,28 @@ class _CoreSuccessors(_Core):
         known = self.known.get(state)
         if known is not None:
             return known
-        if self.layers is None:
+        if self.layered_only:
+            known = self._layered(state)
+        else:
+            started = time.process_time()
             try:
                 known = self._enumerated(state)
             except TooManyPaths:
-                self.layers = compile_image(self.system)
-        if self.layers is not None:
-            layers = self.layers
-            known = [(t, codes) for t, _, codes in
-                     layers.successors(state + self._pad, layers.limits, self.deadline)]
+                enumerating = time.process_time() - started
+                if self.layers is None:
+                    self.layers = compile_image(self.system)
+                started = time.process_time()
+                known = self._layered(state)
+                self.layered_only = time.process_time() - started < enumerating
         if self.cached < _CACHED_TRANSITIONS:
             self.known[state] = known
             self.cached += len(known)
         return known
+
+    def _layered(self, state: bytes) -> list[tuple[bytes, tuple]]:
+        layers = self.layers
+        return [(t, codes) for t, _, codes in
+                layers.successors(state + self._pad, layers.limits, self.deadline)]
 
     def _enumerated(self, state: bytes) -> list[tuple[bytes, tuple]]:
         """The distinct successors of `state` by the enumeration, each with its first
@@ -362,10 +373,12 @@ def _sensors_last(system: TransitionSystem) -> list[int] | None:
 
 
 _LAYERED_FROM = 4096
-"""Input valuations of one state from which a core computes every state's successors
-by layers (`btverify.ir.image`): its walk costs the distinct partial ticks of each
-input, not the valuations, but costs more than the enumeration where a state has few
-(measured in benchmarks/README.md)."""
+"""Input valuations of one state from which a core computes its successors by layers
+(`btverify.ir.image`; None: never). The layers cost the distinct partial ticks after
+each input, not the valuations: far less where a tick retries (Nav2's through-poses
+tree), but more where a state has few valuations and the slice many inputs (twenty
+times more on the generated 500-node tree, 1.5 to 2 times on the SHAPES trees; see
+benchmarks/README.md)."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are
