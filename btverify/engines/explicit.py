@@ -42,9 +42,11 @@ from btverify.engines import (
 from btverify.engines.rebuild import RebuildTimeout, SliceMove, rebuild
 from btverify.errors import InternalError
 from btverify.ir.codegen import (
-    DeadlineReached, compile_on_demand, compile_system, decode, state_bytes, unpack,
+    CompiledSystem, DeadlineReached, TooManyPaths, compile_on_demand, compile_system, decode,
+    state_bytes, unpack,
 )
 from btverify.ir.coi import Slice, cone_of_influence
+from btverify.ir.image import compile_image
 from btverify.ir.expr import Expr, evaluate_all, free_vars, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
@@ -272,7 +274,11 @@ class _OnDemand:
 class _CoreSuccessors(_Core):
     """A `_Core` with the generated enumeration of its slice's successors, and the
     distinct successors (next drivers and outputs, input codes) of the states expanded
-    so far, kept for the session's next query over the same slice."""
+    so far, kept for the session's next query over the same slice. A state with
+    `_LAYERED_FROM` input valuations or more has its successors from the slice's
+    layered image (`btverify.ir.image`) instead: the same list, without walking every
+    valuation. Once the layers took less CPU time for such a state than its first
+    `_LAYERED_FROM` valuations had, every later state goes to the layers directly."""
 
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
@@ -283,6 +289,8 @@ class _CoreSuccessors(_Core):
                 system.manager, system.state_vars, tuple(system.inputs[k] for k in self._order),
                 system.init, system.next, system.input_constraint)
         self.compiled = compile_system(system)
+        self.layers: CompiledSystem | None = None
+        self.layered_only = False
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
         self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
         self.cached = 0
@@ -292,23 +300,46 @@ class _CoreSuccessors(_Core):
         known = self.known.get(state)
         if known is not None:
             return known
-        distinct: dict[bytes, tuple[bytes, tuple]] = {}
-        compiled = self.compiled
-        found = compiled.successors(state + self._pad, compiled.limits, self.deadline)
-        if self._order is not None:
-            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
-                           key=_by_codes)
+        if self.layered_only:
+            known = self._layered(state)
         else:
-            found = [(t, codes) for t, _, codes, _ in found]
-        for t, codes in found:
-            if t not in distinct:
-                distinct[t] = (t, codes)
-        known = list(distinct.values())
+            started = time.process_time()
+            try:
+                known = self._enumerated(state)
+            except TooManyPaths:
+                enumerating = time.process_time() - started
+                if self.layers is None:
+                    self.layers = compile_image(self.system)
+                started = time.process_time()
+                known = self._layered(state)
+                self.layered_only = time.process_time() - started < enumerating
         if self.cached < _CACHED_TRANSITIONS:
             self.known[state] = known
             self.cached += len(known)
         return known
 
+    def _layered(self, state: bytes) -> list[tuple[bytes, tuple]]:
+        layers = self.layers
+        return [(t, codes) for t, _, codes in
+                layers.successors(state + self._pad, layers.limits, self.deadline)]
+
+    def _enumerated(self, state: bytes) -> list[tuple[bytes, tuple]]:
+        """The distinct successors of `state` by the enumeration, each with its first
+        input valuation in the slice's order; `TooManyPaths` past `_LAYERED_FROM`
+        valuations."""
+        compiled = self.compiled
+        found = compiled.successors(state + self._pad, compiled.limits, self.deadline,
+                                    _LAYERED_FROM)
+        if self._order is not None:
+            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
+                           key=_by_codes)
+        else:
+            found = [(t, codes) for t, _, codes, _ in found]
+        distinct: dict[bytes, tuple[bytes, tuple]] = {}
+        for t, codes in found:
+            if t not in distinct:
+                distinct[t] = (t, codes)
+        return list(distinct.values())
 
     def _unpermuted(self, codes: tuple) -> tuple:
         """Input codes of the compiled (permuted) order in the slice's order."""
@@ -340,6 +371,14 @@ def _sensors_last(system: TransitionSystem) -> list[int] | None:
              + [k for k, i in enumerate(inputs) if i.name in late])
     return None if order == list(range(len(inputs))) else order
 
+
+_LAYERED_FROM = 4096
+"""Input valuations of one state from which a core computes its successors by layers
+(`btverify.ir.image`; None: never). The layers cost the distinct partial ticks after
+each input, not the valuations: far less where a tick retries (Nav2's through-poses
+tree), but more where a state has few valuations and the slice many inputs (twenty
+times more on the generated 500-node tree, 1.5 to 2 times on the SHAPES trees; see
+benchmarks/README.md)."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are
