@@ -181,3 +181,30 @@ def test_a_tree_that_could_not_be_checked_validates_in_json_and_junit(run):
     [error] = document.iter("error")
     assert error.get("type") == "InputError" and "bad.xml:3:7" in error.text
     assert "hint: close it" in rendered(failed, "text")
+
+
+def test_a_tree_that_could_not_be_checked_is_a_sarif_result_at_its_place(run):
+    from btverify.document import Location
+    from btverify.report.model import TreeFailure
+    bad = ROOT / "trees" / "bad.xml"
+    failed = RunReport(run.reports, (TreeFailure(str(bad), f"unclosed tag in {bad}",
+                                                 Location(str(bad), 3, 7)),))
+    log = json.loads(rendered(failed, "sarif"))
+    sarif_validator().validate(log)
+    [result] = [r for r in log["runs"][0]["results"] if r["ruleId"] == "btverify/input-error"]
+    assert result["level"] == "error"
+    place = result["locations"][0]["physicalLocation"]
+    assert place["artifactLocation"]["uri"] == "trees/bad.xml"
+    assert place["region"] == {"startLine": 3, "startColumn": 7}
+    assert result["message"]["text"] == "unclosed tag in trees/bad.xml"
+
+
+def test_sarif_messages_quote_command_line_paths_relative_to_the_base_dir(capsys):
+    """A path given absolute on the command line, quoted in a finding's message, is
+    written relative to --base-dir in the SARIF, as the URIs are."""
+    assert main(["lint", "--format", "sarif", "--base-dir", str(ROOT), str(DATA)]) == 2
+    log = json.loads(capsys.readouterr().out)
+    sarif_validator().validate(log)
+    texts = [r["message"]["text"] for r in log["runs"][0]["results"]]
+    assert texts and all("tests/data/robustness" in t for t in texts), texts
+    assert not [s for s in strings(log) if str(ROOT) in s]

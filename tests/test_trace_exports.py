@@ -154,17 +154,16 @@ def mutants() -> list[tuple[str, dict]]:
     return sorted(listed.items())
 
 
-def _uses_nav2_plugins(tree: Path) -> bool:
-    """Whether the tree has a node with children that is no BT.CPP builtin (a Nav2
-    control node or decorator, or a misspelled one): behaviortreepy registers no Nav2
-    plugin, so it cannot create such a tree (leaves it replays from the trace)."""
+def controls_btcpp_lacks(tree: Path) -> set[str]:
+    """The IDs of the tree's nodes with children that are no BT.CPP 4.8.2 builtin (Nav2
+    control nodes and decorators, a misspelled ID), read from the XML itself."""
     from btverify import catalogue
     root = etree.parse(str(tree)).getroot()
-    return any(len(element) and catalogue.builtin(element.tag, 4) is None
-               for tree_element in root.iter("BehaviorTree")
-               for element in tree_element.iter("*")
-               if isinstance(element.tag, str)
-               and element.tag not in ("BehaviorTree", "SubTree"))
+    return {element.tag for tree_element in root.iter("BehaviorTree")
+            for element in tree_element.iter("*")
+            if isinstance(element.tag, str) and len(element)
+            and element.tag not in ("BehaviorTree", "SubTree")
+            and catalogue.builtin(element.tag, 4) is None}
 
 
 @pytest.mark.parametrize("name,entry", mutants(), ids=[name for name, _ in mutants()])
@@ -180,9 +179,42 @@ def test_every_mutant_counterexample_replays_on_behaviortree_cpp_from_another_fo
     capsys.readouterr()
     assert main(["replay", trace]) == 0, capsys.readouterr().out
     capsys.readouterr()
-    if _uses_nav2_plugins(MUTANTS_DIR / f"{name}.xml"):
-        # behaviortreepy registers no Nav2 plugin: BT.CPP refuses the tree, and says so
+    lacking = controls_btcpp_lacks(MUTANTS_DIR / f"{name}.xml")
+    if lacking:
         assert main(["replay", "--engine", "btcpp", trace]) == 2
-        assert "Node not recognized" in capsys.readouterr().err
+        said = capsys.readouterr().err
+        assert "cannot replay on BehaviorTree.CPP" in said, said
+        assert all(node_id in said for node_id in lacking), (lacking, said)
+        assert f"{MUTANTS_DIR.name}/{name}.xml:" in said, said
         return
     assert main(["replay", "--engine", "btcpp", trace]) == 0, capsys.readouterr().out
+    assert "replay exactly on BehaviorTree.CPP" in capsys.readouterr().out
+
+
+def test_which_mutants_behaviortree_cpp_cannot_build_is_what_docs_say():
+    """docs/traces.md counts the mutants whose counterexample BT.CPP replays and those
+    refused for a control or decorator BT.CPP does not have."""
+    refused = [name for name, _ in mutants()
+               if controls_btcpp_lacks(MUTANTS_DIR / f"{name}.xml")]
+    docs = (ROOT / "docs" / "traces.md").read_text(encoding="utf-8")
+    assert (f"{len(mutants()) - len(refused)} of the {len(mutants())} mutants replay on "
+            f"BehaviorTree.CPP; {len(refused)} are refused") in docs
+
+
+def test_behaviortreepy_registers_no_control_node_and_its_decorators_tick_the_child_first():
+    """Why a Nav2 control or decorator cannot be stood in for from Python: the factory
+    has no registration for control nodes, and a simple decorator's callback runs after
+    its child's tick (so RateController, which decides whether to tick, cannot be one)."""
+    factory = bt.BehaviorTreeFactory()
+    assert not [n for n in dir(factory) if "control" in n.lower()]
+    ticks = []
+    factory.register_simple_action("Leaf", lambda node: ticks.append("child")
+                                   or bt.NodeStatus.SUCCESS)
+    factory.register_simple_decorator("Gate", lambda status, node: ticks.append("gate")
+                                      or bt.NodeStatus.FAILURE)
+    factory.register_behavior_tree_from_text(
+        '<root BTCPP_format="4"><BehaviorTree ID="M"><Gate><Leaf/></Gate></BehaviorTree>'
+        '</root>')
+    tree = factory.create_tree("M", bt.Blackboard.create())
+    assert tree.tick_exactly_once() == bt.NodeStatus.FAILURE
+    assert ticks == ["child", "gate"]

@@ -12,7 +12,10 @@ reads.
 The `check` renderer: one rule per property (`ruleId` `<spec stem>/<property>`), a
 result for each violated (level error) or undecided (level warning) property, located at
 the property's nodes (else at the property in the spec), with the counterexample as a
-code flow: per tick, each node whose status is not IDLE or changed, at its XML element.
+code flow: per tick, each node whose status is not IDLE or changed, at its XML element;
+a tree that could not be checked is a result of rule `btverify/input-error` at the
+input error's place. Message texts and fingerprints write the absolute spellings of
+`base_dir` relative to it (a message may quote a path given on the command line).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from btverify import __version__
 from btverify.document import Location
 from btverify.engines import Verdict
 from btverify.report.formats import FORMATS, RenderOptions, Renderer
-from btverify.report.model import PropertyResult, Report, RunReport
+from btverify.report.model import PropertyResult, Report, RunReport, TreeFailure
 from btverify.trace.model import Trace
 from btverify.compiler.variables import NodeStatus
 
@@ -86,8 +89,17 @@ def _physical(location: Location, base_dir: str) -> dict:
                    "startColumn": max(location.column, 1)}}}
 
 
+def relative_text(text: str, base_dir: str) -> str:
+    """`text` (a message, which may quote a path given on the command line) with the
+    absolute spellings of `base_dir` written relative to it."""
+    for spelling in dict.fromkeys((os.path.abspath(base_dir), os.path.realpath(base_dir))):
+        text = text.replace(spelling + os.sep, "")
+    return text
+
+
 def _step(step: FlowStep, base_dir: str) -> dict:
-    return {**_physical(step.location, base_dir), "message": {"text": step.message}}
+    return {**_physical(step.location, base_dir),
+            "message": {"text": relative_text(step.message, base_dir)}}
 
 
 def _fingerprint(parts: Sequence[str]) -> str:
@@ -97,9 +109,10 @@ def _fingerprint(parts: Sequence[str]) -> str:
 def _result(result: SarifResult, index: int, base_dir: str) -> dict:
     entry = {
         "ruleId": result.rule, "ruleIndex": index, "level": result.level,
-        "message": {"text": result.message},
+        "message": {"text": relative_text(result.message, base_dir)},
         "locations": [_physical(loc, base_dir) for loc in result.locations],
-        "partialFingerprints": {"btverify/v1": _fingerprint(result.fingerprint)},
+        "partialFingerprints": {"btverify/v1": _fingerprint(
+            [relative_text(part, base_dir) for part in result.fingerprint])},
     }
     if result.related:
         entry["relatedLocations"] = [{"id": k, **_step(s, base_dir)}
@@ -201,10 +214,27 @@ def check_results(report: Report, base_dir: str) -> list[SarifResult]:
     return results
 
 
+INPUT_RULE = SarifRule("btverify/input-error", "a tree btverify could not check", "error",
+                       "the tree, its spec or a file they use is bad input (exit 2)")
+
+
+def failure_result(failure: TreeFailure) -> SarifResult:
+    """A tree of the run that could not be checked: an error at the input error's place
+    (else at the tree)."""
+    message = failure.message + (f" (hint: {failure.hint})" if failure.hint else "")
+    return SarifResult(rule=INPUT_RULE.id, level="error", message=message,
+                       locations=(failure.location or Location(failure.tree, 1, 1),),
+                       fingerprint=(INPUT_RULE.id, failure.tree, failure.message))
+
+
 def render(run: RunReport, options: RenderOptions = RenderOptions()) -> str:
     rules = [_rule(report, result) for report, result in run.results]
     results = [r for report in run.reports for r in check_results(report, options.base_dir)]
+    if run.failures:
+        rules.append(INPUT_RULE)
+        results += [failure_result(failure) for failure in run.failures]
     artifacts = [path for report in run.reports for path in (report.tree, report.spec)]
+    artifacts += [failure.tree for failure in run.failures]
     return dumps(sarif_log(rules, results, artifacts, options.base_dir))
 
 

@@ -12,6 +12,13 @@ them, the status of every node, is what is compared: BT.CPP's FileLogger2 log of
 as the executor, and every tick must return the same root status; a leaf called with a
 callback other than the recorded one, or more often, is a difference too.
 
+Controls and decorators BT.CPP 4.8.2 does not have (Nav2's, the spec's havoc controls,
+a misspelled ID) are refused before BT.CPP is asked (`not_in_btcpp`): BT.CPP builds such a
+tree only with the plugin library that registers them, and behaviortreepy cannot stand
+in for one from Python: its factory registers leaves and simple decorators only, and a
+simple decorator (BT.CPP's SimpleDecoratorNode) ticks its child before its callback, so
+a node that decides whether to tick its child (RateController) cannot be one.
+
 World variables and sensor samples exist only in the spec's models, not in BT.CPP; they
 are fixed by the recorded leaf behaviour. Delay, Timeout and Sleep run on BT.CPP's wall
 clock: when one of them runs in the trace, the ticks are spaced by the spec's tick period
@@ -33,8 +40,9 @@ from btverify.document import CONDITION_ATTRIBUTES, Location
 from btverify.errors import InputError
 from btverify.executor.events import Callback, StatusChange
 from btverify.executor.leaves import ConditionNode, StatefulActionNode
+from btverify.nodes import registry
 from btverify.trace.btlog import decode
-from btverify.trace.model import Trace
+from btverify.trace.model import InstanceRef, Trace
 from btverify.trace.replay import ReplayOutcome, start_run, tick_run
 from btverify.userfile import read_bytes
 
@@ -132,9 +140,41 @@ def _write(blackboard, key: str, value) -> None:
         blackboard.set_string(key, str(value))
 
 
+def not_in_btcpp(trace: Trace) -> tuple[InstanceRef, ...]:
+    """The instances of the trace's tree that are a control node or decorator (a node
+    with children) of no BehaviorTree.CPP 4.8.2 builtin ID: what behaviortreepy cannot
+    build."""
+    parents = {i.parent for i in trace.instances}
+    return tuple(i for i in trace.instances if i.kind != "SubTree"
+                 and (i.uid in parents or i.kind in ("Control", "Decorator"))
+                 and registry.builtin(i.id, 4) is None)
+
+
+def _refuse_unbuildable(trace: Trace) -> None:
+    missing = not_in_btcpp(trace)
+    if not missing:
+        return
+    nav2 = registry.pack("nav2")
+    ids = list(dict.fromkeys(i.id for i in missing))
+    ours, others = [i for i in ids if i in nav2], [i for i in ids if i not in nav2]
+    named = "; ".join(([f"Nav2's {', '.join(ours)}"] if ours else [])
+                      + ([", ".join(others)] if others else []))
+    raise InputError(
+        "cannot replay on BehaviorTree.CPP: the tree uses control nodes or decorators "
+        f"that BehaviorTree.CPP 4.8.2 does not have ({named}); BT.CPP builds the "
+        "tree only with the plugin library that registers them, and behaviortreepy "
+        "registers leaves and simple decorators only (the trace reproduces on the "
+        "reference executor, which models these nodes)", missing[0].location,
+        hint="replay it with --engine executor; on BehaviorTree.CPP, in the application "
+             "that loads the plugin (Nav2's bt_navigator for Nav2 nodes)")
+
+
 def replay_on_btcpp(trace: Trace, tree, env) -> ReplayOutcome:
     """Re-run `trace` on BehaviorTree.CPP (its recorded tree, expanded as `tree`, with
-    spec `env`) and compare its status changes with the reference executor's."""
+    spec `env`) and compare its status changes with the reference executor's. A tree
+    with a control node or decorator BT.CPP does not have is an `InputError` at that
+    node (`not_in_btcpp`)."""
+    _refuse_unbuildable(trace)
     bt = _engine()
     calls, expected, roots, kinds = _executor_run(trace, tree, env)
     leaves = _Leaves(bt, calls)
@@ -151,7 +191,8 @@ def replay_on_btcpp(trace: Trace, tree, env) -> ReplayOutcome:
         log_path = os.path.join(directory, "run.btlog")
         copy = portless_copies(trace, os.path.join(directory, "files"),
                                _custom_ids(env, trace))
-        engine_tree = _build(bt, leaves, by_id, copy, trace.main_tree, board)
+        engine_tree = _build(bt, leaves, by_id, copy, trace.main_tree, board,
+                             shown_as=trace.tree)
         logger = bt.FileLogger(engine_tree, log_path)
         actual_roots = _tick_all(bt, engine_tree, len(roots), env.tick_period_ms, timed)
         time.sleep(0.05)  # FileLogger2 writes from its own thread every 10 ms
@@ -200,10 +241,11 @@ def portless_copies(trace: Trace, directory: str, custom: set[str]) -> str:
 
 
 def _build(bt, leaves: _Leaves, kinds: dict[str, str], tree_path: str, main_tree: str,
-           board):
+           board, *, shown_as: str | None = None):
     """The tree of the file, built by BT.CPP with the recorded leaves. The binding takes
     the XML as text, and BT.CPP resolves the text's relative `<include>`s against the
-    working directory of the factory's creation: the file's directory."""
+    working directory of the factory's creation: the file's directory. BT.CPP's refusal
+    is an `InputError` at `shown_as` (the file the user knows), else at `tree_path`."""
     text = read_bytes(tree_path, "tree").decode("utf-8", "replace")
     previous = os.getcwd()
     try:
@@ -215,7 +257,7 @@ def _build(bt, leaves: _Leaves, kinds: dict[str, str], tree_path: str, main_tree
         return factory.create_tree(main_tree, board)
     except Exception as error:  # BT.CPP refuses to build the tree: its message
         raise InputError(f"BehaviorTree.CPP cannot build the tree: {error}",
-                         Location(tree_path, 1, 1)) from None
+                         Location(shown_as or tree_path, 1, 1)) from None
     finally:
         os.chdir(previous)
 
