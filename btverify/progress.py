@@ -47,13 +47,16 @@ class Progress:
 
     def property(self, done: int, total: int, name: str,
                  result: PropertyResult | None) -> None:
-        """`btverify.check.Options.progress`."""
+        """`btverify.check.Options.progress`: before a property (`result` None, `done`
+        properties finished) and after it (`done` counts it); either way the line
+        numbers the property `name` itself."""
         if result is not None:
             rate = result.states / result.seconds if result.seconds > 0 else 0.0
             self.last = (f"last: {result.verdict.value} {result.states} states, depth "
                          f"{result.depth}, {rate:,.0f} states/s")
         where = f"tree {self.tree + 1} of {self.trees}, " if self.trees > 1 else ""
-        self._draw(f"{where}property {min(done + 1, total)} of {total}: {name}"
+        number = done if result is not None else min(done + 1, total)
+        self._draw(f"{where}property {number} of {total}: {name}"
                    + (f"  ({self.last})" if self.last else ""))
 
     def _draw(self, text: str) -> None:

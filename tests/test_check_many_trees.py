@@ -130,3 +130,57 @@ def test_the_progress_line_is_drawn_on_a_terminal_only(project, capsys):
     assert main(["check", "--format", "json", "--no-cache"]) == 1
     captured = capsys.readouterr()
     assert captured.err == "" and json.loads(captured.out)["exit_code"] == 1
+
+
+def test_the_cache_misses_when_an_include_an_import_or_btverify_changes(project, capsys,
+                                                                        monkeypatch):
+    """A cache entry is keyed by the btverify version and holds only while the tree's
+    includes and the spec's imports keep their content."""
+    (project / "trees" / "body").mkdir()
+    (project / "trees" / "body" / "patrol_body.xml").write_text(
+        '<root BTCPP_format="4"><BehaviorTree ID="Body"><ReactiveSequence name="Guarded">'
+        '<IsPathClear name="PathClear"/><MoveTo name="Move"/></ReactiveSequence>'
+        '</BehaviorTree></root>\n')
+    (project / "trees" / "alpha.xml").write_text(
+        '<root BTCPP_format="4" main_tree_to_execute="Patrol">'
+        '<include path="body/patrol_body.xml"/><BehaviorTree ID="Patrol">'
+        '<SubTree ID="Body" _autoremap="true"/></BehaviorTree></root>\n')
+    spec = project / "properties" / "alpha.toml"
+    models, properties = spec.read_text().split("[assume.move_ends]")
+    (project / "properties" / "patrol_models.toml").write_text(models)
+    spec.write_text('import = ["patrol_models.toml"]\n[assume.move_ends]' + properties)
+
+    def cached() -> bool:
+        _, data = check_json(capsys, "trees/alpha.xml", "trees/beta.xml",
+                             "--property", "stops_when_blocked")
+        [alpha] = [t for t in data["trees"] if t["tree"].endswith("alpha.xml")]
+        assert verdicts(data)["alpha"] == {"stops_when_blocked": "HOLDS"}
+        return alpha["cached"]
+
+    assert [cached(), cached()] == [False, True]
+    include = project / "trees" / "body" / "patrol_body.xml"
+    include.write_text(include.read_text() + "<!-- changed -->\n")
+    assert [cached(), cached()] == [False, True]
+    imported = project / "properties" / "patrol_models.toml"
+    imported.write_text(imported.read_text() + "\n# changed\n")
+    assert [cached(), cached()] == [False, True]
+    monkeypatch.setattr("btverify.batch.__version__", "0.0.0-other")
+    assert [cached(), cached()] == [False, True]
+
+
+def test_the_progress_line_numbers_the_property_it_names():
+    """Before and after a property, the line shows that property's own number."""
+    from types import SimpleNamespace
+
+    from btverify.engines import Verdict
+    from btverify.progress import Progress
+    terminal = Terminal()
+    progress = Progress.for_stream(terminal)
+    progress.property(0, 2, "first", None)
+    assert terminal.getvalue().split("\r")[-1].strip() == "property 1 of 2: first"
+    done = SimpleNamespace(verdict=Verdict.HOLDS, states=40, depth=3, seconds=2.0)
+    progress.property(1, 2, "first", done)
+    assert terminal.getvalue().split("\r")[-1].strip() == \
+        "property 1 of 2: first  (last: HOLDS 40 states, depth 3, 20 states/s)"
+    progress.property(1, 2, "second", None)
+    assert terminal.getvalue().split("\r")[-1].strip().startswith("property 2 of 2: second")
