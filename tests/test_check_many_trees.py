@@ -184,3 +184,31 @@ def test_the_progress_line_numbers_the_property_it_names():
         "property 1 of 2: first  (last: HOLDS 40 states, depth 3, 20 states/s)"
     progress.property(1, 2, "second", None)
     assert terminal.getvalue().split("\r")[-1].strip().startswith("property 2 of 2: second")
+
+
+def test_the_repository_lists_every_tree_it_has_a_spec_for():
+    """`btverify check` at this repository's root: its [tool.btverify] names every tree
+    a spec of properties/ is written for (a spec's `tree`, or the tree of the same stem),
+    except the two Nav2 trees docs/nav2.md reports undecided in 120 s."""
+    import tomllib
+
+    from btverify.batch import targets
+    from btverify.spec.discover import find_spec
+    root = Path(__file__).resolve().parent.parent
+    plan = targets([], None, (), start=str(root))
+    listed = {Path(job.tree).resolve() for job in plan.jobs}
+    for job in plan.jobs:
+        assert Path(find_spec(job.tree)).is_file()
+    written_for = set()
+    for spec in (root / "properties").rglob("*.toml"):
+        tree = tomllib.loads(spec.read_text(encoding="utf-8")).get("tree")
+        if tree is not None:
+            written_for.add((spec.parent / tree).resolve())
+        for same_stem in (root / "trees").glob(f"**/{spec.stem}.xml"):
+            if "mutants" not in same_stem.parts:
+                written_for.add(same_stem.resolve())
+    undecided = {root / "trees" / "nav2" / f"{stem}.xml" for stem in (
+        "navigate_through_poses_w_replanning_and_recovery",
+        "navigate_w_routing_global_planning_and_control_w_recovery")}
+    assert listed == written_for - undecided
+    assert len(listed) == 14
