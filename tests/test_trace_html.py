@@ -110,3 +110,20 @@ def test_text_from_the_trace_is_never_markup(browser, page, tmp_path):
     assert browser.find_element(By.ID, "formula").text == \
         "</script><script>alert(2)</script>"
     assert browser.find_element(By.ID, "tick-label").text == "tick 1 of 2"
+
+
+def test_every_entry_and_world_variable_is_labelled_by_what_it_is(browser, tmp_path):
+    """Entries and world variables the property does not name are shown too, labelled
+    as those it names are ("blackboard entry K", "world variable W"), never by their
+    state name (`bb.K`, `world.W`)."""
+    root = Path(__file__).resolve().parent.parent
+    assert main(["check", str(root / "trees" / "mutants" / "look_no_name_check.xml"),
+                 "--spec", str(root / "properties" / "look_for_user.toml"),
+                 "--property", "right_user", "--trace-dir", str(tmp_path)]) == 1
+    browser.get((tmp_path / "right_user.html").as_uri())
+    browser.find_element(By.ID, "next").click()
+    entries, world = rows(browser, "entries"), rows(browser, "world")
+    assert entries["blackboard entry POIgoal"] == "PointA"
+    assert world["world variable moving"] == "false"
+    assert all(label.startswith("blackboard entry ") for label in entries), entries
+    assert all(label.startswith("world variable ") for label in world), world

@@ -88,6 +88,12 @@ _SCRIPT = """
 """
 
 
+def _entry_label(entry: Entry) -> str:
+    """As the compiler labels an entry (`btverify.compiler.entries`)."""
+    return f"blackboard entry {entry.key}" + (f" (scope {entry.scope})" if entry.scope
+                                               else "")
+
+
 def _data(trace: Trace) -> dict:
     groups: dict[str, list[dict]] = {"input": [], "event": [], "blackboard": [], "world": []}
     for var in trace.variables:
@@ -97,9 +103,11 @@ def _data(trace: Trace) -> dict:
     shown = {v["name"] for g in groups.values() for v in g}
     for name in sorted(names - shown):
         meaning = trace.meanings.get(name)
-        if isinstance(meaning, (Entry, World)):
-            groups["blackboard" if isinstance(meaning, Entry) else "world"].append(
-                {"name": name, "label": name})
+        if isinstance(meaning, Entry):
+            groups["blackboard"].append({"name": name, "label": _entry_label(meaning)})
+        elif isinstance(meaning, World):
+            groups["world"].append({"name": name,
+                                    "label": f"world variable {meaning.world}"})
     return {"steps": [{"tick": s.tick, "inputs": dict(s.inputs), "state": dict(s.state)}
                       for s in trace.steps],
             "loop_start": trace.loop_start, "inputs": groups["input"],
