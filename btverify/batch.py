@@ -136,6 +136,16 @@ def _nearest_pyproject(start: str) -> str | None:
 
 # -- the cache -------------------------------------------------------------------------
 
+_DISPLAY_ONLY = ("progress", "search_progress")
+"""Options that change what a terminal shows during the run, never its report."""
+
+
+def _result_options(options: Options) -> dict:
+    """The options a report depends on (a cache key's part)."""
+    return {field.name: getattr(options, field.name)
+            for field in dataclasses.fields(options) if field.name not in _DISPLAY_ONLY}
+
+
 
 def _digest(path: str) -> str:
     return hashlib.sha256(read_bytes(path, "file")).hexdigest()
@@ -152,7 +162,7 @@ class ResultCache:
             "btverify": __version__, "tree": os.path.abspath(job.tree),
             "tree_sha256": _digest(job.tree), "spec": os.path.abspath(spec),
             "spec_sha256": _digest(spec), "properties": list(job.properties),
-            "options": {**dataclasses.asdict(options), "trace_dir":
+            "options": {**_result_options(options), "trace_dir":
                         options.trace_dir and os.path.abspath(options.trace_dir)},
         }, sort_keys=True)
         return hashlib.sha256(material.encode("utf-8")).hexdigest()
@@ -259,7 +269,8 @@ def check_all(plan: Plan, options: Options, workers: int | None = None,
         outcomes = []
         for index, job in enumerate(jobs):
             progress.start_tree(index, len(jobs), job.tree)
-            tree_options = replace(options, progress=progress.property) \
+            tree_options = replace(options, progress=progress.property,
+                                   search_progress=progress.searching) \
                 if progress.active else options
             outcomes.append(_check_one(job, tree_options, cache_dir, many))
     else:

@@ -68,7 +68,8 @@ class Options:
     refused. `fail_on` ("vacuous"): what else fails the report; `coverage`: also compute
     `btverify.coverage`; `vacuity`: ask the vacuity probes (`btverify.vacuity`).
     `progress(done, total, property, result)` is called before (result None) and after
-    each property. `models`, `search_path`: palettes and SubTree folders for the tree,
+    each property; `search_progress(states, depth, rate)` about once a second during a
+    long search. `models`, `search_path`: palettes and SubTree folders for the tree,
     before those of its `[tool.btverify]` (`btverify.project`)."""
 
     properties: tuple[str, ...] = ()
@@ -83,6 +84,7 @@ class Options:
     coverage: bool = False
     vacuity: bool = True
     progress: Callable[[int, int, str, PropertyResult | None], None] | None = None
+    search_progress: Callable[[int, int, float], None] | None = None
     certificate_dir: str | None = None
     models: tuple[str, ...] = ()
     search_path: tuple[str, ...] = ()
@@ -393,8 +395,8 @@ def _check(run: _Run, subject: _Subject, translation: Translation) -> PropertyRe
     compilation, env, options = run.compilation, run.env, run.options
     tree_path, spec_file = run.tree_path, run.spec_file
     limits = engines.Limits(options.max_states, run.budget.remaining())
-    result = engines.check(translation.query, limits, engine=options.engine,
-                           session=run.session)
+    result = engines.check(translation.query, limits, options.search_progress,
+                           engine=options.engine, session=run.session)
     used = subject.assumptions if translation.kind == "liveness" else ()
     trace: Trace | None = None
     trace_file = None

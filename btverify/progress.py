@@ -2,8 +2,9 @@
 
 `Progress.for_stream(stream)` is active only when `stream` is a terminal: a CI log
 without a TTY, a pipe or a file never sees it, and it is written to stderr, never into a
-report. One line, redrawn in place: the tree (i of n), the property (k of m), and for
-the last property done its states, depth and rate; cleared when the run ends.
+report. One line, redrawn in place: the tree (i of n), the property (k of m), and the
+states, depth and rate of the search under way (about once a second), else those of the
+last property done; cleared when the run ends.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ class Progress:
     tree: int = 0
     name: str = ""
     last: str = field(default="")
+    _current: str = ""
     _width: int = 0
 
     @staticmethod
@@ -56,8 +58,13 @@ class Progress:
                          f"{result.depth}, {rate:,.0f} states/s")
         where = f"tree {self.tree + 1} of {self.trees}, " if self.trees > 1 else ""
         number = done if result is not None else min(done + 1, total)
-        self._draw(f"{where}property {number} of {total}: {name}"
-                   + (f"  ({self.last})" if self.last else ""))
+        self._current = f"{where}property {number} of {total}: {name}"
+        self._draw(self._current + (f"  ({self.last})" if self.last else ""))
+
+    def searching(self, states: int, depth: int, rate: float) -> None:
+        """`btverify.check.Options.search_progress`: the search under way."""
+        self._draw(f"{self._current}  (searching: {states:,} states, depth {depth}, "
+                   f"{rate:,.0f} states/s)")
 
     def _draw(self, text: str) -> None:
         if self.stream is None:

@@ -212,3 +212,38 @@ def test_the_repository_lists_every_tree_it_has_a_spec_for():
         "navigate_w_routing_global_planning_and_control_w_recovery")}
     assert listed == written_for - undecided
     assert len(listed) == 14
+
+
+def test_a_serial_run_on_a_terminal_draws_progress_and_still_caches(project, tmp_path):
+    """What the terminal shows is no part of a cache key: a serial run on a terminal
+    (where the progress callbacks are set) stores and then reuses its reports."""
+    from btverify.batch import check_all, targets
+    from btverify.check import Options
+    from btverify.progress import Progress
+
+    plan = targets([], None, ())
+    cache = str(tmp_path / "cache")
+    runs = []
+    for _ in range(2):
+        terminal = Terminal()
+        runs.append(check_all(plan, Options(builtin_checks=False), workers=1,
+                              cache_dir=cache, progress=Progress.for_stream(terminal)))
+        assert "tree 2 of 2" in terminal.getvalue()
+    assert runs[0].cached == () and len(runs[1].cached) == 2
+    assert runs[1].exit_code == runs[0].exit_code == 1
+
+
+def test_the_search_under_way_is_shown_on_the_progress_line(project, monkeypatch):
+    from btverify.batch import check_all, targets
+    from btverify.check import Options
+    from btverify.progress import Progress
+
+    monkeypatch.setattr("btverify.engines.explicit._PROGRESS_EVERY_S", 0.0)
+    terminal = Terminal()
+    check_all(targets([], None, ()), Options(builtin_checks=False, engine="explicit"),
+              workers=1, progress=Progress.for_stream(terminal))
+    frames = terminal.getvalue().split("\r")
+    searching = [f for f in frames if "(searching:" in f]
+    assert searching, frames
+    assert all(f.startswith("tree ") and " states, depth " in f and "states/s)" in f
+               for f in searching), searching
