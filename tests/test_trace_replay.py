@@ -132,6 +132,25 @@ def test_a_changed_tree_is_reported_as_changed_never_reproduced(project, tmp_pat
     assert "recorded copies" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("engine", ["executor", "btcpp"])
+def test_a_tree_fixed_since_the_trace_is_changed_on_either_engine(project, tmp_path,
+                                                                   capsys, engine):
+    """The mutant replaced by the corrected tree, on which the property holds (the
+    recorded states are unreachable there): replay says CHANGED, on either engine."""
+    moved = tmp_path / "moved"
+    shutil.copytree(project, moved)
+    [path] = (moved / "traces" / "look_no_name_check").glob("*.json")
+    tree = moved / "trees" / "look_no_name_check.xml"
+    tree.write_text((ROOT / "trees" / "look_for_user.xml").read_text(encoding="utf-8")
+                    .replace('path="subtrees/', 'path="../subtrees/'), encoding="utf-8")
+    assert verify(str(tree), str(moved / "properties" / "look_for_user.toml"),
+                  Options(properties=("right_user",))).exit_code == 0
+    capsys.readouterr()
+    assert main(["replay", "--engine", engine, str(path)]) == 1
+    out = capsys.readouterr().out
+    assert out.startswith("CHANGED") and "reproduced:" not in out
+
+
 def test_a_trace_without_its_files_replays_its_copies(project, tmp_path, capsys):
     [path] = (project / "traces" / "idle_identify_sequence").glob("*.json")
     alone = tmp_path / "alone.json"
