@@ -208,3 +208,21 @@ def test_sarif_messages_quote_command_line_paths_relative_to_the_base_dir(capsys
     texts = [r["message"]["text"] for r in log["runs"][0]["results"]]
     assert texts and all("tests/data/robustness" in t for t in texts), texts
     assert not [s for s in strings(log) if str(ROOT) in s]
+
+
+@pytest.mark.parametrize("command", ["check", "lint"])
+def test_outside_any_repository_sarif_uris_are_relative_to_the_trees_repository(
+        command, tmp_path, monkeypatch, capsys):
+    """Run from a folder in no git repository, the default --base-dir is the repository
+    holding the tree named, so URIs stay inside it (no `../` out of SRCROOT)."""
+    from btverify.report.sarif import repository_root
+    monkeypatch.chdir(tmp_path)
+    assert not (Path(repository_root()) / ".git").exists()
+    argv = [command, str(TREE), "--format", "sarif"]
+    if command == "check":
+        argv += ["--spec", str(SPEC), "--property", "keeps_moving"]
+    main(argv)
+    log = json.loads(capsys.readouterr().out)
+    sarif_validator().validate(log)
+    uris = {a["location"]["uri"] for a in log["runs"][0]["artifacts"]}
+    assert "tests/data/robustness/patrol.xml" in uris and not [u for u in uris if ".." in u]

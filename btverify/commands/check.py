@@ -47,7 +47,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write the report here (only replacing a previous report)")
     parser.add_argument("--base-dir", metavar="DIR",
                         help="file URIs of sarif and junit reports are relative to DIR "
-                             "(default: the repository root, else the working directory)")
+                             "(default: the repository root of the working directory, else "
+                             "of the first tree, else the working directory)")
     parser.add_argument("--trace-dir", metavar="DIR",
                         help="write each counterexample as DIR/<property>.json "
                              "(several trees: DIR/<tree>/<property>.json)")
@@ -98,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     from btverify.check import Options
     from btverify.errors import InputError
     from btverify.progress import Progress
-    from btverify.report.sarif import repository_root
+    from btverify.report.sarif import default_base_dir
     from btverify.userfile import check_output_dir, check_output_file
 
     if args.output:
@@ -127,7 +128,8 @@ def run(args: argparse.Namespace) -> int:
         failure = run_report.failures[0]
         raise InputError(failure.message, failure.location, hint=failure.hint,
                          rule=failure.rule)
-    render_options = reports.RenderOptions(base_dir=args.base_dir or repository_root())
+    render_options = reports.RenderOptions(
+        base_dir=args.base_dir or default_base_dir(args.trees))
     content = reports.renderer(args.format).render(run_report, render_options)
     if args.output:
         reports.write(content, args.output)

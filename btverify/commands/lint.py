@@ -37,7 +37,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a spec whose leaf models and initial blackboard lint may use")
     parser.add_argument("--base-dir", metavar="DIR",
                         help="SARIF file URIs are relative to DIR (default: the repository "
-                             "root, else the working directory)")
+                             "root of the working directory, else of the first tree, "
+                             "else the working directory)")
     parser.add_argument("--ignore", action="append", default=[], metavar="RULE",
                         help="suppress the findings of this rule (repeatable; also "
                              "[tool.btverify] lint = { ignore = [...] })")
@@ -92,11 +93,11 @@ def _render(output_format: str, findings: list[Finding], files: list[str],
             base_dir: str | None) -> str:
     from btverify import lint as lint_rules
     from btverify.lint.formats import render_json, render_sarif, render_text
-    from btverify.report.sarif import repository_root
+    from btverify.report.sarif import default_base_dir
 
     if output_format == "json":
         return render_json(findings, files)
     if output_format == "sarif":
         return render_sarif(findings, files, lint_rules.RULES,
-                            base_dir or repository_root())
+                            base_dir or default_base_dir(files))
     return render_text(findings, files)

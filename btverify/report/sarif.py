@@ -75,6 +75,16 @@ def repository_root(start: str = ".") -> str:
     return str(here)
 
 
+def default_base_dir(paths: Sequence[str] = ()) -> str:
+    """The default `--base-dir`: the repository holding the working directory; outside
+    any, the one holding the first of `paths` (the trees named), else the working
+    directory."""
+    here = repository_root()
+    if (Path(here) / ".git").exists() or not paths:
+        return here
+    return repository_root(os.path.dirname(os.path.abspath(paths[0])))
+
+
 def artifact_uri(path: str, base_dir: str) -> str:
     """`path` relative to `base_dir`, with forward slashes."""
     relative = os.path.relpath(os.path.abspath(path), os.path.abspath(base_dir))
