@@ -18,7 +18,8 @@ from btverify.expand import expand
 from btverify.loader import load
 from btverify.monitor import monitor
 from btverify.monitor.btlog import read_btlog
-from btverify.monitor.recording import ticks
+from btverify.errors import InputError
+from btverify.monitor.recording import Change, Recording, ticks
 from btverify.monitor.rosbag import MSGTYPE, TOPIC, typestore
 
 PERIOD_MS = 100
@@ -163,6 +164,29 @@ def test_properties_a_log_cannot_show_are_reported_with_the_reason(runs):
     found = results(monitor(str(runs["directory"] / "correct.btlog"), runs["spec"]))
     assert "world.docked" in found["undocked_to_navigate"].reason
     assert "liveness" in found["docks_again"].reason
+
+
+def recording_at(*times_ms: int) -> Recording:
+    """One status change of node 1 at each of `times_ms`."""
+    return Recording("run.btlog", "btlog", (tuple(
+        Change(t * 1000, 1, "RUNNING" if k % 2 else "SUCCESS") for k, t in enumerate(times_ms)),))
+
+
+def test_a_late_tick_keeps_its_number():
+    numbered = ticks(recording_at(0, 100, 255, 310, 400), PERIOD_MS)
+    assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
+        [[0], [100], [255], [310], [400]]
+
+
+def test_a_late_first_tick_does_not_merge_the_next_two():
+    numbered = ticks(recording_at(0, 140, 240, 540), PERIOD_MS)
+    assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
+        [[0], [140], [240], [], [], [540]]
+
+
+def test_more_groups_than_ticks_are_refused():
+    with pytest.raises(InputError, match="do not fit ticks of 100 ms"):
+        ticks(recording_at(0, 100, 155, 210, 265), PERIOD_MS)
 
 
 HUMBLE = ("builtin_interfaces/Time timestamp\nnav2_msgs/BehaviorTreeStatusChange[] event_log\n"

@@ -6,14 +6,19 @@ one tick ends. `ticks(recording, period_ms)` therefore cuts the changes into *bu
 (a pause longer than half the tick period separates two), and numbers each burst by
 its time since the first one, in tick periods: a tick in which no status changed (every
 running node still running) leaves no trace, but keeps its number. Tick 1 is the tick
-of the first recorded change. A recording whose bursts do not fit the period (two in
-one tick period) is refused: give the period the robot ticks at (`--tick-ms`).
+of the first recorded change. A tick that starts late (a loaded machine) lies between
+two numbers: each burst takes the number just below or just above its time, the
+choice that keeps the numbers increasing and is nearest to the times in all (so a
+late tick followed by one on time is not read as two ticks in one period). A recording
+whose bursts cannot be numbered so (more bursts than periods) is refused: give the
+period the robot ticks at (`--tick-ms`).
 A Nav2 log marks ticks itself (one message per tick with changes): its `bursts` are
 given and only numbered.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from btverify.document import Location
@@ -53,18 +58,43 @@ def ticks(recording: Recording, period_ms: int) -> list[tuple[Change, ...]]:
     if not bursts:
         return []
     first = bursts[0][0].time_us
-    numbered: dict[int, tuple[Change, ...]] = {}
-    for burst in bursts:
-        tick = 1 + round((burst[0].time_us - first) / period)
-        if tick in numbered:
-            raise InputError(
-                f"two groups of status changes {burst[0].time_us - first} us after the "
-                f"first fall in tick {tick} of {period_ms} ms",
-                Location(recording.path, 1),
-                hint="give the period the tree was ticked at (--tick-ms); the spec says "
-                     f"{period_ms} ms")
-        numbered[tick] = burst
-    return [numbered.get(t, ()) for t in range(1, max(numbered) + 1)]
+    numbers = _numbers([(b[0].time_us - first) / period for b in bursts])
+    if numbers is None:
+        raise InputError(
+            f"{len(bursts)} groups of status changes do not fit ticks of {period_ms} ms "
+            "(two would share a tick)", Location(recording.path, 1),
+            hint="give the period the tree was ticked at (--tick-ms); the spec says "
+                 f"{period_ms} ms")
+    numbered = dict(zip(numbers, bursts))
+    return [numbered.get(t, ()) for t in range(1, numbers[-1] + 1)]
+
+
+def _numbers(offsets: list[float]) -> list[int] | None:
+    """Tick numbers for bursts at `offsets` (in periods since the first burst, which is
+    tick 1): strictly increasing, each the integer just below or above its offset plus 1
+    (the offset itself when whole), with the least total distance; None if there are
+    none. Dynamic programming over the two choices of each burst."""
+    costs = {1: 0.0}
+    steps: list[dict[int, int]] = []
+    for offset in offsets[1:]:
+        back: dict[int, int] = {}
+        reached: dict[int, float] = {}
+        for number in {math.floor(offset) + 1, math.ceil(offset) + 1}:
+            earlier = [previous for previous in costs if previous < number]
+            if earlier:
+                previous = min(earlier, key=costs.__getitem__)
+                back[number] = previous
+                reached[number] = costs[previous] + abs(offset + 1 - number)
+        if not reached:
+            return None
+        costs = reached
+        steps.append(back)
+    number = min(costs, key=costs.__getitem__)
+    chosen = [number]
+    for back in reversed(steps):
+        number = back[number]
+        chosen.append(number)
+    return chosen[::-1]
 
 
 def _bursts(recording: Recording, period: int) -> list[tuple[Change, ...]]:
