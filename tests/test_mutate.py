@@ -116,6 +116,34 @@ def test_a_suite_missing_a_property_lets_its_mutants_survive(tmp_path):
     assert killed < full.suite_score()[0] and scored >= full.suite_score()[1]
 
 
+THROWING_TREE = """<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence name="Top">
+      <Script name="Init" code="ready := true"/>
+      <ScriptCondition name="Ready" code="ready == true"/>
+    </Sequence>
+  </BehaviorTree>
+</root>
+"""
+
+
+def test_a_mutant_that_makes_the_tree_throw_is_killed_by_the_builtin_check(tmp_path, capsys):
+    tree, spec = tmp_path / "throws.xml", tmp_path / "throws.toml"
+    tree.write_text(THROWING_TREE)
+    spec.write_text('tick_period_ms = 100\n[blackboard]\nready = { type = "bool" }\n'
+                    '[property.ready_ends]\n'
+                    'formula = "G F !running(Top)"\n')
+    (result,) = campaign([str(tree)], str(spec), operators=("drop-child",), workers=1,
+                         equivalence=False)
+    outcome = {m.description: o for m, o in zip(result.mutants, result.outcomes)}[
+        'Sequence "Top": child 1 (Script "Init") removed']
+    assert (outcome.status, outcome.killed_by) == ("killed", ("never_throws",))
+    assert result.score("never_throws")[0] == 1 and result.score("ready_ends")[0] == 0
+    main(["mutate", str(tree), "--spec", str(spec), "--workers", "1",
+          "--operator", "drop-child", "--no-equivalence"])
+    assert "never_throws (built-in)" in capsys.readouterr().out
+
+
 EQUIVALENCE_TREE = """<root BTCPP_format="4">
   <BehaviorTree ID="Main">
     <Sequence name="Top">

@@ -5,7 +5,9 @@
 (`btverify.mutate.job`, run by `btverify.mutate.runner` locally or on Dask), and sets
 apart the survivors shown equivalent (`btverify.mutate.equivalence`). The mutation
 score of a property is the share of the scored mutants (killed or surviving: not
-invalid, equivalent or unknown) it kills; the suite's, the share some property kills.
+invalid, equivalent or unknown) it kills; the built-in checks, which every `check`
+decides, are scored beside the spec's properties (`TreeCampaign.checks`); the suite's
+score is the share some property or built-in check kills.
 Rendering: `btverify.mutate.report`.
 """
 
@@ -14,6 +16,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from btverify.builtin_checks import CHECKS
 from btverify.loader import load
 from btverify.project import sources_for
 from btverify.mutate.job import Job, Outcome
@@ -32,6 +35,7 @@ class TreeCampaign:
     properties: tuple[str, ...]
     mutants: tuple[Mutant, ...]
     outcomes: tuple[Outcome, ...]
+    checks: tuple[str, ...] = tuple(check.name for check in CHECKS)
 
     def scored(self) -> list[Outcome]:
         return [o for o in self.outcomes if o.status in SCORED]

@@ -10,7 +10,9 @@ or a shared file system).
 
 Outcome status:
 
-* `killed`: some property is VIOLATED (`killed_by` lists them);
+* `killed`: some property or built-in check (`btverify.builtin_checks`: the mutant
+  makes the tree throw, or leave an entry's range) is VIOLATED (`killed_by` lists them):
+  `btverify check` fails on it;
 * `survived`: every property HOLDS, and the mutant is not shown equivalent;
 * `equivalent`: every property HOLDS and the mutant is bisimilar to the original
   (`btverify.mutate.equivalence`);
@@ -116,8 +118,8 @@ def _verdict(job: Job, started: float) -> Outcome:
         except InputError as error:
             return Outcome(job.mutant.id, "invalid", message=error.message,
                            seconds=time.perf_counter() - started)
-        killed = tuple(r.name for r in report.results if r.verdict is Verdict.VIOLATED)
-        unknown = tuple(r.name for r in report.results if r.verdict is Verdict.UNKNOWN)
+        killed = tuple(r.name for r in report.verdicts if r.verdict is Verdict.VIOLATED)
+        unknown = tuple(r.name for r in report.verdicts if r.verdict is Verdict.UNKNOWN)
         if killed:
             status = "killed"
         elif unknown:

@@ -50,10 +50,11 @@ def render_text(campaigns: list[TreeCampaign]) -> str:
         _, scored = c.suite_score()
         lines.append("")
         lines.append(f"mutation score (killed of {scored} scored mutants)")
-        width = max([len(p) for p in c.properties] + [5])
-        for prop in c.properties:
-            killed, total = c.score(prop)
-            lines.append(f"  {prop:<{width}}  {killed:>4}  {_percent(killed, total):>4}")
+        rows = list(c.properties) + [f"{name} (built-in)" for name in c.checks]
+        width = max([len(row) for row in rows] + [5])
+        for row, name in zip(rows, c.properties + c.checks):
+            killed, total = c.score(name)
+            lines.append(f"  {row:<{width}}  {killed:>4}  {_percent(killed, total):>4}")
         killed, total = c.suite_score()
         lines.append(f"  {'suite':<{width}}  {killed:>4}  {_percent(killed, total):>4}")
         survivors = c.with_status("survived")
@@ -88,6 +89,8 @@ def to_json(campaigns: list[TreeCampaign]) -> dict:
         trees.append({
             "tree": c.tree, "spec": c.spec,
             "score": {p: dict(zip(("killed", "scored"), c.score(p))) for p in c.properties},
+            "builtin_score": {p: dict(zip(("killed", "scored"), c.score(p)))
+                              for p in c.checks},
             "suite": {"killed": killed, "scored": total},
             "mutants": [{"id": m.id, "operator": m.operator, "description": m.description,
                          "file": m.location.file, "line": m.location.line,
