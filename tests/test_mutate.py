@@ -182,6 +182,14 @@ def test_the_command_reports_survivors_as_findings(tmp_path, capsys):
             for r in results} == {("mutant-survives", m["line"]) for m in survivors}
 
 
+def test_a_mutant_stopped_by_its_time_limit_is_unknown_and_the_campaign_goes_on(tmp_path):
+    tree, spec = family(tmp_path)
+    (result,) = campaign([tree], spec, operators=("drop-child",), workers=1,
+                         timeout_s=1e-6)
+    assert result.outcomes and {o.status for o in result.outcomes} == {"unknown"}
+    assert all("time limit" in o.message for o in result.outcomes)
+
+
 def test_local_processes_give_the_same_outcomes_as_one_process(tmp_path):
     tree, spec = family(tmp_path)
     (serial,) = campaign([tree], spec, operators=("drop-child",), workers=1)

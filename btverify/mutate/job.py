@@ -16,7 +16,8 @@ Outcome status:
 * `survived`: every property HOLDS, and the mutant is not shown equivalent;
 * `equivalent`: every property HOLDS and the mutant is bisimilar to the original
   (`btverify.mutate.equivalence`);
-* `unknown`: none violated, but a limit left some property UNKNOWN;
+* `unknown`: none violated, but a limit left some property UNKNOWN (or stopped the
+  check before the properties were compiled: `message` says which limit);
 * `invalid`: the mutant is not a tree btverify accepts (an `InputError`, e.g. a control
   left without children, or a property naming a node the mutant removed), reported with
   its message and not scored;
@@ -37,6 +38,7 @@ from dataclasses import dataclass
 from btverify.check import Options, verify
 from btverify.engines import Verdict
 from btverify.errors import InputError
+from btverify.limits import LimitReached
 from btverify.mutate.operators import Mutant
 
 STATUSES = ("killed", "survived", "equivalent", "unknown", "invalid", "error")
@@ -97,6 +99,9 @@ def _check(job: Job) -> Outcome:
         return _verdict(job, started)
     except InputError:
         raise
+    except LimitReached as reached:
+        return Outcome(job.mutant.id, "unknown", message=str(reached),
+                       seconds=time.perf_counter() - started)
     except Exception as error:  # a bug of ours: one mutant's, reported with it
         return Outcome(job.mutant.id, "error", message=f"{type(error).__name__}: {error}",
                        seconds=time.perf_counter() - started)
