@@ -86,6 +86,9 @@ class Options:
     certificate_dir: str | None = None
     models: tuple[str, ...] = ()
     search_path: tuple[str, ...] = ()
+    absent_nodes: frozenset[str] = frozenset()
+    """Node names the properties may use that name no node of this tree (a mutant
+    removed it): such a node is never ticked (`btverify.compiler.atoms`)."""
 
 
 @dataclass
@@ -125,7 +128,7 @@ def verify(tree_path: str, spec_path: str | None = None,
     notes = [ReportNote(note.message, note.location) for note in document.notes
              if note.severity == "warning"]
     with budget.stage("compiling the properties"):
-        plans = [_plan(compilation, env, spec) for spec in selected]
+        plans = [_plan(compilation, env, spec, options.absent_nodes) for spec in selected]
     for plan in plans:
         notes += plan.notes
     builtins = list(CHECKS) if options.builtin_checks else []
@@ -292,10 +295,11 @@ def _selected(env: Environment, names: tuple[str, ...]) -> list[PropertySpec]:
     return [env.properties[name] for name in dict.fromkeys(names)]
 
 
-def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
+def _plan(compilation, env: Environment, spec: PropertySpec,
+          absent: frozenset[str] = frozenset()) -> _Plan:
     """Compile the atoms of a property and its assumptions (parsed by the spec loader)."""
     formula = spec.formula.tree
-    compiler = AtomCompiler(compilation, spec.formula)
+    compiler = AtomCompiler(compilation, spec.formula, absent)
     notes = [ReportNote(note) for name in spec.nodes
              if (note := compiler.node_named(name, spec.location)) is not None]
     atoms = {a: compiler(a) for a in ast.walk(formula) if isinstance(a, ast.Atom)}
@@ -304,7 +308,7 @@ def _plan(compilation, env: Environment, spec: PropertySpec) -> _Plan:
     for name in names:
         assumption = env.assumptions[name]
         parsed = assumption.formula.tree
-        assumption_atoms = AtomCompiler(compilation, assumption.formula)
+        assumption_atoms = AtomCompiler(compilation, assumption.formula, absent)
         for a in ast.walk(parsed):
             if isinstance(a, ast.Atom) and a not in atoms:
                 atoms[a] = assumption_atoms(a)

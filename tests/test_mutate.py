@@ -116,6 +116,18 @@ def test_a_suite_missing_a_property_lets_its_mutants_survive(tmp_path):
     assert killed < full.suite_score()[0] and scored >= full.suite_score()[1]
 
 
+def test_a_property_sees_a_node_the_mutant_removed_as_never_ticked(tmp_path):
+    tree, spec = family(tmp_path, {
+        "moves_on": "G (returned(undock, SUCCESS) -> started(goto_1))",
+        "undocks_first": PROPERTIES["undocks_first"]})
+    (result,) = campaign([tree], spec, operators=("drop-child",), workers=1,
+                         equivalence=False)
+    outcome = {m.description: o for m, o in zip(result.mutants, result.outcomes)}[
+        'Sequence "route": child 2 (GoTo "goto_1") removed']
+    assert (outcome.status, outcome.killed_by) == ("killed", ("moves_on",))
+    assert "invalid" not in {o.status for o in result.outcomes}
+
+
 THROWING_TREE = """<root BTCPP_format="4">
   <BehaviorTree ID="Main">
     <Sequence name="Top">
@@ -198,18 +210,44 @@ def test_local_processes_give_the_same_outcomes_as_one_process(tmp_path):
         [(o.mutant, o.status, o.killed_by) for o in parallel.outcomes]
 
 
+UNDECIDED = ("navigate_through_poses_w_replanning_and_recovery.xml",
+             "navigate_w_routing_global_planning_and_control_w_recovery.xml")
+"""Nav2 main trees whose properties `btverify check` does not decide yet (docs/nav2.md:
+UNKNOWN after 120 s in the first tick's enumeration): no mutant of theirs can be judged."""
+WITHOUT_SPEC = ("navigate_to_pose_w_replanning_goal_patience_and_recovery_humble.xml",)
+"""Nav2 trees of the repository no spec states properties of (docs/nav2.md)."""
+
+
+def repository_trees() -> dict[str, str | None]:
+    """Every tree of the repository that btverify checks, with its spec: the SHAPES
+    trees (their specs found by name) and Nav2's trees (the spec that names each), not
+    the hand-written mutants of trees/mutants/."""
+    import tomllib
+
+    trees: dict[str, str | None] = {
+        str(p): None for p in [*ROOT.glob("trees/*.xml"), *ROOT.glob("trees/paper/*.xml")]}
+    for spec in sorted(ROOT.glob("properties/nav2/*.toml")):
+        named = tomllib.loads(spec.read_text("utf-8")).get("tree")
+        tree = (spec.parent / named).resolve() if named else None
+        if tree is not None and tree.is_file() and tree.name not in UNDECIDED:
+            trees[str(tree)] = str(spec)
+    return dict(sorted(trees.items()))
+
+
 def test_a_campaign_over_every_tree_of_the_repository_on_a_dask_cluster():
     import distributed
 
-    trees = sorted(str(p) for p in [*ROOT.glob("trees/*.xml"), *ROOT.glob("trees/paper/*.xml")])
-    assert len(trees) == 4
+    trees = repository_trees()
+    nav2 = {p for p in ROOT.glob("trees/nav2/*.xml") if p.name not in UNDECIDED + WITHOUT_SPEC}
+    assert {pathlib.Path(t) for t in trees} >= nav2 and len(trees) == 4 + len(nav2)
+    specs = {t: s for t, s in trees.items() if s}
+    options = dict(operators=("swap-control",), limit=1, equivalence=False, specs=specs)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
-        on_dask = campaign(trees, operators=("swap-control",), limit=1,
-                           scheduler=cluster.scheduler_address, equivalence=False)
-    local = campaign(trees, operators=("swap-control",), limit=1, workers=1,
-                     equivalence=False)
-    assert [c.tree for c in on_dask] == trees
+        on_dask = campaign(list(trees), scheduler=cluster.scheduler_address, **options)
+    local = campaign(list(trees), workers=1, **options)
+    assert [c.tree for c in on_dask] == list(trees)
     assert [[(o.mutant, o.status, o.killed_by) for o in c.outcomes] for c in on_dask] == \
         [[(o.mutant, o.status, o.killed_by) for o in c.outcomes] for c in local]
     assert all(len(c.outcomes) == 1 for c in on_dask)
+    assert {o.status for c in on_dask for o in c.outcomes} <= {"killed", "survived"}

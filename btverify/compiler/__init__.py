@@ -486,6 +486,10 @@ class Compilation:
         error that tick raises (`error`: some did; `error.<kind>`: of that kind)."""
         return list(self.context.errors)
 
+    def names_a_node(self, text: str) -> bool:
+        """Some instance has `text` as its path, `name` attribute or display name."""
+        return any(text in (i.path, i.node.name, i.name) for i in self.tree.nodes)
+
     def resolve_node(self, text: str, location: Location | None = None) -> Instance:
         """The instance a property names, by `name` attribute, display name, or path."""
         exact = [i for i in self.tree.nodes if i.path == text]

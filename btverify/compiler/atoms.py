@@ -18,7 +18,10 @@ Two string values of different domains (`username == name`) are equal iff they a
 same string, decided string by string (`btverify.compiler.strings.equal_texts`). An
 atom's truth must never be a free choice, so where the abstraction cannot decide (the
 `<other>` of one domain against a string the other lists, or against another
-`<other>`) the comparison is refused with a hint to fix the spec. The compiler makes the
+`<other>`) the comparison is refused with a hint to fix the spec.
+
+`absent`: names that may name no node (a mutant removed the node): a node so named is
+never ticked: `running` and the events are false, `status` IDLE, `returned` NONE. The compiler makes the
 first case impossible for blackboard entries the spec's formulas compare: their open
 domains list each other's strings (`btverify.compiler.compared`); the second remains
 where both domains are open, and closing one of them (`open = false`) decides it.
@@ -50,9 +53,10 @@ class _Symbol:
 
 
 class AtomCompiler:
-    def __init__(self, compilation, source: Source):
+    def __init__(self, compilation, source: Source, absent: frozenset[str] = frozenset()):
         self.compilation = compilation
         self.source = source
+        self.absent = absent
         self.m = compilation.manager
         self.nodes: list = []
         """Instances the atoms named, in order of first mention."""
@@ -158,6 +162,8 @@ class AtomCompiler:
                                    f"argument{'s' if arity != (1,) else ''}")
         inst = self.node(node.args[0])
         c, m = self.compilation, self.m
+        if inst is None:
+            return self.never_ticked(node)
         if node.name == "running":
             return m.eq(c.status(inst), m.const("RUNNING", STATUS))
         if node.name == "status":
@@ -169,7 +175,19 @@ class AtomCompiler:
             return returned
         return m.eq(returned, self.constant(node.args[1], RETURNED))
 
+    def never_ticked(self, node: script.Call) -> Expr:
+        """What `node` (a call on an absent node) is: that of a node never ticked."""
+        m = self.m
+        if node.name == "status":
+            return m.const("IDLE", STATUS)
+        if node.name in ("running",) + EVENT_KINDS:
+            return m.FALSE
+        if len(node.args) == 1:
+            return m.const("NONE", RETURNED)
+        return m.eq(m.const("NONE", RETURNED), self.constant(node.args[1], RETURNED))
+
     def node(self, arg: script.Expr):
+        """The instance `arg` names; None for a name of `absent` that names no node."""
         if isinstance(arg, script.Name) and not arg.root:
             text = arg.key
         elif isinstance(arg, script.Literal) and isinstance(arg.value, str):
@@ -177,6 +195,8 @@ class AtomCompiler:
         else:
             raise self.error(arg, "expected a node name or path",
                              hint="write the name, or the path as a string: 'Main/Seq/Go'")
+        if text in self.absent and not self.compilation.names_a_node(text):
+            return None
         inst = self.compilation.resolve_node(text, self.at(arg))
         if inst not in self.nodes:
             self.nodes.append(inst)

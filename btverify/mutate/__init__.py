@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from typing import Mapping
 
 from btverify.builtin_checks import CHECKS
 from btverify.loader import load
@@ -58,15 +59,16 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
              scheduler: str | None = None, main_tree: str | None = None,
              max_states: int | None = None, timeout_s: float | None = None,
              equivalence: bool = True,
-             sources: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
-             ) -> list[TreeCampaign]:
-    """Mutants of every tree, all checked in one run of jobs. `limit`: at most that
-    many mutants per tree, evenly spread over the generated ones. `sources`: the
-    palettes and search path of the command line (`btverify.project.sources_for`)."""
+             sources: tuple[tuple[str, ...], tuple[str, ...]] = ((), ()),
+             specs: Mapping[str, str] | None = None) -> list[TreeCampaign]:
+    """Mutants of every tree, all checked in one run of jobs. A tree's spec is
+    `specs[tree]`, else `spec`, else the one `btverify check` finds for it. `limit`: at
+    most that many mutants per tree, evenly spread over the generated ones. `sources`:
+    the palettes and search path of the command line (`btverify.project.sources_for`)."""
     plans = []
     jobs: list[Job] = []
     for tree in trees:
-        spec_file = find_spec(tree, spec)
+        spec_file = find_spec(tree, (specs or {}).get(tree, spec))
         env = load_spec(spec_file)
         chosen = main_tree or env.main_tree
         tree_sources = sources_for(tree, *sources)

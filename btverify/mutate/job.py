@@ -18,9 +18,10 @@ Outcome status:
   (`btverify.mutate.equivalence`);
 * `unknown`: none violated, but a limit left some property UNKNOWN (or stopped the
   check before the properties were compiled: `message` says which limit);
-* `invalid`: the mutant is not a tree btverify accepts (an `InputError`, e.g. a control
-  left without children, or a property naming a node the mutant removed), reported with
-  its message and not scored;
+* `invalid`: the mutant is not a tree btverify accepts (an `InputError`, e.g. a
+  SubTree left without a port its model requires), reported with its message and not
+  scored. A node the mutant removed is not an error of a property that names it: the
+  property sees it as a node never ticked (`check.Options.absent_nodes`);
 * `error`: btverify failed on the mutant (an internal error: a bug of ours), reported
   with its message and not scored.
 """
@@ -115,11 +116,14 @@ def _verdict(job: Job, started: float) -> Outcome:
                   for f in job.files]
         copied = _sources(tree, copies)
         try:
+            absent = _node_names(job.tree, list(job.files), job) - \
+                _node_names(tree, copies, job)
             report = verify(tree, job.spec, Options(main_tree=job.main_tree,
                                                     max_states=job.max_states,
                                                     timeout_s=job.timeout_s, vacuity=False,
                                                     models=copied.models,
-                                                    search_path=copied.search_path))
+                                                    search_path=copied.search_path,
+                                                    absent_nodes=absent))
         except InputError as error:
             return Outcome(job.mutant.id, "invalid", message=error.message,
                            seconds=time.perf_counter() - started)
@@ -180,16 +184,29 @@ def _equivalent(job: Job, mutant_tree: str, copies: list[str]) -> bool:
     return original is not None and mutant is not None and bisimilar(original, mutant)
 
 
+def _node_names(tree: str, files: list[str], job: Job) -> frozenset[str]:
+    """Every text that names a node of `tree` (path, `name`, display name): the names
+    of the original the mutant lacks are the nodes it removed, which its properties
+    see as never ticked."""
+    return frozenset(text for inst in _expanded(tree, files, job).nodes
+                     for text in (inst.path, inst.node.name, inst.name) if text)
+
+
+def _expanded(tree: str, files: list[str], job: Job):
+    from btverify.custom_nodes import with_custom_semantics
+    from btverify.expand import expand
+    from btverify.loader import load
+    from btverify.spec.load import load as load_spec
+
+    env = load_spec(job.spec)
+    return with_custom_semantics(expand(load(tree, sources=_sources(tree, files)),
+                                        job.main_tree or env.main_tree), env)
+
+
 def _compiled(tree: str, files: list[str], job: Job):
     """The compiled `tree`, read from `files` (its own, includes, palettes, search
     path's), with the job's spec."""
     from btverify.compiler import compile_tree
-    from btverify.expand import expand
-    from btverify.loader import load
-    from btverify.custom_nodes import with_custom_semantics
     from btverify.spec.load import load as load_spec
 
-    env = load_spec(job.spec)
-    tree = expand(load(tree, sources=_sources(tree, files)),
-                  job.main_tree or env.main_tree)
-    return compile_tree(with_custom_semantics(tree, env), env)
+    return compile_tree(_expanded(tree, files, job), load_spec(job.spec))
