@@ -178,6 +178,18 @@ def test_a_mutant_without_observable_difference_is_set_apart(tmp_path):
     assert status['Sequence "Top" -> Fallback'] == "survived"
 
 
+def test_a_mutant_that_changes_only_what_a_control_returns_is_not_equivalent(tmp_path):
+    tree, spec = tmp_path / "ctl.xml", tmp_path / "ctl.toml"
+    tree.write_text('<root BTCPP_format="4"><BehaviorTree ID="Main">'
+                    '<ForceSuccess name="Top"><FaceSeen name="face"/></ForceSuccess>'
+                    '</BehaviorTree><TreeNodesModel><Condition ID="FaceSeen"/>'
+                    '</TreeNodesModel></root>')
+    spec.write_text(spec_toml(0) + '\n[property.calm]\nformula = "G !halted(face)"\n')
+    (result,) = campaign([str(tree)], str(spec), operators=("drop-decorator",), workers=1)
+    assert [(m.description, o.status) for m, o in zip(result.mutants, result.outcomes)] == \
+        [('ForceSuccess "Top" removed (its child kept)', "survived")]
+
+
 def test_the_command_reports_survivors_as_findings(tmp_path, capsys):
     tree, spec = family(tmp_path, {"stops_for_face": PROPERTIES["stops_for_face"]})
     args = ["mutate", tree, "--spec", spec, "--workers", "1", "--operator", "reorder-children"]

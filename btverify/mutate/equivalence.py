@@ -5,10 +5,12 @@ not at all (the mutant is *equivalent*: no property could catch it). `equivalent
 decides the second by a bisimulation check of the two compiled trees:
 
 * *observations*, per state: every world variable, every root blackboard entry, and for
-  every leaf (action or condition, by its name, by its path when names repeat) what it
-  returned in the last tick and whether it was halted (`btverify.compiler` observation
-  variables). Inputs (sensor samples, leaf outcomes) are hidden: their effect is seen
-  through what the leaves return and do;
+  every node (leaves, controls, decorators, SubTrees; by its name, by its path when
+  names repeat) its status, what it returned in the last tick and whether it was halted
+  (`btverify.compiler` observation variables): what the node atoms of a property
+  (`running`, `status`, `returned`, `ticked`, `started`, `halted`) read. Inputs (sensor
+  samples, leaf outcomes) are hidden: their effect is seen through what the leaves
+  return and do;
 * each tree is reduced to the cone of influence of its observations and its reachable
   state graph explored (the generated successor function, `btverify.ir.codegen`);
 * the two graphs are strongly bisimilar when a partition refinement of their disjoint
@@ -29,7 +31,6 @@ from collections import Counter, deque
 from dataclasses import dataclass
 
 from btverify.compiler.variables import Entry
-from btverify.document import NodeKind
 from btverify.ir.codegen import compile_system, decode
 from btverify.ir.coi import cone_of_influence
 from btverify.ir.expr import Op
@@ -51,13 +52,12 @@ class Graph:
 def observations(compilation) -> dict[tuple, object]:
     """key -> expression of every observation (over the system of a compilation
     observing what they read, `Compilation.needed_by`)."""
-    leaves = [i for i in compilation.tree.nodes
-              if i.kind in (NodeKind.ACTION, NodeKind.CONDITION)
-              and i.uid in compilation.context.events]
-    names = Counter(i.name for i in leaves)
+    nodes = [i for i in compilation.tree.nodes if i.uid in compilation.context.events]
+    names = Counter(i.name for i in nodes)
     found = {}
-    for inst in leaves:
+    for inst in nodes:
         name = inst.name if names[inst.name] == 1 else inst.path
+        found[("status", name)] = compilation.status(inst)
         found[("returned", name)] = compilation.returned(inst)
         found[("halted", name)] = compilation.event("halted", inst)
     for name in compilation.env.world:
