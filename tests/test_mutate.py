@@ -94,6 +94,18 @@ def test_each_operator_makes_its_one_change(tmp_path):
     assert all('Sub"' not in m.description or m.operator != "swap-control" for m in found.values())
 
 
+def test_reordering_children_only_moves_lines():
+    tree = ROOT / "trees" / "look_for_user.xml"
+    reordered = mutants(str(tree), operators=("reorder-children",))
+    assert reordered
+    for mutant in reordered:
+        removed = sorted(line[1:] for line in mutant.diff.splitlines()
+                         if line.startswith("-") and not line.startswith("---"))
+        added = sorted(line[1:] for line in mutant.diff.splitlines()
+                       if line.startswith("+") and not line.startswith("+++"))
+        assert removed == added, mutant.description
+
+
 def test_mutants_of_an_included_file_point_at_that_file():
     found = mutants(str(ROOT / "trees" / "look_for_user.xml"))
     shared = [m for m in found if m.location.file.endswith("shapes_common.xml")]

@@ -209,10 +209,17 @@ def _drop_child(k: int) -> _Edit:
 
 
 def _swap_children(k: int) -> _Edit:
+    """The two node elements change places; the comments and whitespace around them
+    stay where they are."""
     def edit(element):
         first, second = _node_children(element)[k:k + 2]
-        first.tail, second.tail = second.tail, first.tail
+        tails = first.tail, second.tail
+        mark = etree.Element("mark")
+        second.addprevious(mark)
         first.addprevious(second)
+        mark.addprevious(first)
+        element.remove(mark)
+        second.tail, first.tail = tails
     return edit
 
 
