@@ -258,3 +258,12 @@ def test_a_file_that_is_not_a_log_is_refused(tmp_path, runs, capsys):
     fake.write_bytes(b"not a log")
     assert main(["monitor", str(fake), "--spec", runs["spec"]]) == 2
     assert "FileLogger2" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("period", ["0", "-100", "ten"])
+def test_a_tick_period_that_is_not_a_positive_number_is_refused(runs, capsys, period):
+    log = str(runs["directory"] / "mutant.btlog")
+    with pytest.raises(SystemExit) as stopped:
+        main(["monitor", log, "--spec", runs["spec"], "--tick-ms", period])
+    assert stopped.value.code == 2
+    assert "--tick-ms" in capsys.readouterr().err

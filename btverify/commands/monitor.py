@@ -24,10 +24,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "a .btlog stores)")
     parser.add_argument("--topic", default="/behavior_tree_log",
                         help="the rosbag2 topic (default: /behavior_tree_log)")
-    parser.add_argument("--tick-ms", type=int, metavar="N",
+    parser.add_argument("--tick-ms", type=_positive_int, metavar="N",
                         help="the period the tree was ticked at (default: the spec's "
                              "tick_period_ms)")
     parser.add_argument("--format", choices=("text", "json"), default="text")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number of milliseconds: {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError("must be a positive number of milliseconds")
+    return value
 
 
 def run(args: argparse.Namespace) -> int:
