@@ -86,7 +86,7 @@ class Options:
     certificate_dir: str | None = None
     models: tuple[str, ...] = ()
     search_path: tuple[str, ...] = ()
-    absent_nodes: frozenset[str] = frozenset()
+    absent_nodes: tuple[str, ...] = ()
     """Node names the properties may use that name no node of this tree (a mutant
     removed it): such a node is never ticked (`btverify.compiler.atoms`)."""
 
@@ -128,7 +128,8 @@ def verify(tree_path: str, spec_path: str | None = None,
     notes = [ReportNote(note.message, note.location) for note in document.notes
              if note.severity == "warning"]
     with budget.stage("compiling the properties"):
-        plans = [_plan(compilation, env, spec, options.absent_nodes) for spec in selected]
+        plans = [_plan(compilation, env, spec, frozenset(options.absent_nodes))
+                 for spec in selected]
     for plan in plans:
         notes += plan.notes
     builtins = list(CHECKS) if options.builtin_checks else []

@@ -123,7 +123,7 @@ def _verdict(job: Job, started: float) -> Outcome:
                                                     timeout_s=job.timeout_s, vacuity=False,
                                                     models=copied.models,
                                                     search_path=copied.search_path,
-                                                    absent_nodes=absent))
+                                                    absent_nodes=tuple(sorted(absent))))
         except InputError as error:
             return Outcome(job.mutant.id, "invalid", message=error.message,
                            seconds=time.perf_counter() - started)
