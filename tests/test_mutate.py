@@ -226,6 +226,26 @@ def test_a_mutant_stopped_by_its_time_limit_is_unknown_and_the_campaign_goes_on(
     assert all("time limit" in o.message for o in result.outcomes)
 
 
+def test_the_report_never_replaces_a_file_it_did_not_write(tmp_path, capsys):
+    tree, spec = family(tmp_path, {"stops_for_face": PROPERTIES["stops_for_face"]})
+    args = ["mutate", tree, "--spec", spec, "--workers", "1", "--operator", "retry-count"]
+    notes, link = tmp_path / "notes.txt", tmp_path / "report.txt"
+    notes.write_text("mine")
+    link.symlink_to(notes)
+    for target in (notes, link):
+        assert main(args + ["--output", str(target)]) == 2
+        assert "not" in capsys.readouterr().err
+    assert notes.read_text() == "mine"
+    report = tmp_path / "mutate.txt"
+    assert main(args + ["--output", str(report)]) == 0
+    assert main(args + ["--output", str(report), "--format", "json"]) == 0
+    assert json.loads(report.read_text())["format"] == "btverify-mutate"
+    to_report = tmp_path / "to_report.txt"
+    to_report.symlink_to(report)
+    assert main(args + ["--output", str(to_report)]) == 2
+    assert "symbolic link" in capsys.readouterr().err
+
+
 def test_local_processes_give_the_same_outcomes_as_one_process(tmp_path):
     tree, spec = family(tmp_path)
     (serial,) = campaign([tree], spec, operators=("drop-child",), workers=1)

@@ -65,8 +65,11 @@ def _positive_float(text: str) -> float:
 
 def run(args: argparse.Namespace) -> int:
     from btverify.mutate import OPERATORS, campaign
-    from btverify.mutate.report import MARKER, RENDERERS, exit_code
+    from btverify.mutate.report import RENDERERS, exit_code
+    from btverify.outputfile import check_replaceable, write_output
 
+    if args.output:
+        check_replaceable(args.output, _is_report, "mutate report", OUTPUT_HINT)
     campaigns = campaign(list(args.trees), args.spec,
                          operators=tuple(args.operators) or OPERATORS, limit=args.limit,
                          workers=args.workers, scheduler=args.scheduler,
@@ -75,30 +78,22 @@ def run(args: argparse.Namespace) -> int:
                          sources=sources.flags(args))
     content = RENDERERS[args.format](campaigns)
     if args.output:
-        _write(content, args.output, MARKER)
+        write_output(args.output, content, _is_report, "mutate report", OUTPUT_HINT)
     else:
         sys.stdout.write(content)
     return exit_code(campaigns)
 
 
-def _write(content: str, path: str, marker: str) -> None:
-    import os
+OUTPUT_HINT = "choose another --output file"
 
-    from btverify.errors import InputError
 
-    if os.path.exists(path):
-        try:
-            with open(path, encoding="utf-8") as handle:
-                head = handle.read(1 << 20)
-        except (OSError, UnicodeDecodeError):
-            head = ""
-        ours = head.startswith(marker) or '"btverify-mutate"' in head or \
-            '"name": "btverify"' in head
-        if not ours:
-            raise InputError(f"{path} exists and is not a btverify mutate report; not "
-                             "overwriting it", hint="choose another --output file")
+def _is_report(path: str) -> bool:
+    """A previous `btverify mutate` report (text, JSON or SARIF)."""
+    from btverify.mutate.report import FORMAT, MARKER
+
     try:
-        with open(path, "w", encoding="utf-8") as handle:
-            handle.write(content)
-    except OSError as error:
-        raise InputError(f"cannot write the report to {path}: {error.strerror}") from None
+        with open(path, encoding="utf-8") as handle:
+            head = handle.read(1 << 20)
+    except (OSError, UnicodeDecodeError):
+        return False
+    return head.startswith(MARKER) or f'"{FORMAT}"' in head or '"name": "btverify"' in head
