@@ -18,13 +18,13 @@ Two string values of different domains (`username == name`) are equal iff they a
 same string, decided string by string (`btverify.compiler.strings.equal_texts`). An
 atom's truth must never be a free choice, so where the abstraction cannot decide (the
 `<other>` of one domain against a string the other lists, or against another
-`<other>`) the comparison is refused with a hint to fix the spec.
-
-`absent`: names that may name no node (a mutant removed the node): a node so named is
-never ticked: `running` and the events are false, `status` IDLE, `returned` NONE. The compiler makes the
+`<other>`) the comparison is refused with a hint to fix the spec. The compiler makes the
 first case impossible for blackboard entries the spec's formulas compare: their open
 domains list each other's strings (`btverify.compiler.compared`); the second remains
 where both domains are open, and closing one of them (`open = false`) decides it.
+
+`absent`: names that may name no node (a mutant removed the node): a node so named is
+never ticked: `running` and the events are false, `status` IDLE, `returned` NONE.
 """
 
 from __future__ import annotations

@@ -71,9 +71,9 @@ def ticks(recording: Recording, period_ms: int) -> list[tuple[Change, ...]]:
 
 def _numbers(offsets: list[float]) -> list[int] | None:
     """Tick numbers for bursts at `offsets` (in periods since the first burst, which is
-    tick 1): strictly increasing, each the integer just below or above its offset plus 1
-    (the offset itself when whole), with the least total distance; None if there are
-    none. Dynamic programming over the two choices of each burst."""
+    tick 1): strictly increasing, each 1 + the whole number just below or above its
+    offset (the offset itself when whole), with the least total distance from 1 +
+    offset; None if there are none. Dynamic programming over each burst's two choices."""
     costs = {1: 0.0}
     steps: list[dict[int, int]] = []
     for offset in offsets[1:]:

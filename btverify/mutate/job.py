@@ -185,11 +185,12 @@ def _equivalent(job: Job, mutant_tree: str, copies: list[str]) -> bool:
 
 
 def _node_names(tree: str, files: list[str], job: Job) -> frozenset[str]:
-    """Every text that names a node of `tree` (path, `name`, display name): the names
-    of the original the mutant lacks are the nodes it removed, which its properties
-    see as never ticked."""
+    """The `name` and display names of the nodes of `tree`: those of the original the
+    mutant lacks are the nodes it removed, which its properties see as never ticked.
+    Paths are left out: they hold uids, which a mutant may renumber, so a path the
+    mutant lacks may still name a node (the mutant is then invalid, the safe side)."""
     return frozenset(text for inst in _expanded(tree, files, job).nodes
-                     for text in (inst.path, inst.node.name, inst.name) if text)
+                     for text in (inst.node.name, inst.name) if text)
 
 
 def _expanded(tree: str, files: list[str], job: Job):
