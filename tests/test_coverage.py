@@ -33,13 +33,17 @@ def findings(tree: str, spec: str, rule: str) -> list:
     return [f for f in report.coverage.findings if f.rule == rule]
 
 
-def test_the_paper_parallel_never_ticks_its_face_branch_again():
+def test_the_paper_parallels_never_tick_their_face_branches_again():
     again = findings(str(ROOT / "trees/paper/look_for_user.xml"), LOOK_SPEC,
                      "never-ticked-again")
     search = [f for f in again if "Parallel SearchForFace" in f.message]
     assert [(pathlib.Path(f.location.file).name, f.location.line) for f in search] == \
         [("look_for_user.xml", 36)]
     assert "WatchForFace" in search[0].message
+    identify = [f for f in again if "Parallel IdentifyUser" in f.message]
+    assert (pathlib.Path(identify[0].location.file).name, identify[0].location.line) == \
+        ("look_for_user.xml", 78)
+    assert "RecogniseFace" in identify[0].message
 
 
 def test_the_corrected_parallel_ticks_every_branch_again():
