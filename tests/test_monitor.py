@@ -22,9 +22,11 @@ from btverify.errors import InputError
 from btverify.monitor.recording import Change, Recording, ticks
 from btverify.monitor.rosbag import MSGTYPE, TOPIC, typestore
 
-PERIOD_MS = 100
+PERIOD_MS = 200
+"""The tick period of the recorded runs: long enough that a loaded machine's late
+tick stays within half a period."""
 
-SPEC = """tick_period_ms = 100
+SPEC = f"""tick_period_ms = {PERIOD_MS}
 
 [world.docked]
 type = "bool"
@@ -173,20 +175,20 @@ def recording_at(*times_ms: int) -> Recording:
 
 
 def test_a_late_tick_keeps_its_number():
-    numbered = ticks(recording_at(0, 100, 255, 310, 400), PERIOD_MS)
+    numbered = ticks(recording_at(0, 100, 255, 310, 400), 100)
     assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
         [[0], [100], [255], [310], [400]]
 
 
 def test_a_late_first_tick_does_not_merge_the_next_two():
-    numbered = ticks(recording_at(0, 140, 240, 540), PERIOD_MS)
+    numbered = ticks(recording_at(0, 140, 240, 540), 100)
     assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
         [[0], [140], [240], [], [], [540]]
 
 
 def test_more_groups_than_ticks_are_refused():
     with pytest.raises(InputError, match="do not fit ticks of 100 ms"):
-        ticks(recording_at(0, 100, 155, 210, 265), PERIOD_MS)
+        ticks(recording_at(0, 100, 155, 210, 265), 100)
 
 
 HUMBLE = ("builtin_interfaces/Time timestamp\nnav2_msgs/BehaviorTreeStatusChange[] event_log\n"
