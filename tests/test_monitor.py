@@ -18,12 +18,15 @@ from btverify.expand import expand
 from btverify.loader import load
 from btverify.monitor import monitor
 from btverify.monitor.btlog import read_btlog
-from btverify.monitor.recording import ticks
+from btverify.errors import InputError
+from btverify.monitor.recording import Change, Recording, ticks
 from btverify.monitor.rosbag import MSGTYPE, TOPIC, typestore
 
-PERIOD_MS = 100
+PERIOD_MS = 200
+"""The tick period of the recorded runs: long enough that a loaded machine's late
+tick stays within half a period."""
 
-SPEC = """tick_period_ms = 100
+SPEC = f"""tick_period_ms = {PERIOD_MS}
 
 [world.docked]
 type = "bool"
@@ -165,6 +168,29 @@ def test_properties_a_log_cannot_show_are_reported_with_the_reason(runs):
     assert "liveness" in found["docks_again"].reason
 
 
+def recording_at(*times_ms: int) -> Recording:
+    """One status change of node 1 at each of `times_ms`."""
+    return Recording("run.btlog", "btlog", (tuple(
+        Change(t * 1000, 1, "RUNNING" if k % 2 else "SUCCESS") for k, t in enumerate(times_ms)),))
+
+
+def test_a_late_tick_keeps_its_number():
+    numbered = ticks(recording_at(0, 100, 255, 310, 400), 100)
+    assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
+        [[0], [100], [255], [310], [400]]
+
+
+def test_a_late_first_tick_does_not_merge_the_next_two():
+    numbered = ticks(recording_at(0, 140, 240, 540), 100)
+    assert [[c.time_us // 1000 for c in tick] for tick in numbered] == \
+        [[0], [140], [240], [], [], [540]]
+
+
+def test_more_groups_than_ticks_are_refused():
+    with pytest.raises(InputError, match="do not fit ticks of 100 ms"):
+        ticks(recording_at(0, 100, 155, 210, 265), 100)
+
+
 HUMBLE = ("builtin_interfaces/Time timestamp\nnav2_msgs/BehaviorTreeStatusChange[] event_log\n"
           "================================================================================\n"
           "MSG: nav2_msgs/BehaviorTreeStatusChange\nbuiltin_interfaces/Time timestamp\n"
@@ -234,3 +260,12 @@ def test_a_file_that_is_not_a_log_is_refused(tmp_path, runs, capsys):
     fake.write_bytes(b"not a log")
     assert main(["monitor", str(fake), "--spec", runs["spec"]]) == 2
     assert "FileLogger2" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("period", ["0", "-100", "ten"])
+def test_a_tick_period_that_is_not_a_positive_number_is_refused(runs, capsys, period):
+    log = str(runs["directory"] / "mutant.btlog")
+    with pytest.raises(SystemExit) as stopped:
+        main(["monitor", log, "--spec", runs["spec"], "--tick-ms", period])
+    assert stopped.value.code == 2
+    assert "--tick-ms" in capsys.readouterr().err

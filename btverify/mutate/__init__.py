@@ -5,15 +5,17 @@
 (`btverify.mutate.job`, run by `btverify.mutate.runner` locally or on Dask), and sets
 apart the survivors shown equivalent (`btverify.mutate.equivalence`). The mutation
 score of a property is the share of the scored mutants (killed or surviving: not
-invalid, equivalent or unknown) it kills; the suite's, the share some property kills.
+invalid, equivalent or unknown) it kills; the built-in checks, which every `check`
+decides, are scored beside the spec's properties (`TreeCampaign.checks`); the suite's
+score is the share some property or built-in check kills.
 Rendering: `btverify.mutate.report`.
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Mapping
 
 from btverify.mutate.names import OPERATORS
 
@@ -24,6 +26,11 @@ if TYPE_CHECKING:
 SCORED = ("killed", "survived")
 
 
+def _builtin_check_names() -> tuple[str, ...]:
+    from btverify.builtin_checks import CHECKS
+    return tuple(check.name for check in CHECKS)
+
+
 @dataclass(frozen=True)
 class TreeCampaign:
     tree: str
@@ -31,6 +38,7 @@ class TreeCampaign:
     properties: tuple[str, ...]
     mutants: tuple[Mutant, ...]
     outcomes: tuple[Outcome, ...]
+    checks: tuple[str, ...] = field(default_factory=_builtin_check_names)
 
     def scored(self) -> list[Outcome]:
         return [o for o in self.outcomes if o.status in SCORED]
@@ -53,11 +61,12 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
              scheduler: str | None = None, main_tree: str | None = None,
              max_states: int | None = None, timeout_s: float | None = None,
              equivalence: bool = True,
-             sources: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
-             ) -> list[TreeCampaign]:
-    """Mutants of every tree, all checked in one run of jobs. `limit`: at most that
-    many mutants per tree, evenly spread over the generated ones. `sources`: the
-    palettes and search path of the command line (`btverify.project.sources_for`)."""
+             sources: tuple[tuple[str, ...], tuple[str, ...]] = ((), ()),
+             specs: Mapping[str, str] | None = None) -> list[TreeCampaign]:
+    """Mutants of every tree, all checked in one run of jobs. A tree's spec is
+    `specs[tree]`, else `spec`, else the one `btverify check` finds for it. `limit`: at
+    most that many mutants per tree, evenly spread over the generated ones. `sources`:
+    the palettes and search path of the command line (`btverify.project.sources_for`)."""
     from btverify.loader import load
     from btverify.mutate.job import Job
     from btverify.mutate.operators import mutants
@@ -69,7 +78,7 @@ def campaign(trees: list[str], spec: str | None = None, *, operators=OPERATORS,
     plans = []
     jobs: list[Job] = []
     for tree in trees:
-        spec_file = find_spec(tree, spec)
+        spec_file = find_spec(tree, (specs or {}).get(tree, spec))
         env = load_spec(spec_file)
         chosen = main_tree or env.main_tree
         tree_sources = sources_for(tree, *sources)
