@@ -1,5 +1,5 @@
 import sys
 
-from btverify.cli import main
+from btverify.program import main
 
 sys.exit(main())

@@ -34,6 +34,7 @@ from btverify import __version__
 from btverify.check import Options, verify
 from btverify.document import Location
 from btverify.errors import InputError
+from btverify.limits import Budget
 from btverify.outputfile import write_output
 from btverify.progress import Progress
 from btverify.report.json import tree_json, tree_report
@@ -185,9 +186,10 @@ class ResultCache:
 # -- running ---------------------------------------------------------------------------
 
 
-def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
-               ) -> tuple[Report | TreeFailure, bool]:
-    """(the report of `job` or its failure, whether it came from the cache)."""
+def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool,
+               budget: Budget | None = None) -> tuple[Report | TreeFailure, bool]:
+    """(the report of `job` or its failure, whether it came from the cache); `budget`:
+    the run's, when the job runs in the run's own process."""
     try:
         spec = find_spec(job.tree, job.spec)
         tree_options = replace(options, properties=job.properties or options.properties,
@@ -198,7 +200,7 @@ def _check_one(job: Job, options: Options, cache_dir: str | None, many: bool
             _rewrite_traces(cached)
             _write_exports(cached)
             return cached, True
-        report = verify(job.tree, spec, tree_options)
+        report = verify(job.tree, spec, tree_options, budget)
         _write_exports(report)
         if cache:
             cache.put(job, spec, tree_options, report,
@@ -247,9 +249,12 @@ def _rewrite_traces(report: Report) -> None:
 
 
 def check_all(plan: Plan, options: Options, workers: int | None = None,
-              cache_dir: str | None = None, progress: Progress | None = None) -> RunReport:
+              cache_dir: str | None = None, progress: Progress | None = None,
+              budget: Budget | None = None) -> RunReport:
     """Check every job of `plan`, in parallel processes when there are several.
-    `progress` (serial runs: per property; parallel runs: per tree finished)."""
+    `progress` (serial runs: per property; parallel runs: per tree finished). `budget`
+    (the run's limits) bounds a serial run's every stage; parallel workers each make
+    their own from `options.timeout_s`."""
     started = time.perf_counter()
     jobs = list(plan.jobs)
     many = len(jobs) > 1
@@ -261,7 +266,7 @@ def check_all(plan: Plan, options: Options, workers: int | None = None,
             progress.start_tree(index, len(jobs), job.tree)
             tree_options = replace(options, progress=progress.property) \
                 if progress.active else options
-            outcomes.append(_check_one(job, tree_options, cache_dir, many))
+            outcomes.append(_check_one(job, tree_options, cache_dir, many, budget))
     else:
         with concurrent.futures.ProcessPoolExecutor(workers) as pool:
             futures = [pool.submit(_check_one, job, options, cache_dir, many)

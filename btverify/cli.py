@@ -37,8 +37,8 @@ from typing import Iterable
 
 from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
-from btverify.limits import (Budget, LimitReached, UsageError, parse_memory, parse_timeout,
-                             resident_bytes)
+from btverify.limits import (Budget, LimitReached, UsageError, die_with_parent, parse_memory,
+                             parse_timeout, resident_bytes)
 
 SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "mutate", "monitor",
                "certify")
@@ -145,10 +145,12 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
     budget.share()
     sys.stdout.flush()
     sys.stderr.flush()
+    parent = os.getpid()
     pid = os.fork()
     if pid == 0:
         code = EXIT_INTERNAL_ERROR
         try:
+            die_with_parent(parent)
             code = _supervise(args, budget, standalone=True)
         finally:
             sys.stdout.flush()
@@ -159,7 +161,8 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
 
 def _guard(pid: int, budget: Budget) -> int:
     """The child's exit code; or, once it overruns a limit or an interruption by
-    `STOP_GRACE_S`, kill it and say why."""
+    `STOP_GRACE_S`, kill it and say why. `SIGTERM` (a CI runner stopping the job) is
+    passed on as Ctrl-C, so that the child removes what it was writing."""
     interrupted: list[float] = []
 
     def interrupt(signum, frame) -> None:
@@ -170,6 +173,7 @@ def _guard(pid: int, budget: Budget) -> int:
             pass
 
     previous = signal.signal(signal.SIGINT, interrupt)
+    terminate = signal.signal(signal.SIGTERM, interrupt)
     over_memory_since = None
     try:
         while True:
@@ -190,6 +194,7 @@ def _guard(pid: int, budget: Budget) -> int:
             time.sleep(WATCH_EVERY_S)
     finally:
         signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGTERM, terminate)
 
 
 def _kill(pid: int, message: str, code: int) -> int:

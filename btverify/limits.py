@@ -20,11 +20,13 @@ force leaves free.
 
 from __future__ import annotations
 
+import ctypes
 import math
 import mmap
 import os
 import re
 import resource
+import signal
 import time
 from contextlib import contextmanager
 from typing import Iterator
@@ -96,6 +98,22 @@ def _address_space() -> int:
             return int(handle.read().split()[0]) * _PAGE
     except (OSError, IndexError, ValueError):
         return 0
+
+
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent: int) -> None:
+    """Have this (forked) process killed when `parent`, the process that forked it, ends
+    in any way, a `SIGKILL` included; end it now if `parent` has already gone. Linux
+    only (elsewhere a no-op): a supervisor stopped by the CI runner, or a command
+    stopped at its limit, leaves no worker behind."""
+    try:
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:
+        os._exit(128 + signal.SIGKILL)
 
 
 def default_memory() -> int:

@@ -33,7 +33,11 @@ class Link:
 class Case:
     """`files`: name -> text, bytes, `FIFO` or `Link`. `commands`: btverify argument
     lists. `outputs`: the files the commands may write. `located`: an exit 2 must name
-    a file:line:col (False where the problem is an option, not a file's content)."""
+    a file:line:col (False where the problem is an option, not a file's content).
+    `exits`: the exit codes every command must end with (None: any but 4). `trace`:
+    for a case about a trace file, `TRACE_AT` is made by the suite (a real trace
+    written by `check`, then passed through this edit, which returns the trace or the
+    file's text), and `after` then replaces files (a tree edited since)."""
 
     category: str
     name: str
@@ -42,6 +46,9 @@ class Case:
     outputs: tuple[str, ...] = ()
     located: bool = True
     timeout_s: float | None = None
+    exits: tuple[int, ...] | None = None
+    trace: Callable[[dict], dict | str] | None = None
+    after: dict[str, str] = field(default_factory=dict)
 
     @property
     def ident(self) -> str:
@@ -127,35 +134,54 @@ def bad_limits() -> list[Case]:
     for option, value in (("--timeout", "nan"), ("--timeout", "inf"), ("--timeout", "-1"),
                           ("--timeout", "0"), ("--max-memory", "nan"),
                           ("--max-memory", "-5G"), ("--max-memory", "1"),
-                          ("--max-memory", "inf")):
+                          ("--max-memory", "inf"), ("--max-states", "0"),
+                          ("--max-states", "nan")):
+        commands = [("check", "t.xml", "--spec", "t.toml", option, value)]
+        if option != "--max-states":
+            commands.append(("tree", "t.xml", option, value))
         cases.append(Case("limits", f"{option[2:]}={value}", {"t.xml": TREE, "t.toml": SPEC},
-                          (("check", "t.xml", "--spec", "t.toml", option, value),
-                           ("tree", "t.xml", option, value)), located=False))
+                          tuple(commands), located=False, exits=(2,)))
     return cases
 
 
-def sensors_in_one_tick(count: int, timeout_s: float = 5) -> Case:
-    """`count` conditions reading `count` free sensors in one tick: 2^count inputs."""
-    leaves = "".join(f'<Cnd{i}/>' for i in range(count))
+def latched_sensors(count: int) -> dict[str, object]:
+    """`count` actions in one Sequence, each latching a free sensor into a world
+    variable in the same tick: 2^count successors of the first state, none alike, and a
+    property over all of them (so no slice can drop one)."""
+    leaves = "".join(f'<Latch{i}/>' for i in range(count))
     spec = "tick_period_ms = 100\n" + "".join(
-        f'[sensors.s{i}]\ntype = "bool"\n'
-        f'[leaves.Cnd{i}]\nkind = "condition"\n'
-        f'outcomes = {{ SUCCESS = "sensor.s{i}", FAILURE = "!sensor.s{i}" }}\n'
+        f'[sensors.s{i}]\ntype = "bool"\n[world.w{i}]\ntype = "bool"\ninitial = false\n'
+        f'[leaves.Latch{i}]\nkind = "sync_action"\noutcomes = ["SUCCESS"]\n'
+        f'on_success = "world.w{i} = sensor.s{i}"\n'
         for i in range(count))
-    spec += '[property.p]\nformula = "G true"\n'
-    models = "".join(f'<Condition ID="Cnd{i}"/>' for i in range(count))
-    xml = tree_file(f"<Parallel success_count=\"-1\" failure_count=\"-1\">{leaves}</Parallel>",
-                    f"<TreeNodesModel>{models}</TreeNodesModel>")
-    return Case("limits", f"{count}-sensors-one-tick", {"t.xml": xml, "t.toml": spec},
+    every = " && ".join(f"world.w{i}" for i in range(count))
+    spec += f'[property.p]\nformula = "G !({every} && !world.w0)"\n'
+    models = "".join(f'<Action ID="Latch{i}"/>' for i in range(count))
+    return {"t.xml": tree_file(f"<Sequence>{leaves}</Sequence>",
+                               f"<TreeNodesModel>{models}</TreeNodesModel>"),
+            "t.toml": spec}
+
+
+def sensors_in_one_tick(count: int, timeout_s: float = 5) -> Case:
+    """`check --timeout` on `latched_sensors(count)`: UNKNOWN once the time is up."""
+    return Case("limits", f"{count}-sensors-one-tick", latched_sensors(count),
                 (("check", "t.xml", "--spec", "t.toml", "--timeout", str(timeout_s)),),
                 timeout_s=timeout_s)
 
 
-def memory_cap(count: int) -> Case:
-    case = sensors_in_one_tick(count)
-    return Case("limits", f"{count}-sensors-256M", case.files,
-                (("check", "t.xml", "--spec", "t.toml", "--timeout", "20",
-                  "--max-memory", "256M"),), timeout_s=20)
+def run_limits(count: int) -> list[Case]:
+    """The run's limits on a search that would take far more: each ends in UNKNOWN."""
+    check = ("check", "t.xml", "--spec", "t.toml")
+    return [
+        Case("limits", f"{count}-sensors-timeout-5", latched_sensors(count),
+             (check + ("--timeout", "5"),), timeout_s=5, exits=(3,)),
+        Case("limits", f"{count}-sensors-256M", latched_sensors(count),
+             (check + ("--timeout", "20", "--max-memory", "256M"),), timeout_s=20,
+             exits=(3,)),
+        Case("limits", f"{count}-sensors-max-states-10", latched_sensors(count),
+             (check + ("--max-states", "10", "--timeout", "20"),), timeout_s=20,
+             exits=(3,)),
+    ]
 
 
 # -- 2. size bounds ------------------------------------------------------------------------
@@ -196,7 +222,7 @@ def repairs(count: int) -> Case:
 
 def script_statements(count: int) -> Case:
     return on_tree("size", f"{count}-statements",
-                   tree_file(f'<Script code="{"x := 1; " * count}x := 2"/>'))
+                   tree_file(f'<Script code="{"x:=1;" * count}x:=2"/>'))
 
 
 def enum_values(count: int) -> Case:
@@ -222,7 +248,7 @@ def import_chain(count: int) -> Case:
 def long_trace(steps: int) -> Case:
     """A trace file of `steps` ticks (made from a real one by the suite's fixture)."""
     return Case("size", f"long-trace-{steps}", {"t.xml": TREE, "t.toml": SPEC},
-                (("show", "trace.json"), ("replay", "trace.json")))
+                (("show", TRACE_AT), ("replay", TRACE_AT)), trace=lengthened(steps))
 
 
 # -- 3. numbers ----------------------------------------------------------------------------
@@ -245,7 +271,9 @@ def numbers(digits: int = 5000) -> list[Case]:
         "sleep-nan": '<Sleep msec="nan"/>',
         "precondition-digits": f'<AlwaysSuccess _skipIf="x == {big}"/>',
     }
-    cases = [on_tree("numbers", name, tree_file(body)) for name, body in bodies.items()]
+    typed = SPEC + '[blackboard.x]\ntype = "int"\nrange = [0, 3]\ninitial = 0\n'
+    cases = [on_tree("numbers", name, tree_file(body), spec=typed)
+             for name, body in bodies.items()]
     for name, value in (("spec-digits", big), ("spec-past-int64", str(1 << 70))):
         cases.append(on_spec("numbers", name, SPEC + f"[blackboard.n]\ntype = \"int\"\n"
                              f"range = [0, 3]\ninitial = {value}\n"))
@@ -321,6 +349,62 @@ def wrong_shapes() -> list[Case]:
     return cases
 
 
+# -- 8. files written safely, traces read safely ------------------------------------------
+
+
+TRACE_AT = "sub/trace.json"
+"""Where a trace case's trace is: one folder down, so that its tree (`../t.xml`) is
+found only when replay resolves it against the trace file, not the working directory."""
+
+
+def with_outcome(answers: object) -> Callable[[dict], dict]:
+    """A trace edit: the first recorded leaf answer replaced by `answers`."""
+    def edit(trace: dict) -> dict:
+        choices = [dict(choice) for choice in trace["replay"]["choices"]]
+        leaf = next(iter(choices[0]["outcomes"]))
+        choices[0]["outcomes"] = {**choices[0]["outcomes"], leaf: answers}
+        return {**trace, "replay": {**trace["replay"], "choices": choices}}
+    return edit
+
+
+def lengthened(steps: int) -> Callable[[dict], dict]:
+    """A trace edit: its last step repeated up to `steps` ticks."""
+    def edit(trace: dict) -> dict:
+        last = trace["steps"][-1]
+        return {**trace, "steps": trace["steps"] + [
+            dict(last, tick=last["tick"] + k + 1) for k in range(steps - len(trace["steps"]))]}
+    return edit
+
+
+def unchanged(trace: dict) -> dict:
+    return trace
+
+
+def files_and_traces() -> list[Case]:
+    base = {"t.xml": TREE, "t.toml": SPEC}
+    check = ("check", "t.xml", "--spec", "t.toml", "--property", "never_moves")
+    read = (("show", TRACE_AT), ("replay", TRACE_AT))
+    kind_changed = TREE.replace('<Action ID="Drive"/>', '<Condition ID="Drive"/>')
+    return [
+        Case("files", "output-is-a-link-outside", {**base, "out.txt": Link("../outside.txt")},
+             (check + ("--output", "out.txt"),), exits=(2,)),
+        Case("files", "trace-file-is-a-link", {**base, "tr/never_moves.json": Link("../t.xml")},
+             (check + ("--trace-dir", "tr"),), exits=(2,)),
+        Case("files", "trace-dir-is-new", base, (check + ("--trace-dir", "new/tr"),),
+             outputs=("new", "new/tr", "new/tr/never_moves.json", "new/tr/never_moves.html",
+                      "new/tr/never_moves.btlog"), exits=(1,)),
+        Case("files", "replay-relative-to-the-trace", base, read, trace=unchanged,
+             exits=(0,)),
+        Case("files", "outcome-banana", base, read, trace=with_outcome("BANANA"), exits=(2,)),
+        Case("files", "outcome-empty-list", base, read, trace=with_outcome([]), exits=(2,)),
+        Case("files", "tree-changed-kind", base, read + (("replay", "--recorded", TRACE_AT),),
+             trace=unchanged, after={"t.xml": kind_changed}),
+        Case("files", "duplicate-key-in-trace", base, read,
+             trace=lambda t: json.dumps(t)[:-1] + f', "version": {t["version"]}}}',
+             exits=(2,)),
+    ]
+
+
 # -- 9. includes and terminal safety -------------------------------------------------------
 
 
@@ -384,12 +468,12 @@ FAMILIES: dict[str, Callable[[int], Case]] = {
 def cases() -> list[Case]:
     """Every case of the hostile suite, at the sizes issue 14 reports."""
     return [
-        *bad_limits(), sensors_in_one_tick(22), memory_cap(22),
+        *bad_limits(), *run_limits(22),
         doubling_subtrees(30), deep_subtrees(60), siblings(1_000_000 // 64),
         attributes(100_000), repairs(2_000_000), script_statements(10_000),
         enum_values(300_000), properties(2_000), import_chain(200), long_trace(100_000),
         *numbers(), *huge_models(), *encodings(), *odd_outputs(), *wrong_shapes(),
-        *includes(), *terminal(), *xml_attacks(),
+        *files_and_traces(), *includes(), *terminal(), *xml_attacks(),
     ]
 
 

@@ -4,7 +4,8 @@ Each command runs in its own process, as the `btverify` program, under a fixed a
 space and CPU cap and a wall-clock limit, with an audit hook that logs every file the
 process opens. For each run the suite asserts what issue 14 asks of a CI gate:
 
-* no traceback and no internal error (exit 4), no death by a signal;
+* no traceback and no internal error (exit 4), no death by a signal, and the exit
+  code the case expects where it says (2 for a bad limit, 3 for a limit reached);
 * every exit 2 names a `file:line:col` (or, for a bad option, the option);
 * the run ends within its limit (its `--timeout` plus start-up, else `WALL_S`);
 * nothing is read outside the case's directory and btverify's own installation, and
@@ -16,10 +17,12 @@ is then a test of its own.
 
 from __future__ import annotations
 
+import builtins
 import json
 import os
 import re
 import resource
+import signal
 import subprocess
 import sys
 import tempfile
@@ -123,25 +126,26 @@ def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
 def _prepare(case: Case, directory: Path) -> None:
     directory.mkdir(parents=True)
     hostile_cases.write(case, directory)
-    if case.name.startswith("long-trace-"):
-        _long_trace(directory, int(case.name.rsplit("-", 1)[1]))
+    if case.trace is not None:
+        _trace(case, directory)
 
 
-def _long_trace(directory: Path, steps: int) -> None:
-    """A trace written by check, its last step repeated up to `steps` ticks."""
+def _trace(case: Case, directory: Path) -> None:
+    """`TRACE_AT`: the counterexample to never_moves written by check, through the
+    case's edit; then the case's `after` files."""
     from btverify.cli import main
 
-    traces = directory / "traces"
+    traces = directory / "sub"
     main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
           "--property", "never_moves", "--trace-dir", str(traces)])
-    trace = json.loads((traces / "never_moves.json").read_text(encoding="utf-8"))
-    last = trace["steps"][-1]
-    trace["steps"] += [dict(last, tick=last["tick"] + k + 1)
-                       for k in range(steps - len(trace["steps"]))]
-    (directory / "trace.json").write_text(json.dumps(trace), encoding="utf-8")
+    written = traces / "never_moves.json"
+    edited = case.trace(json.loads(written.read_text(encoding="utf-8")))
     for leftover in traces.iterdir():
         leftover.unlink()
-    traces.rmdir()
+    text = edited if isinstance(edited, str) else json.dumps(edited)
+    (directory / hostile_cases.TRACE_AT).write_text(text, encoding="utf-8")
+    for name, content in case.after.items():
+        (directory / name).write_text(content, encoding="utf-8")
 
 
 CASES = hostile_cases.cases()
@@ -170,6 +174,7 @@ def test_every_command_answers_within_its_limits(case: Case, runs, tmp_path_fact
         assert run.code is not None, f"{what}: no answer within {WALL_S} s"
         assert run.code >= 0, f"{what}: killed by signal {-run.code}"
         assert run.code != EXIT_INTERNAL, what
+        assert case.exits is None or run.code in case.exits, f"{what}: not {case.exits}"
         assert "Traceback" not in run.err + run.out, what
         assert "\x1b" not in run.err + run.out, f"{what}: a raw ESC was printed"
         limit = (case.timeout_s or 0) + STARTUP_S if case.timeout_s else WALL_S
@@ -204,3 +209,80 @@ def _assert_confined(case: Case, run: Run) -> None:
 READ_PREFIXES = (sys.prefix + os.sep, sys.base_prefix + os.sep, str(ROOT / "btverify") + os.sep,
                  str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom")
 """Where btverify's own code lives (the interpreter, its packages, btverify itself)."""
+
+
+def test_ctrl_c_while_btverify_is_being_imported_is_one_line_and_130(monkeypatch, capsys):
+    from btverify import program
+
+    real = builtins.__import__
+
+    def interrupted(name, *args, **kwargs):
+        if name == "btverify.cli":
+            raise KeyboardInterrupt
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", interrupted)
+    assert program.main() == 130
+    assert capsys.readouterr().err == "btverify: interrupted\n"
+
+
+SEARCHING_S = 6
+"""When a run of `latched_sensors(22)` without limits is surely past start-up."""
+
+
+def _stopped_program(directory: Path, signum: int, group: bool) -> tuple[int, str]:
+    """Start `btverify check` (its report and traces to files) on a search that takes
+    far longer than `SEARCHING_S`, send it `signum` then (to its process group when
+    `group`, as a terminal's Ctrl-C does; else to the program only, as a CI runner
+    may); its exit code and what it printed. Fails if a process of the run (its
+    command's process, the SMT engine's) outlives it."""
+    hostile_cases.write(Case("x", "y", hostile_cases.latched_sensors(22), ()), directory)
+    err = directory / "err.txt"
+    with open(err, "wb") as stderr:
+        process = subprocess.Popen(
+            [sys.executable, "-m", "btverify", "check", "t.xml", "--spec", "t.toml",
+             "--output", "report.txt", "--trace-dir", "traces"], cwd=directory,
+            stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT)}, preexec_fn=_limits)
+    try:
+        time.sleep(SEARCHING_S)
+        (os.killpg if group else os.kill)(process.pid, signum)
+        code = process.wait(timeout=WALL_S)
+        assert _group_ends(process.pid), "a process of the run outlived it"
+    finally:
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    return code, err.read_text(encoding="utf-8")
+
+
+def _group_ends(group: int, within_s: float = 10) -> bool:
+    """Whether process group `group` is empty within `within_s` (an orphan that has
+    exited stays in it until init reaps it)."""
+    ends = time.monotonic() + within_s
+    while time.monotonic() < ends:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def _nothing_written(directory: Path) -> bool:
+    traces = directory / "traces"
+    return not (directory / "report.txt").exists() and \
+        (not traces.exists() or not any(traces.iterdir()))
+
+
+def test_ctrl_c_during_the_search_is_one_line_130_and_nothing_left(tmp_path):
+    code, err = _stopped_program(tmp_path, signal.SIGINT, group=True)
+    assert (code, err) == (130, "btverify: interrupted\n")
+    assert _nothing_written(tmp_path)
+
+
+def test_sigterm_to_the_program_stops_it_and_all_its_workers(tmp_path):
+    code, err = _stopped_program(tmp_path, signal.SIGTERM, group=False)
+    assert (code, err) == (130, "btverify: interrupted\n")
+    assert _nothing_written(tmp_path)

@@ -122,7 +122,8 @@ def run(args: argparse.Namespace) -> int:
                  "properties/<tree stem>.toml")
     cached = not args.no_cache and (args.cache_dir or len(plan.jobs) > 1 or not args.trees)
     cache_dir = (args.cache_dir or DEFAULT_CACHE) if cached else None
-    run_report = check_all(plan, options, args.jobs, cache_dir, Progress.for_stream())
+    run_report = check_all(plan, options, args.jobs, cache_dir, Progress.for_stream(),
+                           getattr(args, "budget", None))
     if len(plan.jobs) == 1 and run_report.failures:
         failure = run_report.failures[0]
         raise InputError(failure.message, failure.location, hint=failure.hint,

@@ -23,6 +23,7 @@ import time
 from btverify.engines import EngineResult, Limits, Progress, Query, Session, Verdict
 from btverify.engines.registry import engine_named
 from btverify.errors import InternalError
+from btverify.limits import die_with_parent
 
 _SOLO_STATES = 200_000
 HEAD_START_S = 2.0
@@ -94,7 +95,8 @@ def _one_after_the_other(query, limits: Limits, progress, session) -> EngineResu
     return _combined(first, second)
 
 
-def _smt_child(connection, query, limits: Limits) -> None:
+def _smt_child(connection, parent: int, query, limits: Limits) -> None:
+    die_with_parent(parent)
     try:
         connection.send(("result", engine_named("smt").run(query, limits)))
     except BaseException as error:  # reported to the parent, which raises it
@@ -106,7 +108,8 @@ def _smt_child(connection, query, limits: Limits) -> None:
 def _side_by_side(query, limits: Limits, progress, session) -> EngineResult:
     context = multiprocessing.get_context("fork")
     receiver, sender = context.Pipe(duplex=False)
-    child = context.Process(target=_smt_child, args=(sender, query, limits), daemon=True)
+    child = context.Process(target=_smt_child, args=(sender, os.getpid(), query, limits),
+                            daemon=True)
     child.start()
     sender.close()
     try:
