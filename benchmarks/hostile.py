@@ -5,10 +5,12 @@
 For each family of `tests/hostile_cases.py` (`FAMILIES`) it writes the input at growing
 sizes and runs `btverify check` on it as a program (its own process, `--timeout 10`,
 under a 3 GiB address-space cap and a 60 s wall-clock limit), recording the exit code,
-the wall time and the peak resident memory of the process (`ru_maxrss`). It prints one
-row per family: the largest size tried and what btverify answered there (a size bound
-refusing it is an answer: exit 2 at file:line:col), the largest size btverify verified
-(exit 0, 1 or 3), with time and peak memory, and the time of the largest over the
+the CPU time (user + system, of the process and the workers it waited for: the machine
+is shared, so wall time measures the neighbours too), the wall time and the peak
+resident memory (`ru_maxrss`). It prints one row per family: the largest size tried
+and what btverify answered there (a size bound refusing it is an answer: exit 2 at
+file:line:col; so is UNKNOWN at a limit, exit 3), the largest size btverify decided
+(exit 0 or 1), with CPU time and peak memory, and the CPU time of the largest over the
 smallest size of the same run (the baseline). `--readme` writes the table into the
 "Hostile inputs" section of benchmarks/README.md.
 """
@@ -39,7 +41,7 @@ SIZES = {
     "siblings": (10, 100, 1_000, 10_000, 100_000, 1_000_000),
     "attributes": (10, 100, 1_000, 10_000, 100_000, 1_000_000),
     "repair notes (bare &)": (100, 10_000, 1_000_000, 15_000_000),
-    "script statements": (10, 100, 1_000, 10_000, 100_000),
+    "script statements": (10, 100, 1_000, 4_000, 10_000, 100_000),
     "enum values": (10, 1_000, 100_000, 300_000),
     "properties": (10, 100, 1_000, 10_000),
     "import chain": (4, 16, 64, 256),
@@ -47,7 +49,7 @@ SIZES = {
 }
 WALL_S = 60
 ADDRESS_SPACE = 3 * 1024 ** 3
-VERIFIED = (0, 1, 3)
+DECIDED = (0, 1)
 
 
 @dataclass(frozen=True)
@@ -55,6 +57,7 @@ class Measure:
     size: int
     code: int | None
     seconds: float
+    cpu_s: float
     peak_mib: float
     said: str
 
@@ -83,9 +86,10 @@ def measure(family: str, size: int, scratch: Path) -> Measure:
         _, err = process.communicate()
         code = None
     seconds = time.monotonic() - started
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     said = err.decode("utf-8", "replace").strip().splitlines()
-    return Measure(size, code, seconds, peak, said[0][:90] if said else "")
+    return Measure(size, code, seconds, usage.ru_utime + usage.ru_stime,
+                   usage.ru_maxrss / 1024, said[0][:90] if said else "")
 
 
 def family_row(family: str, scratch: Path) -> tuple[str, list[Measure]]:
@@ -119,23 +123,25 @@ def _outcome(m: Measure) -> str:
     if m.code == 2:
         bound = re.search(r"error: (.*?)( \[|$)", m.said)
         return f"refused (exit 2): {bound.group(1) if bound else m.said}"
-    return {0: "holds (exit 0)", 1: "violated (exit 1)", 3: "UNKNOWN (exit 3)"}.get(
-        m.code, f"exit {m.code}")
+    if m.code == 3:
+        limit = re.search(r"UNKNOWN: (.*?) reached", m.said)
+        return f"UNKNOWN (exit 3){': ' + limit.group(1) if limit else ''}"
+    return {0: "holds (exit 0)", 1: "violated (exit 1)"}.get(m.code, f"exit {m.code}")
 
 
 def table(rows: list[tuple[str, list[Measure]]]) -> str:
-    lines = ["| family | largest size tried | answer there | time | peak RSS | "
-             "largest size verified | its time | its peak RSS | time ratio largest/smallest |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| family | largest size tried | answer there | CPU | wall | peak RSS | "
+             "largest size decided | its CPU | its peak RSS | CPU ratio largest/smallest |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for family, measures in rows:
         last = measures[-1]
-        verified = [m for m in measures if m.code in VERIFIED]
-        best = verified[-1] if verified else None
-        ratio = last.seconds / measures[0].seconds if measures[0].seconds else float("nan")
+        decided = [m for m in measures if m.code in DECIDED]
+        best = decided[-1] if decided else None
+        ratio = last.cpu_s / measures[0].cpu_s if measures[0].cpu_s else float("nan")
         lines.append(
-            f"| {family} | {last.size:,} | {_outcome(last)} | {last.seconds:.1f} s | "
-            f"{last.peak_mib:.0f} MiB | "
-            + (f"{best.size:,} | {best.seconds:.1f} s | {best.peak_mib:.0f} MiB"
+            f"| {family} | {last.size:,} | {_outcome(last)} | {last.cpu_s:.1f} s | "
+            f"{last.seconds:.1f} s | {last.peak_mib:.0f} MiB | "
+            + (f"{best.size:,} | {best.cpu_s:.1f} s | {best.peak_mib:.0f} MiB"
                if best else "- | - | -")
             + f" | {ratio:.1f} |")
     return "\n".join(lines) + "\n"
@@ -148,7 +154,9 @@ def write_readme(text: str, command: str) -> None:
                "`benchmarks/hostile.py` grows each family of `tests/hostile_cases.py` "
                "and runs `btverify check` on it (its own process, `--timeout 10`, 3 GiB "
                "address space, 60 s wall clock). A size bound's refusal (exit 2 at "
-               "file:line:col) is an answer; 'verified' means exit 0, 1 or 3.\n\n"
+               "file:line:col) and UNKNOWN at a limit (exit 3) are answers; 'decided' "
+               "means exit 0 or 1. CPU is user + system time of btverify and its "
+               "workers.\n\n"
                f"    {command}\n\n"
                "Measured on the shared 2-core machine, Python "
                f"{platform.python_version()}, {time.strftime('%Y-%m-%d')}:\n\n" + text)

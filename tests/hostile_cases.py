@@ -216,8 +216,9 @@ def attributes(count: int) -> Case:
 
 
 def repairs(count: int) -> Case:
+    """`count` bare `&` in one attribute (a node's name), each a tinyxml2 repair."""
     return on_tree("size", f"{count}-bare-ampersands",
-                   tree_file(f'<ScriptCondition code="true {"&" * count}"/>'))
+                   tree_file(f'<AlwaysSuccess name="a {"&" * count}"/>'))
 
 
 def script_statements(count: int) -> Case:

@@ -65,8 +65,10 @@ class IntSort:
     def __str__(self) -> str:
         return f"Int[{self.low}..{self.high}]"
 
-    def values(self) -> tuple:
-        return tuple(range(self.low, self.high + 1))
+    def values(self) -> range:
+        """The values in order, as a `range`: a Delay of 4e9 ms counts ticks in a sort
+        of 40 million values, which membership and the first value must not list."""
+        return range(self.low, self.high + 1)
 
 
 @dataclass(frozen=True, slots=True)
