@@ -15,6 +15,7 @@ import json
 import os
 import re
 import stat
+import sys
 
 from btverify.document import Location
 from btverify.errors import InputError
@@ -152,8 +153,19 @@ def parse_json(data: bytes, path: str, what: str) -> object:
         raise InputError(f"key {json.dumps(duplicate.key)} is written twice in one object",
                          _second_occurrence(text, duplicate.key, path),
                          hint="keep one of them") from None
-    except ValueError as error:  # a number of more digits than Python converts
-        raise InputError(f"not JSON: {error}", Location(path, 1, 1)) from None
+    except ValueError:  # a number of more digits than Python converts
+        raise InputError(f"a number of more than {sys.get_int_max_str_digits()} digits "
+                         "(Python's integer conversion limit)",
+                         _long_number(text, path),
+                         hint="BehaviorTree.CPP numbers have at most 20 digits") from None
+
+
+def _long_number(text: str, path: str) -> Location:
+    """Where the first run of more digits than Python converts starts."""
+    found = re.search(r"[0-9]{%d,}" % (sys.get_int_max_str_digits() + 1), text)
+    offset = found.start() if found else 0
+    line = text.count("\n", 0, offset) + 1
+    return Location(path, line, offset - (text.rfind("\n", 0, offset) + 1) + 1)
 
 
 def _second_occurrence(text: str, key: str, path: str) -> Location:

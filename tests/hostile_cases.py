@@ -87,6 +87,9 @@ sentence = "Always true."
 formula = "G (world.moving || !world.moving)"
 """
 
+TYPED_SPEC = SPEC + '[blackboard.x]\ntype = "int"\nrange = [0, 3]\ninitial = 0\n'
+"""`SPEC` with the int entry `x` the trees of scripts and SetBlackboard write."""
+
 SCENARIO = {"ticks": 3, "leaves": {"IsReady": {"kind": "condition", "returns": "SUCCESS"},
                                    "Drive": {"kind": "sync_action", "returns": "SUCCESS"}}}
 
@@ -223,7 +226,7 @@ def repairs(count: int) -> Case:
 
 def script_statements(count: int) -> Case:
     return on_tree("size", f"{count}-statements",
-                   tree_file(f'<Script code="{"x:=1;" * count}x:=2"/>'))
+                   tree_file(f'<Script code="{"x:=1;" * count}x:=2"/>'), spec=TYPED_SPEC)
 
 
 def enum_values(count: int) -> Case:
@@ -272,8 +275,7 @@ def numbers(digits: int = 5000) -> list[Case]:
         "sleep-nan": '<Sleep msec="nan"/>',
         "precondition-digits": f'<AlwaysSuccess _skipIf="x == {big}"/>',
     }
-    typed = SPEC + '[blackboard.x]\ntype = "int"\nrange = [0, 3]\ninitial = 0\n'
-    cases = [on_tree("numbers", name, tree_file(body), spec=typed)
+    cases = [on_tree("numbers", name, tree_file(body), spec=TYPED_SPEC)
              for name, body in bodies.items()]
     for name, value in (("spec-digits", big), ("spec-past-int64", str(1 << 70))):
         cases.append(on_spec("numbers", name, SPEC + f"[blackboard.n]\ntype = \"int\"\n"

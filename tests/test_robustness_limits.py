@@ -110,3 +110,26 @@ def test_an_escape_in_an_option_is_printed_escaped(tmp_path, capsys):
                  "--property", "\x1b[2J"])
     captured = capsys.readouterr()
     assert code == 2 and "\x1b" not in captured.err and "\\x1b[2J" in captured.err
+
+
+def test_a_counter_of_a_trillion_values_is_built_without_listing_them():
+    """A Delay of 4e9 ms at 100 ms a tick counts in a sort of 40 million values; the
+    system's own checks (an initial value in its sort) must not enumerate the sort."""
+    from btverify.ir.expr import ExprManager, IntSort
+    from btverify.ir.system import StateVar, TransitionSystem
+
+    m = ExprManager()
+    huge = IntSort(0, 10 ** 12)
+    x = m.var("x", huge)
+    system = TransitionSystem(m, (StateVar("x", huge),), (), {"x": m.const(0, huge)},
+                              {"x": x}, m.TRUE)
+    assert system.state_vars[0].sort.values()[-1] == 10 ** 12
+
+
+def test_a_json_number_past_python_s_conversion_limit_is_placed_at_its_column():
+    from btverify.userfile import parse_json
+
+    with pytest.raises(InputError) as refused:
+        parse_json(b'{"ticks": 2,\n "blackboard": {"n": ' + b"9" * 5000 + b"}}", "s.json",
+                   "scenario")
+    assert (refused.value.location.line, refused.value.location.column) == (2, 22)
