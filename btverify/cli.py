@@ -127,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
         words = sys.argv[1:] if argv is None else argv
         args = build_parser(_command_named(words)).parse_args(argv)
         budget = Budget(args.timeout, args.max_memory)
+        budget.current = f"running btverify {args.command}"
         args.budget = budget
         if standalone and hasattr(os, "fork"):
             return _in_child(args, budget)

@@ -110,6 +110,7 @@ def on_tree(category: str, name: str, xml: str | bytes, spec: str = SPEC,
         ("lint", "t.xml", *limit),
         ("check", "t.xml", "--spec", "t.toml", *limit),
         ("run", "t.xml", "--scenario", "s.json", *limit),
+        ("mutate", "t.xml", "--spec", "t.toml", "--limit", "2", "--workers", "1", *limit),
     ), timeout_s=timeout_s)
 
 
@@ -392,7 +393,7 @@ def files_and_traces() -> list[Case]:
         Case("files", "output-is-a-link-outside", {**base, "out.txt": Link("../outside.txt")},
              (check + ("--output", "out.txt"),), exits=(2,)),
         Case("files", "trace-file-is-a-link", {**base, "tr/never_moves.json": Link("../t.xml")},
-             (check + ("--trace-dir", "tr"),), exits=(2,)),
+             (check + ("--trace-dir", "tr"),), outputs=("tr",), exits=(2,)),
         Case("files", "trace-dir-is-new", base, (check + ("--trace-dir", "new/tr"),),
              outputs=("new", "new/tr", "new/tr/never_moves.json", "new/tr/never_moves.html",
                       "new/tr/never_moves.btlog"), exits=(1,)),
@@ -405,6 +406,27 @@ def files_and_traces() -> list[Case]:
         Case("files", "duplicate-key-in-trace", base, read,
              trace=lambda t: json.dumps(t)[:-1] + f', "version": {t["version"]}}}',
              exits=(2,)),
+    ]
+
+
+def logs_and_certificates() -> list[Case]:
+    """`monitor` on logs that are not files or not logs, `certify` on folders that are
+    not certificate folders."""
+    base = {"t.xml": TREE, "t.toml": SPEC}
+    monitor = ("monitor", "--spec", "t.toml", "--tree", "t.xml")
+    return [
+        Case("logs", "btlog-fifo", {**base, "l.btlog": FIFO}, (monitor + ("l.btlog",),),
+             exits=(2,)),
+        Case("logs", "btlog-device", {**base, "l.btlog": Link("/dev/zero")},
+             (monitor + ("l.btlog",),), exits=(2,)),
+        Case("logs", "btlog-garbage", {**base, "l.btlog": b"BTCPP4-FileLogger2\n\xff" * 999},
+             (monitor + ("l.btlog",),), exits=(2,)),
+        Case("logs", "mcap-directory", {**base, "d.mcap/keep": ""}, (monitor + ("d.mcap",),),
+             exits=(2,)),
+        Case("logs", "certify-fifo", {"p": FIFO}, (("certify", "p"),), located=False,
+             exits=(2,)),
+        Case("logs", "certify-foreign-manifest", {"c/a.json": '{"x": 1}'},
+             (("certify", "c"),), located=False),
     ]
 
 
@@ -476,7 +498,7 @@ def cases() -> list[Case]:
         attributes(100_000), repairs(2_000_000), script_statements(10_000),
         enum_values(300_000), properties(2_000), import_chain(200), long_trace(100_000),
         *numbers(), *huge_models(), *encodings(), *odd_outputs(), *wrong_shapes(),
-        *files_and_traces(), *includes(), *terminal(), *xml_attacks(),
+        *files_and_traces(), *logs_and_certificates(), *includes(), *terminal(), *xml_attacks(),
     ]
 
 

@@ -6,7 +6,7 @@ process opens. For each run the suite asserts what issue 14 asks of a CI gate:
 
 * no traceback and no internal error (exit 4), no death by a signal, and the exit
   code the case expects where it says (2 for a bad limit, 3 for a limit reached);
-* every exit 2 names a `file:line:col` (or, for a bad option, the option);
+* every exit 2 names a `file:line:col` (or, for a bad option or argument, it);
 * the run ends within its limit (its `--timeout` plus start-up, else `WALL_S`);
 * nothing is read outside the case's directory and btverify's own installation, and
   nothing is written but what the command names; the directory is unchanged otherwise.
@@ -85,6 +85,8 @@ class Run:
     directory: str
     before: frozenset[str]
     after: frozenset[str]
+    scratch: str
+    left_in_scratch: frozenset[str]
 
 
 def _limits() -> None:
@@ -104,9 +106,11 @@ def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
     handle, named = tempfile.mkstemp(prefix=f"{directory.name}.", suffix=".log", dir=directory.parent)
     os.close(handle)
     log = Path(named)
+    scratch = Path(tempfile.mkdtemp(prefix=f"{directory.name}.", suffix=".tmp",
+                                    dir=directory.parent))
     env = {"PATH": os.environ.get("PATH", ""), "HOME": str(directory),
            "BTVERIFY_AUDIT_LOG": str(log), "PYTHONPATH": str(ROOT), "LANG": "C.UTF-8",
-           "PYTHONDONTWRITEBYTECODE": "1"}
+           "PYTHONDONTWRITEBYTECODE": "1", "TMPDIR": str(scratch)}
     before = _listing(directory)
     started = time.monotonic()
     try:
@@ -120,7 +124,8 @@ def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
                    log.read_text(encoding="utf-8", errors="replace").splitlines()
                    if " " in line) if log.exists() else ()
     return Run(command, code, out.decode("utf-8", "replace"), err.decode("utf-8", "replace"),
-               seconds, opened, str(directory), before, _listing(directory))
+               seconds, opened, str(directory), before, _listing(directory), str(scratch),
+               _listing(scratch))
 
 
 def _prepare(case: Case, directory: Path) -> None:
@@ -184,30 +189,43 @@ def test_every_command_answers_within_its_limits(case: Case, runs, tmp_path_fact
             if case.located:
                 assert LOCATION.search(shown) or USAGE.search(shown), f"{what}: no place"
             else:
-                assert any(arg.startswith("--") and arg in shown for arg in run.command), \
-                    f"{what}: the option at fault is not named"
+                assert any(arg in shown for arg in run.command[1:]), \
+                    f"{what}: the argument at fault is not named"
         _assert_confined(case, run)
 
 
 def _assert_confined(case: Case, run: Run) -> None:
     """Reads only in the case's directory and btverify's installation; writes only to
-    the outputs the command names; the directory otherwise as it was."""
+    the outputs the command names (and to a temporary file beside one, renamed into
+    place) and to the temporary directory (`TMPDIR`), which is left empty; the case's
+    directory otherwise as it was."""
     command = "btverify " + " ".join(run.command)
     inside = (run.directory + os.sep, os.path.realpath(run.directory) + os.sep)
+    scratch = run.scratch + os.sep
     outputs = {os.path.join(run.directory, name) for name in case.outputs}
     for mode, path in run.opened:
         if mode == "W":
-            assert path in outputs, f"{command} wrote {path}"
+            assert path in outputs or _beside_an_output(path, outputs) or \
+                path.startswith(scratch), f"{command} wrote {path}"
         else:
-            assert path.startswith(inside + READ_PREFIXES) or PROC.fullmatch(path), \
-                f"{command} read {path}"
+            assert path.startswith(inside + READ_PREFIXES + (scratch,)) or \
+                PROC.fullmatch(path), f"{command} read {path}"
     assert run.after - run.before <= set(case.outputs), \
         f"{command} left {sorted(run.after - run.before)}"
     assert not run.before - run.after, f"{command} removed {sorted(run.before - run.after)}"
+    assert not run.left_in_scratch, f"{command} left {sorted(run.left_in_scratch)} in TMPDIR"
+
+
+def _beside_an_output(path: str, outputs: set[str]) -> bool:
+    """Whether `path` is the temporary file an output is written to before it is
+    renamed into place (`.NAME.*.tmp` in the output's directory)."""
+    folder, name = os.path.split(path)
+    return any(os.path.dirname(output) == folder and name.startswith(
+        "." + os.path.basename(output) + ".") and name.endswith(".tmp") for output in outputs)
 
 
 READ_PREFIXES = (sys.prefix + os.sep, sys.base_prefix + os.sep, str(ROOT / "btverify") + os.sep,
-                 str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom")
+                 str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom", "/dev/null")
 """Where btverify's own code lives (the interpreter, its packages, btverify itself)."""
 
 
