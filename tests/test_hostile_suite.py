@@ -63,8 +63,9 @@ def hook(event, args):
         if name(path):
             log.write(("W " if written else "R ") + name(path) + "\n")
     elif event in ("os.rename", "os.remove", "os.mkdir", "os.rmdir", "os.symlink",
-                   "os.truncate", "os.chmod", "os.mkfifo"):
-        for path in args[:2] if event == "os.rename" else args[:1]:
+                   "os.link", "os.truncate", "os.chmod", "os.mkfifo"):
+        written = {"os.rename": args[:2], "os.symlink": args[1:2], "os.link": args[1:2]}
+        for path in written.get(event, args[:1]):
             if isinstance(path, (str, bytes, os.PathLike)):
                 log.write("W " + name(path) + "\n")
 sys.addaudithook(hook)
