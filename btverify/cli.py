@@ -64,6 +64,10 @@ LATE_S = 0.5
 STOP_GRACE_S = 3.0
 """How long a stage interrupted that way may take to unwind before the process ends."""
 
+PASS_ON_S = 0.5
+"""How long the `btverify` process waits for its command's process to end on the
+Ctrl-C a terminal sends them both before passing one on to it."""
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse exits with 2 on a usage error, which is our 'bad input' code."""
@@ -153,6 +157,9 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
         try:
             die_with_parent(parent)
             code = _supervise(args, budget, standalone=True)
+        except KeyboardInterrupt:  # before the command's thread started, or a second one
+            print("btverify: interrupted", file=sys.stderr)
+            code = EXIT_INTERRUPTED
         finally:
             sys.stdout.flush()
             sys.stderr.flush()
@@ -163,15 +170,22 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
 def _guard(pid: int, budget: Budget) -> int:
     """The child's exit code; or, once it overruns a limit or an interruption by
     `STOP_GRACE_S`, kill it and say why. `SIGTERM` (a CI runner stopping the job) is
-    passed on as Ctrl-C, so that the child removes what it was writing."""
+    passed on as Ctrl-C at once, so that the child removes what it was writing; Ctrl-C
+    at a terminal reaches the child itself, so a `SIGINT` is passed on only when the
+    child still runs `PASS_ON_S` later (it was sent to this process alone): a second
+    one at once would interrupt the child's own unwinding."""
     interrupted: list[float] = []
+    passed_on: list[int] = []
+
+    def pass_on() -> None:
+        if not passed_on:
+            passed_on.append(signal.SIGINT)
+            _signal(pid, signal.SIGINT)
 
     def interrupt(signum, frame) -> None:
         interrupted.append(time.monotonic())
-        try:
-            os.kill(pid, signal.SIGINT)
-        except ProcessLookupError:
-            pass
+        if signum != signal.SIGINT:
+            pass_on()
 
     previous = signal.signal(signal.SIGINT, interrupt)
     terminate = signal.signal(signal.SIGTERM, interrupt)
@@ -190,12 +204,21 @@ def _guard(pid: int, budget: Budget) -> int:
                 if now > over_memory_since + STOP_GRACE_S:
                     return _kill(pid, f"btverify: UNKNOWN: {budget.memory_limit()} reached "
                                  f"while {budget.shared_stage()}", EXIT_INCONCLUSIVE)
+            if interrupted and now > interrupted[0] + PASS_ON_S:
+                pass_on()
             if interrupted and now > interrupted[0] + STOP_GRACE_S:
                 return _kill(pid, "btverify: interrupted", EXIT_INTERRUPTED)
             time.sleep(WATCH_EVERY_S)
     finally:
         signal.signal(signal.SIGINT, previous)
         signal.signal(signal.SIGTERM, terminate)
+
+
+def _signal(pid: int, signum: int) -> None:
+    try:
+        os.kill(pid, signum)
+    except ProcessLookupError:
+        pass
 
 
 def _kill(pid: int, message: str, code: int) -> int:
