@@ -37,8 +37,8 @@ from typing import Iterable
 
 from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
-from btverify.limits import (Budget, LimitReached, UsageError, parse_memory, parse_timeout,
-                             resident_bytes)
+from btverify.limits import (Budget, LimitReached, UsageError, die_with_parent, parse_memory,
+                             parse_timeout, resident_bytes)
 
 SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "mutate", "monitor",
                "certify")
@@ -63,6 +63,10 @@ LATE_S = 0.5
 
 STOP_GRACE_S = 3.0
 """How long a stage interrupted that way may take to unwind before the process ends."""
+
+PASS_ON_S = 0.5
+"""How long the `btverify` process waits for its command's process to end on the
+Ctrl-C a terminal sends them both before passing one on to it."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -127,6 +131,7 @@ def main(argv: list[str] | None = None) -> int:
         words = sys.argv[1:] if argv is None else argv
         args = build_parser(_command_named(words)).parse_args(argv)
         budget = Budget(args.timeout, args.max_memory)
+        budget.current = f"running btverify {args.command}"
         args.budget = budget
         if standalone and hasattr(os, "fork"):
             return _in_child(args, budget)
@@ -145,11 +150,16 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
     budget.share()
     sys.stdout.flush()
     sys.stderr.flush()
+    parent = os.getpid()
     pid = os.fork()
     if pid == 0:
         code = EXIT_INTERNAL_ERROR
         try:
+            die_with_parent(parent)
             code = _supervise(args, budget, standalone=True)
+        except KeyboardInterrupt:  # before the command's thread started, or a second one
+            print("btverify: interrupted", file=sys.stderr)
+            code = EXIT_INTERRUPTED
         finally:
             sys.stdout.flush()
             sys.stderr.flush()
@@ -159,17 +169,26 @@ def _in_child(args: argparse.Namespace, budget: Budget) -> int:
 
 def _guard(pid: int, budget: Budget) -> int:
     """The child's exit code; or, once it overruns a limit or an interruption by
-    `STOP_GRACE_S`, kill it and say why."""
+    `STOP_GRACE_S`, kill it and say why. `SIGTERM` (a CI runner stopping the job) is
+    passed on as Ctrl-C at once, so that the child removes what it was writing; Ctrl-C
+    at a terminal reaches the child itself, so a `SIGINT` is passed on only when the
+    child still runs `PASS_ON_S` later (it was sent to this process alone): a second
+    one at once would interrupt the child's own unwinding."""
     interrupted: list[float] = []
+    passed_on: list[int] = []
+
+    def pass_on() -> None:
+        if not passed_on:
+            passed_on.append(signal.SIGINT)
+            _signal(pid, signal.SIGINT)
 
     def interrupt(signum, frame) -> None:
         interrupted.append(time.monotonic())
-        try:
-            os.kill(pid, signal.SIGINT)
-        except ProcessLookupError:
-            pass
+        if signum != signal.SIGINT:
+            pass_on()
 
     previous = signal.signal(signal.SIGINT, interrupt)
+    terminate = signal.signal(signal.SIGTERM, interrupt)
     over_memory_since = None
     try:
         while True:
@@ -185,11 +204,21 @@ def _guard(pid: int, budget: Budget) -> int:
                 if now > over_memory_since + STOP_GRACE_S:
                     return _kill(pid, f"btverify: UNKNOWN: {budget.memory_limit()} reached "
                                  f"while {budget.shared_stage()}", EXIT_INCONCLUSIVE)
+            if interrupted and now > interrupted[0] + PASS_ON_S:
+                pass_on()
             if interrupted and now > interrupted[0] + STOP_GRACE_S:
                 return _kill(pid, "btverify: interrupted", EXIT_INTERRUPTED)
             time.sleep(WATCH_EVERY_S)
     finally:
         signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGTERM, terminate)
+
+
+def _signal(pid: int, signum: int) -> None:
+    try:
+        os.kill(pid, signum)
+    except ProcessLookupError:
+        pass
 
 
 def _kill(pid: int, message: str, code: int) -> int:

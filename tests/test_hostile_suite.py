@@ -4,8 +4,9 @@ Each command runs in its own process, as the `btverify` program, under a fixed a
 space and CPU cap and a wall-clock limit, with an audit hook that logs every file the
 process opens. For each run the suite asserts what issue 14 asks of a CI gate:
 
-* no traceback and no internal error (exit 4), no death by a signal;
-* every exit 2 names a `file:line:col` (or, for a bad option, the option);
+* no traceback and no internal error (exit 4), no death by a signal, and the exit
+  code the case expects where it says (2 for a bad limit, 3 for a limit reached);
+* every exit 2 names a `file:line:col` (or, for a bad option or argument, it);
 * the run ends within its limit (its `--timeout` plus start-up, else `WALL_S`);
 * nothing is read outside the case's directory and btverify's own installation, and
   nothing is written but what the command names; the directory is unchanged otherwise.
@@ -16,10 +17,12 @@ is then a test of its own.
 
 from __future__ import annotations
 
+import builtins
 import json
 import os
 import re
 import resource
+import signal
 import subprocess
 import sys
 import tempfile
@@ -60,8 +63,9 @@ def hook(event, args):
         if name(path):
             log.write(("W " if written else "R ") + name(path) + "\n")
     elif event in ("os.rename", "os.remove", "os.mkdir", "os.rmdir", "os.symlink",
-                   "os.truncate", "os.chmod", "os.mkfifo"):
-        for path in args[:2] if event == "os.rename" else args[:1]:
+                   "os.link", "os.truncate", "os.chmod", "os.mkfifo"):
+        written = {"os.rename": args[:2], "os.symlink": args[1:2], "os.link": args[1:2]}
+        for path in written.get(event, args[:1]):
             if isinstance(path, (str, bytes, os.PathLike)):
                 log.write("W " + name(path) + "\n")
 sys.addaudithook(hook)
@@ -82,6 +86,8 @@ class Run:
     directory: str
     before: frozenset[str]
     after: frozenset[str]
+    scratch: str
+    left_in_scratch: frozenset[str]
 
 
 def _limits() -> None:
@@ -101,9 +107,11 @@ def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
     handle, named = tempfile.mkstemp(prefix=f"{directory.name}.", suffix=".log", dir=directory.parent)
     os.close(handle)
     log = Path(named)
+    scratch = Path(tempfile.mkdtemp(prefix=f"{directory.name}.", suffix=".tmp",
+                                    dir=directory.parent))
     env = {"PATH": os.environ.get("PATH", ""), "HOME": str(directory),
            "BTVERIFY_AUDIT_LOG": str(log), "PYTHONPATH": str(ROOT), "LANG": "C.UTF-8",
-           "PYTHONDONTWRITEBYTECODE": "1"}
+           "PYTHONDONTWRITEBYTECODE": "1", "TMPDIR": str(scratch)}
     before = _listing(directory)
     started = time.monotonic()
     try:
@@ -117,31 +125,33 @@ def _execute(case: Case, directory: Path, command: tuple[str, ...]) -> Run:
                    log.read_text(encoding="utf-8", errors="replace").splitlines()
                    if " " in line) if log.exists() else ()
     return Run(command, code, out.decode("utf-8", "replace"), err.decode("utf-8", "replace"),
-               seconds, opened, str(directory), before, _listing(directory))
+               seconds, opened, str(directory), before, _listing(directory), str(scratch),
+               _listing(scratch))
 
 
 def _prepare(case: Case, directory: Path) -> None:
     directory.mkdir(parents=True)
     hostile_cases.write(case, directory)
-    if case.name.startswith("long-trace-"):
-        _long_trace(directory, int(case.name.rsplit("-", 1)[1]))
+    if case.trace is not None:
+        _trace(case, directory)
 
 
-def _long_trace(directory: Path, steps: int) -> None:
-    """A trace written by check, its last step repeated up to `steps` ticks."""
+def _trace(case: Case, directory: Path) -> None:
+    """`TRACE_AT`: the counterexample to never_moves written by check, through the
+    case's edit; then the case's `after` files."""
     from btverify.cli import main
 
-    traces = directory / "traces"
+    traces = directory / "sub"
     main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
           "--property", "never_moves", "--trace-dir", str(traces)])
-    trace = json.loads((traces / "never_moves.json").read_text(encoding="utf-8"))
-    last = trace["steps"][-1]
-    trace["steps"] += [dict(last, tick=last["tick"] + k + 1)
-                       for k in range(steps - len(trace["steps"]))]
-    (directory / "trace.json").write_text(json.dumps(trace), encoding="utf-8")
+    written = traces / "never_moves.json"
+    edited = case.trace(json.loads(written.read_text(encoding="utf-8")))
     for leftover in traces.iterdir():
         leftover.unlink()
-    traces.rmdir()
+    text = edited if isinstance(edited, str) else json.dumps(edited)
+    (directory / hostile_cases.TRACE_AT).write_text(text, encoding="utf-8")
+    for name, content in case.after.items():
+        (directory / name).write_text(content, encoding="utf-8")
 
 
 CASES = hostile_cases.cases()
@@ -170,6 +180,7 @@ def test_every_command_answers_within_its_limits(case: Case, runs, tmp_path_fact
         assert run.code is not None, f"{what}: no answer within {WALL_S} s"
         assert run.code >= 0, f"{what}: killed by signal {-run.code}"
         assert run.code != EXIT_INTERNAL, what
+        assert case.exits is None or run.code in case.exits, f"{what}: not {case.exits}"
         assert "Traceback" not in run.err + run.out, what
         assert "\x1b" not in run.err + run.out, f"{what}: a raw ESC was printed"
         limit = (case.timeout_s or 0) + STARTUP_S if case.timeout_s else WALL_S
@@ -179,28 +190,118 @@ def test_every_command_answers_within_its_limits(case: Case, runs, tmp_path_fact
             if case.located:
                 assert LOCATION.search(shown) or USAGE.search(shown), f"{what}: no place"
             else:
-                assert any(arg.startswith("--") and arg in shown for arg in run.command), \
-                    f"{what}: the option at fault is not named"
+                assert any(arg in shown for arg in run.command[1:]), \
+                    f"{what}: the argument at fault is not named"
         _assert_confined(case, run)
 
 
 def _assert_confined(case: Case, run: Run) -> None:
     """Reads only in the case's directory and btverify's installation; writes only to
-    the outputs the command names; the directory otherwise as it was."""
+    the outputs the command names (and to a temporary file beside one, renamed into
+    place) and to the temporary directory (`TMPDIR`), which is left empty; the case's
+    directory otherwise as it was."""
     command = "btverify " + " ".join(run.command)
     inside = (run.directory + os.sep, os.path.realpath(run.directory) + os.sep)
+    scratch = run.scratch + os.sep
     outputs = {os.path.join(run.directory, name) for name in case.outputs}
     for mode, path in run.opened:
         if mode == "W":
-            assert path in outputs, f"{command} wrote {path}"
+            assert path in outputs or _beside_an_output(path, outputs) or \
+                path.startswith(scratch), f"{command} wrote {path}"
         else:
-            assert path.startswith(inside + READ_PREFIXES) or PROC.fullmatch(path), \
-                f"{command} read {path}"
+            assert path.startswith(inside + READ_PREFIXES + (scratch,)) or \
+                PROC.fullmatch(path), f"{command} read {path}"
     assert run.after - run.before <= set(case.outputs), \
         f"{command} left {sorted(run.after - run.before)}"
     assert not run.before - run.after, f"{command} removed {sorted(run.before - run.after)}"
+    assert not run.left_in_scratch, f"{command} left {sorted(run.left_in_scratch)} in TMPDIR"
+
+
+def _beside_an_output(path: str, outputs: set[str]) -> bool:
+    """Whether `path` is the temporary file an output is written to before it is
+    renamed into place (`.NAME.*.tmp` in the output's directory)."""
+    folder, name = os.path.split(path)
+    return any(os.path.dirname(output) == folder and name.startswith(
+        "." + os.path.basename(output) + ".") and name.endswith(".tmp") for output in outputs)
 
 
 READ_PREFIXES = (sys.prefix + os.sep, sys.base_prefix + os.sep, str(ROOT / "btverify") + os.sep,
-                 str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom")
+                 str(ROOT / "btverify.egg-info") + os.sep, "/dev/urandom", "/dev/null")
 """Where btverify's own code lives (the interpreter, its packages, btverify itself)."""
+
+
+def test_ctrl_c_while_btverify_is_being_imported_is_one_line_and_130(monkeypatch, capsys):
+    from btverify import program
+
+    real = builtins.__import__
+
+    def interrupted(name, *args, **kwargs):
+        if name == "btverify.cli":
+            raise KeyboardInterrupt
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", interrupted)
+    assert program.main() == 130
+    assert capsys.readouterr().err == "btverify: interrupted\n"
+
+
+SEARCHING_S = 6
+"""When a run of `latched_sensors(22)` without limits is surely past start-up."""
+
+
+def _stopped_program(directory: Path, signum: int, group: bool) -> tuple[int, str]:
+    """Start `btverify check` (its report and traces to files) on a search that takes
+    far longer than `SEARCHING_S`, send it `signum` then (to its process group when
+    `group`, as a terminal's Ctrl-C does; else to the program only, as a CI runner
+    may); its exit code and what it printed. Fails if a process of the run (its
+    command's process, the SMT engine's) outlives it."""
+    hostile_cases.write(Case("x", "y", hostile_cases.latched_sensors(22), ()), directory)
+    err = directory / "err.txt"
+    with open(err, "wb") as stderr:
+        process = subprocess.Popen(
+            [sys.executable, "-m", "btverify", "check", "t.xml", "--spec", "t.toml",
+             "--output", "report.txt", "--trace-dir", "traces"], cwd=directory,
+            stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True,
+            env={**os.environ, "PYTHONPATH": str(ROOT)}, preexec_fn=_limits)
+    try:
+        time.sleep(SEARCHING_S)
+        (os.killpg if group else os.kill)(process.pid, signum)
+        code = process.wait(timeout=WALL_S)
+        assert _group_ends(process.pid), "a process of the run outlived it"
+    finally:
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    return code, err.read_text(encoding="utf-8")
+
+
+def _group_ends(group: int, within_s: float = 10) -> bool:
+    """Whether process group `group` is empty within `within_s` (an orphan that has
+    exited stays in it until init reaps it)."""
+    ends = time.monotonic() + within_s
+    while time.monotonic() < ends:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def _nothing_written(directory: Path) -> bool:
+    traces = directory / "traces"
+    return not (directory / "report.txt").exists() and \
+        (not traces.exists() or not any(traces.iterdir()))
+
+
+def test_ctrl_c_during_the_search_is_one_line_130_and_nothing_left(tmp_path):
+    code, err = _stopped_program(tmp_path, signal.SIGINT, group=True)
+    assert (code, err) == (130, "btverify: interrupted\n")
+    assert _nothing_written(tmp_path)
+
+
+def test_sigterm_to_the_program_stops_it_and_all_its_workers(tmp_path):
+    code, err = _stopped_program(tmp_path, signal.SIGTERM, group=False)
+    assert (code, err) == (130, "btverify: interrupted\n")
+    assert _nothing_written(tmp_path)
