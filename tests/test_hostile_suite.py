@@ -53,8 +53,16 @@ BOOT = r"""
 import os, sys
 log = open(os.environ["BTVERIFY_AUDIT_LOG"], "w", buffering=1)
 WRITE = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_TRUNC | os.O_APPEND
-def name(path):
-    return None if isinstance(path, int) else os.path.abspath(os.fsdecode(path))
+CHANGES = {"os.rename": ((0, 2), (1, 3)), "os.remove": ((0, 1),), "os.rmdir": ((0, 1),),
+           "os.mkdir": ((0, 2),), "os.symlink": ((1, 2),), "os.link": ((1, 3),),
+           "os.truncate": ((0, None),), "os.chmod": ((0, 2),), "os.mkfifo": ((0, 2),)}
+# event -> for each path it changes: (its argument, the argument of its folder's fd)
+def name(path, folder=None):
+    if isinstance(path, int):
+        return None
+    base = os.readlink(f"/proc/self/fd/{folder}") if isinstance(folder, int) and \
+        folder >= 0 else os.getcwd()
+    return os.path.normpath(os.path.join(base, os.fsdecode(path)))
 def hook(event, args):
     if event == "open":
         path, mode, flags = (tuple(args) + (None, None))[:3]
@@ -62,12 +70,12 @@ def hook(event, args):
             (isinstance(flags, int) and flags & WRITE)
         if name(path):
             log.write(("W " if written else "R ") + name(path) + "\n")
-    elif event in ("os.rename", "os.remove", "os.mkdir", "os.rmdir", "os.symlink",
-                   "os.link", "os.truncate", "os.chmod", "os.mkfifo"):
-        written = {"os.rename": args[:2], "os.symlink": args[1:2], "os.link": args[1:2]}
-        for path in written.get(event, args[:1]):
+    elif event in CHANGES:
+        for at, folder in CHANGES[event]:
+            path = args[at] if at < len(args) else None
+            fd = args[folder] if folder is not None and folder < len(args) else None
             if isinstance(path, (str, bytes, os.PathLike)):
-                log.write("W " + name(path) + "\n")
+                log.write("W " + name(path, fd) + "\n")
 sys.addaudithook(hook)
 from btverify.cli import main
 sys.argv[0] = "btverify"
