@@ -313,3 +313,25 @@ def test_sigterm_to_the_program_stops_it_and_all_its_workers(tmp_path):
     code, err = _stopped_program(tmp_path, signal.SIGTERM, group=False)
     assert (code, err) == (130, "btverify: interrupted\n")
     assert _nothing_written(tmp_path)
+
+
+def test_eight_check_runs_on_one_trace_dir_leave_whole_traces(tmp_path):
+    """Each run writes its traces to a temporary file renamed into place: whichever
+    run wins, the folder holds whole traces and nothing else, and the trace replays."""
+    hostile_cases.write(Case("x", "y", {"t.xml": hostile_cases.TREE,
+                                        "t.toml": hostile_cases.SPEC}, ()), tmp_path)
+    program = [sys.executable, "-m", "btverify"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    runs = [subprocess.Popen(program + ["check", "t.xml", "--spec", "t.toml", "--trace-dir",
+                                        "traces"], cwd=tmp_path, env=env,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            for _ in range(8)]
+    answers = [(run.wait(timeout=WALL_S * 2), run.stderr.read()) for run in runs]
+    assert answers == [(1, b"")] * 8
+    traces = tmp_path / "traces"
+    assert sorted(p.name for p in traces.iterdir()) == [
+        "never_moves.btlog", "never_moves.html", "never_moves.json"]
+    json.loads((traces / "never_moves.json").read_text(encoding="utf-8"))
+    replayed = subprocess.run(program + ["replay", "traces/never_moves.json"], cwd=tmp_path,
+                              env=env, capture_output=True, timeout=WALL_S)
+    assert replayed.returncode == 0, replayed.stdout + replayed.stderr

@@ -133,3 +133,20 @@ def test_a_json_number_past_python_s_conversion_limit_is_placed_at_its_column():
         parse_json(b'{"ticks": 2,\n "blackboard": {"n": ' + b"9" * 5000 + b"}}", "s.json",
                    "scenario")
     assert (refused.value.location.line, refused.value.location.column) == (2, 22)
+
+
+@pytest.mark.parametrize("option", ["--output", "--trace-dir"])
+def test_an_output_in_a_folder_this_user_cannot_write_is_refused_before_any_work(
+        tmp_path, capsys, monkeypatch, option):
+    """Root may write anywhere, so the permission is what `os.access` answers here."""
+    directory = _case_dir(tmp_path, hostile_cases.on_spec("x", "y", hostile_cases.SPEC))
+    (directory / "locked").mkdir()
+    locked = str(directory / "locked")
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda path, mode, **kw:
+                        False if os.fspath(path) == locked else real(path, mode, **kw))
+    target = os.path.join(locked, "out" if option == "--output" else "traces")
+    code = main(["check", str(directory / "t.xml"), "--spec", str(directory / "t.toml"),
+                 option, target])
+    err = capsys.readouterr().err
+    assert code == 2 and "not writable" in err and option in err, err
