@@ -53,8 +53,16 @@ BOOT = r"""
 import os, sys
 log = open(os.environ["BTVERIFY_AUDIT_LOG"], "w", buffering=1)
 WRITE = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_TRUNC | os.O_APPEND
-def name(path):
-    return None if isinstance(path, int) else os.path.abspath(os.fsdecode(path))
+CHANGES = {"os.rename": ((0, 2), (1, 3)), "os.remove": ((0, 1),), "os.rmdir": ((0, 1),),
+           "os.mkdir": ((0, 2),), "os.symlink": ((1, 2),), "os.link": ((1, 3),),
+           "os.truncate": ((0, None),), "os.chmod": ((0, 2),), "os.mkfifo": ((0, 2),)}
+# event -> for each path it changes: (its argument, the argument of its folder's fd)
+def name(path, folder=None):
+    if isinstance(path, int):
+        return None
+    base = os.readlink(f"/proc/self/fd/{folder}") if isinstance(folder, int) and \
+        folder >= 0 else os.getcwd()
+    return os.path.normpath(os.path.join(base, os.fsdecode(path)))
 def hook(event, args):
     if event == "open":
         path, mode, flags = (tuple(args) + (None, None))[:3]
@@ -62,12 +70,12 @@ def hook(event, args):
             (isinstance(flags, int) and flags & WRITE)
         if name(path):
             log.write(("W " if written else "R ") + name(path) + "\n")
-    elif event in ("os.rename", "os.remove", "os.mkdir", "os.rmdir", "os.symlink",
-                   "os.link", "os.truncate", "os.chmod", "os.mkfifo"):
-        written = {"os.rename": args[:2], "os.symlink": args[1:2], "os.link": args[1:2]}
-        for path in written.get(event, args[:1]):
+    elif event in CHANGES:
+        for at, folder in CHANGES[event]:
+            path = args[at] if at < len(args) else None
+            fd = args[folder] if folder is not None and folder < len(args) else None
             if isinstance(path, (str, bytes, os.PathLike)):
-                log.write("W " + name(path) + "\n")
+                log.write("W " + name(path, fd) + "\n")
 sys.addaudithook(hook)
 from btverify.cli import main
 sys.argv[0] = "btverify"
@@ -305,3 +313,25 @@ def test_sigterm_to_the_program_stops_it_and_all_its_workers(tmp_path):
     code, err = _stopped_program(tmp_path, signal.SIGTERM, group=False)
     assert (code, err) == (130, "btverify: interrupted\n")
     assert _nothing_written(tmp_path)
+
+
+def test_eight_check_runs_on_one_trace_dir_leave_whole_traces(tmp_path):
+    """Each run writes its traces to a temporary file renamed into place: whichever
+    run wins, the folder holds whole traces and nothing else, and the trace replays."""
+    hostile_cases.write(Case("x", "y", {"t.xml": hostile_cases.TREE,
+                                        "t.toml": hostile_cases.SPEC}, ()), tmp_path)
+    program = [sys.executable, "-m", "btverify"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    runs = [subprocess.Popen(program + ["check", "t.xml", "--spec", "t.toml", "--trace-dir",
+                                        "traces"], cwd=tmp_path, env=env,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            for _ in range(8)]
+    answers = [(run.wait(timeout=WALL_S * 2), run.stderr.read()) for run in runs]
+    assert answers == [(1, b"")] * 8
+    traces = tmp_path / "traces"
+    assert sorted(p.name for p in traces.iterdir()) == [
+        "never_moves.btlog", "never_moves.html", "never_moves.json"]
+    json.loads((traces / "never_moves.json").read_text(encoding="utf-8"))
+    replayed = subprocess.run(program + ["replay", "traces/never_moves.json"], cwd=tmp_path,
+                              env=env, capture_output=True, timeout=WALL_S)
+    assert replayed.returncode == 0, replayed.stdout + replayed.stderr
