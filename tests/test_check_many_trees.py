@@ -207,11 +207,8 @@ def test_the_repository_lists_every_tree_it_has_a_spec_for():
         for same_stem in (root / "trees").glob(f"**/{spec.stem}.xml"):
             if "mutants" not in same_stem.parts:
                 written_for.add(same_stem.resolve())
-    undecided = {root / "trees" / "nav2" / f"{stem}.xml" for stem in (
-        "navigate_through_poses_w_replanning_and_recovery",
-        "navigate_w_routing_global_planning_and_control_w_recovery")}
-    assert listed == written_for - undecided
-    assert len(listed) == 14
+    assert listed == written_for
+    assert len(listed) == 16
 
 
 def test_a_serial_run_on_a_terminal_draws_progress_and_still_caches(project, tmp_path):
