@@ -54,8 +54,16 @@ def test_v3_only_ids_run_as_their_successor():
 
 
 def test_the_executor_builds_builtins_of_bt_cpp_4_8_whatever_the_format():
-    assert nodes.engine_type("SequenceStar", 3) is None
+    assert nodes.engine_type("SequenceStar", 4) is None
     assert nodes.engine_type("Sequence", 3) is nodes.builtin("Sequence", 4)
+
+
+def test_the_executor_runs_a_v3_only_id_of_a_v3_file_as_the_compiler_models_it():
+    star = nodes.engine_type("SequenceStar", 3)
+    assert star.executor == nodes.builtin("SequenceWithMemory", 4).executor
+    assert star.compiler == nodes.resolve("SequenceStar", 3).compiler
+    assert nodes.engine_type("RetryUntilSuccesful", 3).replaced_by == "RetryUntilSuccessful"
+    assert nodes.engine_type("BlackboardCheckInt", 3).executor is None
 
 
 def test_skipping_and_outcomes_come_with_the_entry():

@@ -68,8 +68,12 @@ def resolve(node_id: str, version: int,
 def engine_type(node_id: str, version: int,
                 models: Mapping[str, NodeModel] | None = None) -> NodeType | None:
     """What the reference executor (BT.CPP 4.8.2) builds for `node_id` in a file of
-    format `version`: a 4.8 builtin, else an extension pack node of that format."""
+    format `version`: a 4.8 builtin; in a v3 file, a v3-only ID runs as its v4
+    successor (SequenceStar as SequenceWithMemory), as the compiler models it; else an
+    extension pack node of that format."""
     found = builtin(node_id, 4)
+    if found is None and version == 3:
+        found = builtin(node_id, 3) or btcpp.legacy_aliases().get(node_id)
     return found if found is not None else _extension(node_id, version, models)
 
 
