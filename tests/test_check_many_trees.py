@@ -208,7 +208,7 @@ def test_the_repository_lists_every_tree_it_has_a_spec_for():
             if "mutants" not in same_stem.parts:
                 written_for.add(same_stem.resolve())
     assert listed == written_for
-    assert len(listed) == 16
+    assert len(listed) == 17
 
 
 def test_a_serial_run_on_a_terminal_draws_progress_and_still_caches(project, tmp_path):

@@ -1,5 +1,5 @@
 """Nav2's default trees, as Nav2 ships them (trees/nav2/: navigate-to-pose, consistent
-replanning and follow-point, main and Humble; goal patience, bounds check, the docking
+replanning, follow-point and goal patience, main and Humble; bounds check, the docking
 application example; through-poses, main and Humble; routing), check with the Nav2 pack and their specs in properties/nav2/:
 every property holds, every property of a spec with mutants is the catch of one
 in trees/mutants/ (whose violation tests/test_mutants.py checks), and the triggers of
@@ -30,10 +30,11 @@ MUTANTS = tomllib.loads((ROOT / "trees" / "mutants" / "MUTANTS.toml").read_text(
 
 
 OTHER_SPECS = {name: SPEC.with_name(f"{name}.toml") for name in (
-    "follow_point", "follow_point_humble", "goal_patience", "bounds_check", "docking",
-    "through_poses_humble", "through_poses", "routing")}
-WITH_MUTANTS = ("goal_patience", "bounds_check", "docking", "follow_point",
-                "follow_point_humble", "through_poses_humble", "through_poses", "routing")
+    "follow_point", "follow_point_humble", "goal_patience", "goal_patience_humble",
+    "bounds_check", "docking", "through_poses_humble", "through_poses", "routing")}
+WITH_MUTANTS = ("goal_patience", "goal_patience_humble", "bounds_check", "docking",
+                "follow_point", "follow_point_humble", "through_poses_humble",
+                "through_poses", "routing")
 
 
 def tree_of(spec: pathlib.Path) -> pathlib.Path:
