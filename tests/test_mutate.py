@@ -254,14 +254,6 @@ def test_local_processes_give_the_same_outcomes_as_one_process(tmp_path):
         [(o.mutant, o.status, o.killed_by) for o in parallel.outcomes]
 
 
-UNDECIDED = ("navigate_through_poses_w_replanning_and_recovery.xml",
-             "navigate_w_routing_global_planning_and_control_w_recovery.xml")
-"""Nav2 main trees whose properties `btverify check` does not decide yet (docs/nav2.md:
-UNKNOWN after 120 s in the first tick's enumeration): no mutant of theirs can be judged."""
-WITHOUT_SPEC = ("navigate_to_pose_w_replanning_goal_patience_and_recovery_humble.xml",)
-"""Nav2 trees of the repository no spec states properties of (docs/nav2.md)."""
-
-
 def repository_trees() -> dict[str, str | None]:
     """Every tree of the repository that btverify checks, with its spec: the SHAPES
     trees (their specs found by name) and Nav2's trees (the spec that names each), not
@@ -273,7 +265,7 @@ def repository_trees() -> dict[str, str | None]:
     for spec in sorted(ROOT.glob("properties/nav2/*.toml")):
         named = tomllib.loads(spec.read_text("utf-8")).get("tree")
         tree = (spec.parent / named).resolve() if named else None
-        if tree is not None and tree.is_file() and tree.name not in UNDECIDED:
+        if tree is not None and tree.is_file():
             trees[str(tree)] = str(spec)
     return dict(sorted(trees.items()))
 
@@ -284,7 +276,7 @@ def test_a_campaign_over_every_tree_of_the_repository_on_a_dask_cluster():
     import distributed
 
     trees = repository_trees()
-    nav2 = {p for p in ROOT.glob("trees/nav2/*.xml") if p.name not in UNDECIDED + WITHOUT_SPEC}
+    nav2 = set(ROOT.glob("trees/nav2/*.xml"))
     assert {pathlib.Path(t) for t in trees} >= nav2 and len(trees) == 4 + len(nav2)
     specs = {t: s for t, s in trees.items() if s}
     options = dict(operators=("swap-control",), limit=1, equivalence=False, specs=specs,

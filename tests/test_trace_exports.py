@@ -218,3 +218,23 @@ def test_behaviortreepy_registers_no_control_node_and_its_decorators_tick_the_ch
     tree = factory.create_tree("M", bt.Blackboard.create())
     assert tree.tick_exactly_once() == bt.NodeStatus.FAILURE
     assert ticks == ["child", "gate"]
+
+
+@pytest.mark.parametrize("timed,attempts", [(True, 3), (False, 1)])
+def test_a_timed_replay_on_behaviortree_cpp_is_tried_again_before_it_is_called_different(
+        monkeypatch, timed, attempts):
+    """BT.CPP's timers run on wall-clock time: a run whose tree has timers is tried up to
+    `TIMED_ATTEMPTS` times (a disagreement shows in every run); an untimed run once."""
+    from btverify.trace import btcpp
+    from btverify.trace.replay import ReplayOutcome
+
+    tried = []
+    monkeypatch.setattr(btcpp, "_refuse_unbuildable", lambda trace: None)
+    monkeypatch.setattr(btcpp, "_engine", lambda: None)
+    monkeypatch.setattr(btcpp, "_executor_run", lambda trace, tree, env: ({}, [], [], {}))
+    monkeypatch.setattr(btcpp, "_timed", lambda trace, run: timed)
+    monkeypatch.setattr(btcpp, "_attempt", lambda *a: tried.append(a) or
+                        ReplayOutcome(False, 5, "late timer"))
+    outcome = btcpp.replay_on_btcpp(None, None, None)
+    assert not outcome.reproduced and len(tried) == attempts == (
+        btcpp.TIMED_ATTEMPTS if timed else 1)

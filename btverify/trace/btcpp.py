@@ -175,7 +175,34 @@ def replay_on_btcpp(trace: Trace, tree, env) -> ReplayOutcome:
     node (`not_in_btcpp`)."""
     _refuse_unbuildable(trace)
     bt = _engine()
-    calls, expected, roots, kinds = _executor_run(trace, tree, env)
+    executor_run = _executor_run(trace, tree, env)
+    outcome = _attempt(bt, trace, env, executor_run)
+    for _ in range(TIMED_ATTEMPTS - 1 if _timed(trace, executor_run) else 0):
+        if outcome.reproduced:
+            break
+        outcome = _attempt(bt, trace, env, executor_run)
+    return outcome
+
+
+def _timed(trace: Trace, executor_run) -> bool:
+    """Whether a node with a timer changes status in the executor's run."""
+    timed_uids = {i.uid for i in trace.instances if i.id in TIMED}
+    _, expected, _, _ = executor_run
+    return any(uid in timed_uids for _, uid, _ in expected)
+
+
+TIMED_ATTEMPTS = 3
+"""Runs of a trace whose tree has timers (Delay, Timeout, Sleep) before it is called not
+reproduced. BT.CPP's timers run on wall-clock time in their own thread: on a loaded
+machine a timer due at a tick's boundary can fire just after that tick, one run in
+many; a disagreement of the semantics shows in every run."""
+
+
+def _attempt(bt, trace: Trace, env, executor_run) -> ReplayOutcome:
+    """One run of the trace on BT.CPP, compared with the executor's run (`_executor_run`:
+    the leaves' recorded calls, the status changes, the root's results, leaf kinds)."""
+    calls, expected, roots, kinds = executor_run
+    timed = _timed(trace, executor_run)
     leaves = _Leaves(bt, calls)
     by_id = {}
     for instance in trace.instances:
@@ -184,8 +211,6 @@ def replay_on_btcpp(trace: Trace, tree, env) -> ReplayOutcome:
     board = bt.Blackboard.create()
     for key, value in env.blackboard.items():
         _write(board, key, value)
-    timed_uids = {i.uid for i in trace.instances if i.id in TIMED}
-    timed = any(uid in timed_uids for _, uid, _ in expected)
     with tempfile.TemporaryDirectory(prefix="btverify-btcpp-") as directory:
         log_path = os.path.join(directory, "run.btlog")
         copy = portless_copies(trace, os.path.join(directory, "files"),
