@@ -177,6 +177,18 @@ class TooManyPaths(Exception):
     looks every `_CHECK_EVERY` valuations) without finishing."""
 
 
+def input_value(sort: Sort, code: str) -> tuple[str, str]:
+    """The generated expression of an input's value from the expression `code` of its
+    code, and the literal of its first value (what an input whose guard is false holds)."""
+    if isinstance(sort, IntSort) and sort.low != 0:
+        value = f"{code} + {sort.low}"
+    elif isinstance(sort, BoolSort):
+        value = f"{code} == 1"
+    else:
+        value = code
+    return value, repr(_runtime(sort, sort.values()[0]))
+
+
 def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
                    lazy: bool = False) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
@@ -393,15 +405,8 @@ class _Generator:
 
     def read_input(self, k: int) -> list[str]:
         """`act[k] = guard; ik = ch[k] (as a value) if act[k] else the first value`."""
-        sort = self.system.inputs[k].sort
         guard = self.guards[k]
-        if isinstance(sort, IntSort) and sort.low != 0:
-            value = f"ch[{k}] + {sort.low}"
-        elif isinstance(sort, BoolSort):
-            value = f"ch[{k}] == 1"
-        else:
-            value = f"ch[{k}]"
-        default = repr(_runtime(sort, sort.values()[0]))
+        value, default = input_value(self.system.inputs[k].sort, f"ch[{k}]")
         pad = " " * 16
         if guard.is_true:
             return [f"{pad}act[{k}] = True", f"{pad}i{k} = {value}"]

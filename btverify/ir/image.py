@@ -40,9 +40,9 @@ import time
 from typing import Sequence
 
 from btverify.ir.codegen import (
-    CompiledSystem, DeadlineReached, _Generator, _runtime, _STATE,
+    CompiledSystem, DeadlineReached, _Generator, _STATE, input_value,
 )
-from btverify.ir.expr import BoolSort, Expr, IntSort, sort_size, substitute
+from btverify.ir.expr import Expr, sort_size, substitute
 from btverify.ir.system import TransitionSystem
 
 _CHECK_EVERY = 1024
@@ -141,15 +141,8 @@ class _Layers(_Generator):
     def choices(self, k: int) -> list[str]:
         """`for cK in <codes of input k>: iK = <its value>` (code 0 only, the first
         value, when its guard is false)."""
-        sort = self.system.inputs[k].sort
         guard = self.guards[k]
-        if isinstance(sort, IntSort) and sort.low != 0:
-            value = f"c{k} + {sort.low}"
-        elif isinstance(sort, BoolSort):
-            value = f"c{k} == 1"
-        else:
-            value = f"c{k}"
-        default = repr(_runtime(sort, sort.values()[0]))
+        value, default = input_value(self.system.inputs[k].sort, f"c{k}")
         pad = " " * 8
         if guard.is_false:
             return [f"{pad}for c{k} in (0,):", f"{pad}    i{k} = {default}"]
