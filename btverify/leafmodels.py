@@ -38,6 +38,7 @@ from btverify.pointer import remapped_key
 from btverify.script.errors import ScriptRuntimeError
 from btverify.script.evaluator import evaluate, evaluate_condition
 from btverify.script.types import Entry
+from btverify.script.values import EMPTY
 from btverify.spec.model import Duration, Environment, LeafModel, Outcome, Source
 
 
@@ -135,11 +136,21 @@ class _ModelBehaviour:
 
     def _complete(self, status: str) -> Status:
         for port, value in self._writes().items():
-            written = self.oracle.write(self.instance, port) if value is None else _run(
-                lambda: evaluate(value.tree, self._env()))
+            written = (self.oracle.write(self.instance, port) if value is None
+                       else self._value_written(value))
             self.set_output(port, written)
         self._effect("on_success" if status == "SUCCESS" else "on_failure")
         return Status[status]
+
+    def _value_written(self, value: Source) -> object:
+        """The value of a `writes` expression. One that reads an entry existing without
+        a value (declared by a port, never written) is a run-time error, as the
+        compiler's read of it is, not an empty write."""
+        written = _run(lambda: evaluate(value.tree, self._env()))
+        if written is EMPTY:
+            raise runtime_error(f"the blackboard entry [{value.text}] has no value "
+                                "(it is not initialized)")
+        return written
 
     def _sync_tick(self) -> Status:
         allowed = self._enabled() or ["FAILURE"]

@@ -41,7 +41,8 @@ from btverify.leafmodels import initial_world, model_leaves
 from btverify.loader import load
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
-from ts_strategies import Case, cases, document, environment
+from btverify.spec.model import LeafModel, Source
+from ts_strategies import HERE, Case, cases, document, environment
 
 DATA = Path(__file__).parent / "data" / "engine"
 TICKS = 10
@@ -332,6 +333,24 @@ def test_a_string_assigned_to_the_any_entry_set_blackboard_left_is_a_type_error(
     path.write_text(document(
         '<SetBlackboard output_key="s1" value="{s0}" _onSuccess="s1 := \'a\'"/>'))
     assert run_case(expand(load(str(path))), environment({}), [0]) == "error"
+
+
+@pytest.mark.parametrize("main,ending", [
+    ('<SubTree ID="Sub0"/>', "error"),
+    ('<Sequence><Act out="{i0}"/><SubTree ID="Sub0" i0="{i0}"/></Sequence>', "end"),
+])
+def test_a_leaf_writing_an_entry_that_holds_no_value_is_a_run_time_error(
+        tmp_path, main, ending):
+    """Act's model writes `i0` to its port `out="{i0}"`. In the isolated `Sub0` the port
+    declares a local `i0` that holds no value: reading it is the tick's run-time error
+    for both (not an empty write); remapped to the root's initialised `i0`, the same
+    write runs on."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document(main, '<Act out="{i0}"/>'))
+    writes_i0 = LeafModel("Act", "sync_action", HERE,
+                          writes={"out": Source.expression("i0", HERE)})
+    assert run_case(expand(load(str(path))), environment({"Act": writes_i0}),
+                    [0, 1]) == ending
 
 
 @pytest.mark.parametrize("picks", [[0, 0, 0], [1, 2, 3], [9999, 17, 4242]])
