@@ -182,3 +182,17 @@ def test_an_output_in_a_folder_this_user_cannot_write_is_refused_before_any_work
                  option, target])
     err = capsys.readouterr().err
     assert code == 2 and "not writable" in err and option in err, err
+
+
+def test_max_states_bounds_the_successors_of_one_state_too(tmp_path):
+    """Twenty latched sensors: the first tick alone has 2^20 successors. The explicit
+    engine stops listing them past `max_states` and answers UNKNOWN, instead of
+    listing all of them before it first compares the states with the limit."""
+    directory = _case_dir(tmp_path, hostile_cases.Case(
+        "limits", "latched", hostile_cases.latched_sensors(20), ()))
+    report = verify(str(directory / "t.xml"), str(directory / "t.toml"),
+                    Options(engine="explicit", max_states=10, builtin_checks=False))
+    [result] = report.results
+    assert result.verdict is Verdict.UNKNOWN
+    assert "state limit 10 reached while listing the successors of one state" in result.reason
+    assert result.states <= 10

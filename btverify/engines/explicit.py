@@ -114,10 +114,12 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     if on_demand:
         core = _Core(cut.system)
         successors = _OnDemand(core, query.monitor, query.monitor_init,
-                               targets[len(labels):], targets[:len(labels)], budget.deadline)
+                               targets[len(labels):], targets[:len(labels)], budget.deadline,
+                               limits.max_states)
     else:
         core = _core(session or Session(), query.system, cut)
         core.deadline = budget.deadline
+        core.most = limits.max_states
         successors = _Enumerated(core, query.monitor, query.monitor_init,
                                  targets[len(labels):], targets[:len(labels)])
     search = _Search(core, successors, budget)
@@ -125,6 +127,10 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
         _search(query, core, search, product, budget, result, trace)
     except (DeadlineReached, RebuildTimeout):
         budget.exceeded = f"timeout of {limits.timeout_s} s reached"
+        result.verdict, result.trace, result.trace_init = Verdict.HOLDS, [], None
+    except TooManyPaths:
+        budget.exceeded = (f"state limit {limits.max_states} reached while listing the "
+                           "successors of one state")
         result.verdict, result.trace, result.trace_init = Verdict.HOLDS, [], None
     result.statistics = {"states": search.states, "transitions": search.transitions,
                          "depth": search.depth, "bytes per state": search.bytes_per_state()}
@@ -240,7 +246,8 @@ class _OnDemand:
     transition to it."""
 
     def __init__(self, core: _Core, monitor: tuple[StateVar, ...], monitor_init,
-                 updates: list[Expr], labels: list[Expr], deadline: float | None):
+                 updates: list[Expr], labels: list[Expr], deadline: float | None,
+                 most: int | None = None):
         system = core.system
         m = system.manager
         after = {v.name: system.next[v.name] for v in system.state_vars}
@@ -254,6 +261,7 @@ class _OnDemand:
         self.compiled = compile_on_demand(search, substitute_all(labels, after))
         self.core = core
         self.deadline = deadline
+        self.most = most
 
     def initial_states(self) -> list[bytes]:
         return self.compiled.initial_states()
@@ -261,7 +269,7 @@ class _OnDemand:
     def observed(self, state: bytes) -> list[tuple[bytes, int]]:
         compiled = self.compiled
         return [(u, bits) for u, bits, _ in
-                compiled.successors(state, compiled.limits, self.deadline)]
+                compiled.successors(state, compiled.limits, self.deadline, self.most)]
 
     def moves(self, here: bytes, there: bytes):
         """The (move of the slice, label bits) of transitions from `here` to `there`."""
@@ -295,6 +303,8 @@ class _CoreSuccessors(_Core):
         self.known: dict[bytes, list[tuple[bytes, tuple]]] = {}
         self.cached = 0
         self.deadline: float | None = None
+        self.most: int | None = None
+        """The most entries a layer of `layers` may have (`TooManyPaths` beyond)."""
 
     def successors(self, state: bytes) -> list[tuple[bytes, tuple]]:
         known = self.known.get(state)
@@ -321,7 +331,8 @@ class _CoreSuccessors(_Core):
     def _layered(self, state: bytes) -> list[tuple[bytes, tuple]]:
         layers = self.layers
         return [(t, codes) for t, _, codes in
-                layers.successors(state + self._pad, layers.limits, self.deadline)]
+                layers.successors(state + self._pad, layers.limits, self.deadline,
+                                  self.most)]
 
     def _enumerated(self, state: bytes) -> list[tuple[bytes, tuple]]:
         """The distinct successors of `state` by the enumeration, each with its first

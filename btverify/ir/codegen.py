@@ -507,10 +507,11 @@ def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()
                       ) -> CompiledSystem:
     """The successor function of `system` that reads each input on demand:
 
-        successors(state, limits, deadline=None) -> list[tuple[bytes, int, tuple[int, ...]]]
+        successors(state, limits, deadline=None, most=None)
+            -> list[tuple[bytes, int, tuple[int, ...]]]
 
     lists each distinct (successor, bit mask of `labels`) once, with the input codes of
-    one transition to it. `labels` are over the state *before* the tick and the inputs
+    one transition to it; past `most` distinct ones it raises `TooManyPaths`. `labels` are over the state *before* the tick and the inputs
     (not substituted, unlike `compile_system`'s).
 
     The inputs are enumerated as a decision tree: the function is evaluated with the
@@ -525,7 +526,7 @@ def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()
     extension of the path read so far."""
     source = _OnDemand(system, list(labels)).source()
     namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
-                       "reader": _reader(system)}
+                       "TooManyPaths": TooManyPaths, "reader": _reader(system)}
     exec(compile(source, "<btverify on-demand successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
@@ -625,7 +626,7 @@ class _OnDemand(_Generator):
     def source(self) -> str:
         inputs = self.system.inputs
         checks = {c.uid for c in self.constraint}
-        lines = ["def successors(state, limits, deadline=None):"]
+        lines = ["def successors(state, limits, deadline=None, most=None):"]
         lines += self.unpack()
         lines.append("    out = {}")
         leaf: list[Expr] = []
@@ -665,7 +666,9 @@ class _OnDemand(_Generator):
     def emit(self) -> list[str]:
         lines, state, bits = self.packed()
         return lines + [f"key = ({state}, {bits})",
-                        "if key not in out: out[key] = tuple(ch)"]
+                        "if key not in out:",
+                        "    out[key] = tuple(ch)",
+                        "    if most is not None and len(out) > most: raise TooManyPaths()"]
 
 
 _BACKTRACK = """\

@@ -2,7 +2,8 @@
 
 `compile_image(system, labels)` generates
 
-    successors(state, limits, deadline=None) -> list[tuple[bytes, int, tuple[int, ...]]]
+    successors(state, limits, deadline=None, most=None)
+        -> list[tuple[bytes, int, tuple[int, ...]]]
 
 the distinct (successor, bit mask of `labels` on the successor) of `state`, each with
 the input codes of one transition to it: the least valuation in the inputs' order
@@ -31,7 +32,9 @@ values, the level-k conjuncts of the input constraint (a failing one drops that
 valuation), then the frontier of k as the next layer's key. The work is the sum over
 layers of the distinct frontiers times the input's values, rather than the product of
 the inputs' values along the paths. Partial valuations are kept as linked pairs (code,
-rest) and spelled out only for the successors returned.
+rest) and spelled out only for the successors returned. A layer of more than `most`
+entries raises `TooManyPaths` (a bound on the work of one state: the explicit engine's
+`--max-states`).
 """
 
 from __future__ import annotations
@@ -40,7 +43,7 @@ import time
 from typing import Sequence
 
 from btverify.ir.codegen import (
-    CompiledSystem, DeadlineReached, _Generator, _STATE, input_value,
+    CompiledSystem, DeadlineReached, TooManyPaths, _Generator, _STATE, input_value,
 )
 from btverify.ir.expr import Expr, sort_size, substitute
 from btverify.ir.system import TransitionSystem
@@ -55,7 +58,8 @@ def compile_image(system: TransitionSystem, labels: Sequence[Expr] = ()) -> Comp
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
     source = _Layers(system, label_exprs, lazy=False).source()
-    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached}
+    namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
+                       "TooManyPaths": TooManyPaths}
     exec(compile(source, "<btverify layered successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
@@ -97,7 +101,7 @@ class _Layers(_Generator):
         checks: dict[int, list[Expr]] = {}
         for c in self.constraint:
             checks.setdefault(self.level[c.uid], []).append(c)
-        lines = ["def successors(state, limits, deadline=None):"]
+        lines = ["def successors(state, limits, deadline=None, most=None):"]
         lines += self.unpack()
         for node in by_level.get(_STATE, []):
             self.define(node, lines, "    ")
@@ -135,6 +139,8 @@ class _Layers(_Generator):
         lines += [f"            reached = {self.key(after)}",
                   "            if reached not in following:",
                   f"                following[reached] = (c{k}, path)",
+                  "    if most is not None and len(following) > most:",
+                  "        raise TooManyPaths()",
                   "    layer = following"]
         return lines
 
