@@ -51,6 +51,12 @@ class Instance:
     children: tuple["Instance", ...] = ()
     remapping: Remapping | None = None  # SubTree instances only
 
+    def __hash__(self) -> int:
+        """By uid and path: the generated hash would walk the whole subtree (its
+        children and their nodes), which made every cache keyed by an instance
+        quadratic in the depth of the tree."""
+        return hash((self.uid, self.path))
+
     @property
     def id(self) -> str:
         return self.node.id
