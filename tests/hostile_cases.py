@@ -167,24 +167,31 @@ def latched_sensors(count: int) -> dict[str, object]:
 
 
 def sensors_in_one_tick(count: int, timeout_s: float = 5) -> Case:
-    """`check --timeout` on `latched_sensors(count)`: UNKNOWN once the time is up."""
+    """`check --engine explicit --timeout` on `latched_sensors(count)`: UNKNOWN once the
+    time is up."""
     return Case("limits", f"{count}-sensors-one-tick", latched_sensors(count),
-                (("check", "t.xml", "--spec", "t.toml", "--timeout", str(timeout_s)),),
-                timeout_s=timeout_s)
+                (("check", "t.xml", "--spec", "t.toml", "--engine", "explicit",
+                  "--timeout", str(timeout_s)),), timeout_s=timeout_s)
 
 
 def run_limits(count: int) -> list[Case]:
-    """The run's limits on a search that would take far more: each ends in UNKNOWN."""
+    """The run's limits on a search the explicit engine would take far longer over:
+    each ends in UNKNOWN; `auto` decides it by the SMT engine (the property is
+    1-inductive) while the explicit engine is still listing the first state's
+    successors."""
     check = ("check", "t.xml", "--spec", "t.toml")
+    explicit = check + ("--engine", "explicit")
     return [
         Case("limits", f"{count}-sensors-timeout-5", latched_sensors(count),
-             (check + ("--timeout", "5"),), timeout_s=5, exits=(3,)),
+             (explicit + ("--timeout", "5"),), timeout_s=5, exits=(3,)),
         Case("limits", f"{count}-sensors-256M", latched_sensors(count),
-             (check + ("--timeout", "20", "--max-memory", "256M"),), timeout_s=20,
+             (explicit + ("--timeout", "20", "--max-memory", "256M"),), timeout_s=20,
              exits=(3,)),
         Case("limits", f"{count}-sensors-max-states-10", latched_sensors(count),
-             (check + ("--max-states", "10", "--timeout", "20"),), timeout_s=20,
+             (explicit + ("--max-states", "10", "--timeout", "20"),), timeout_s=20,
              exits=(3,)),
+        Case("limits", f"{count}-sensors-auto", latched_sensors(count),
+             (check + ("--timeout", "60"),), timeout_s=60, exits=(0,)),
     ]
 
 

@@ -254,21 +254,23 @@ def test_ctrl_c_while_btverify_is_being_imported_is_one_line_and_130(monkeypatch
 
 
 SEARCHING_S = 6
-"""When a run of `latched_sensors(22)` without limits is surely past start-up."""
+"""When an explicit-engine run of `latched_sensors(22)` without limits is surely past
+start-up (`auto` decides it in about 3 s, by the SMT engine)."""
 
 
 def _stopped_program(directory: Path, signum: int, group: bool) -> tuple[int, str]:
-    """Start `btverify check` (its report and traces to files) on a search that takes
-    far longer than `SEARCHING_S`, send it `signum` then (to its process group when
-    `group`, as a terminal's Ctrl-C does; else to the program only, as a CI runner
-    may); its exit code and what it printed. Fails if a process of the run (its
-    command's process, the SMT engine's) outlives it."""
+    """Start `btverify check --engine explicit` (its report and traces to files) on a
+    search that takes far longer than `SEARCHING_S`, send it `signum` then (to its
+    process group when `group`, as a terminal's Ctrl-C does; else to the program only,
+    as a CI runner may); its exit code and what it printed. Fails if a process of the
+    run (its command's process) outlives it."""
     hostile_cases.write(Case("x", "y", hostile_cases.latched_sensors(22), ()), directory)
     err = directory / "err.txt"
     with open(err, "wb") as stderr:
         process = subprocess.Popen(
             [sys.executable, "-m", "btverify", "check", "t.xml", "--spec", "t.toml",
-             "--output", "report.txt", "--trace-dir", "traces"], cwd=directory,
+             "--engine", "explicit", "--output", "report.txt", "--trace-dir", "traces"],
+            cwd=directory,
             stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True,
             env={**os.environ, "PYTHONPATH": str(ROOT)}, preexec_fn=_limits)
     try:

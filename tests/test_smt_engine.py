@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import pytest
 import z3
@@ -11,6 +12,7 @@ import z3
 from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, SafetyQuery, Verdict, check, portfolio,
 )
+from btverify.engines import explicit
 from btverify.engines.smt.bmc import SafetyBmc
 from btverify.engines.smt.symbolic import symbolic
 from btverify.errors import InternalError
@@ -110,6 +112,30 @@ def test_auto_names_the_engine_that_decided():
     assert result.engine in ("explicit", "smt")
 
 
+def test_auto_stops_the_explicit_engine_where_it_is_once_smt_has_decided(monkeypatch):
+    """The explicit engine, made to spin after its head start without ever calling its
+    progress callback (as inside the listing of one state's millions of successors),
+    is stopped where it is as soon as the SMT engine has found the violation."""
+    m, system, x = counter(7)
+    finished = []
+
+    def spinning(query, limits, progress=None, session=None):
+        if limits.timeout_s is not None and limits.timeout_s <= portfolio.HEAD_START_S:
+            return EngineResult(Verdict.UNKNOWN, engine="explicit", reason="head start")
+        until = time.monotonic() + 300
+        while time.monotonic() < until:
+            pass
+        finished.append(True)
+        return EngineResult(Verdict.UNKNOWN, engine="explicit", reason="spun")
+
+    monkeypatch.setattr(explicit, "check", spinning)
+    monkeypatch.setattr(portfolio, "_cores", lambda: 2)
+    result = check(SafetyQuery(system, m.eq(x, m.const(5))), Limits(timeout_s=600),
+                   engine="auto")
+    assert result.verdict is Verdict.VIOLATED and result.engine == "smt"
+    assert not finished
+
+
 def test_engines_that_disagree_are_an_internal_error():
     holds = EngineResult(Verdict.HOLDS, engine="explicit")
     violated = EngineResult(Verdict.VIOLATED, engine="smt")
@@ -120,26 +146,32 @@ def test_engines_that_disagree_are_an_internal_error():
 
 
 def _counter_with_flag(high: int):
-    """x counts up (input `step`) to `high`; `done` is set on the tick x reaches it."""
+    """x counts up (input `step`) to `high`; `done` is set on the tick x reaches it,
+    `seen` on the tick after."""
     m = ExprManager()
     sort = IntSort(0, high)
     x, done, step = m.var("x", sort), m.var("done", BOOL), m.var("step", BOOL)
     up = m.and_(step, m.lt(x, m.const(high)))
     system = TransitionSystem(
-        m, (StateVar("x", sort), StateVar("done", BOOL)),
-        (InputVar("step", BOOL, "step", m.TRUE),), {"x": m.const(0), "done": m.FALSE},
+        m, (StateVar("x", sort), StateVar("done", BOOL), StateVar("seen", BOOL)),
+        (InputVar("step", BOOL, "step", m.TRUE),),
+        {"x": m.const(0), "done": m.FALSE, "seen": m.FALSE},
         {"x": m.ite(up, m.add(x, m.const(1)), x),
-         "done": m.or_(done, m.and_(up, m.eq(x, m.const(high - 1))))}, m.TRUE)
+         "done": m.or_(done, m.and_(up, m.eq(x, m.const(high - 1)))),
+         "seen": done}, m.TRUE)
     return m, system, x, done
 
 
 def test_a_long_counter_is_proved_by_intervals_with_a_certificate_that_checks():
-    """done -> x = 10000 needs the counter's value only at its end: the reachable keys
-    with x as an interval prove it without 10000 states; the invariant is accepted by
-    the certificate checker, and the invariant `true` in its place is rejected."""
+    """seen -> x = 10000 needs the counter's value only at its end, and is not
+    1-inductive (a state with done and x < 10000 steps into its violation): the
+    reachable keys with x as an interval prove it without 10000 states; the invariant
+    is accepted by the certificate checker, and the invariant `true` in its place is
+    rejected."""
     from btverify.engines.smt import certificate
     m, system, x, done = _counter_with_flag(10_000)
-    result = check(SafetyQuery(system, m.and_(done, m.lt(x, m.const(10_000)))),
+    seen = m.var("seen", BOOL)
+    result = check(SafetyQuery(system, m.and_(seen, m.lt(x, m.const(10_000)))),
                    Limits(timeout_s=120), engine="smt")
     assert result.verdict is Verdict.HOLDS
     assert result.method == "reachable states, counters as intervals"

@@ -9,15 +9,21 @@ again); with one core, or in a daemonic process (a worker of a process pool or o
 cluster, which may not fork), the explicit engine runs first within `_SOLO_STATES` states (or
 half the time limit) and the SMT engine then gets what is left. The first conclusive
 answer (HOLDS or VIOLATED) wins and the result names the engine that gave it: the other
-is stopped (the explicit engine is polled about once a second, through its progress
-callback). When both have answered conclusively they must agree: a disagreement is an
-`InternalError` naming both answers. Neither conclusive: UNKNOWN, with both reasons.
+is stopped. A thread of this process receives the SMT engine's answer; a conclusive one
+stops the explicit engine at once, wherever it is (inside the listing of one state's
+millions of successors too): the thread raises `_Decided` in the thread running the
+race (`PyThreadState_SetAsyncExc`, as the command line raises its limits), only while
+the race is armed, and a pending one is cleared when it is disarmed. When both have answered conclusively they must agree: a disagreement
+is an `InternalError` naming both answers. Neither conclusive: UNKNOWN, with both
+reasons.
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import threading
 import time
 
 from btverify.engines import EngineResult, Limits, Progress, Query, Session, Verdict
@@ -30,8 +36,10 @@ HEAD_START_S = 2.0
 """Seconds the explicit engine runs alone before the SMT engine joins it."""
 
 
-class _Decided(Exception):
-    """Raised inside the explicit engine's progress callback: the SMT engine answered."""
+class _Decided(BaseException):
+    """Raised in the explicit engine by the thread that received the SMT engine's
+    answer. A `BaseException`, so that no handler of the engine's own takes it for one
+    of its errors."""
 
 
 def check(query: Query, limits: Limits = Limits(), progress: Progress | None = None,
@@ -112,47 +120,108 @@ def _side_by_side(query, limits: Limits, progress, session) -> EngineResult:
                             daemon=True)
     child.start()
     sender.close()
+    watch = _Watch(receiver, threading.get_ident())
     try:
-        return _race(query, limits, progress, session, receiver)
+        watch.start()
+        return _race(query, limits, progress, session, watch)
     finally:
+        watch.disarm()
         if child.is_alive():
             child.kill()
         child.join()
+        watch.join()
         receiver.close()
 
 
-def _race(query, limits: Limits, progress, session, receiver) -> EngineResult:
-    smt: list[EngineResult] = []
+class _Watch(threading.Thread):
+    """Receives the SMT engine's one message, ("result", EngineResult) or ("error",
+    exception). While armed, a conclusive result or an error raises `_Decided` in the
+    racing thread (`racer`, a thread ident)."""
 
-    def poll(states: int, depth: int, rate: float) -> None:
-        if progress is not None:
-            progress(states, depth, rate)
-        if receiver.poll() and _received(receiver, smt).verdict is not Verdict.UNKNOWN:
-            raise _Decided()
+    def __init__(self, receiver, racer: int):
+        super().__init__(daemon=True)
+        self.receiver = receiver
+        self.racer = racer
+        self.message: tuple[str, object] | None = None
+        self.failure = ""
+        self.armed = False
+        self.raised = False
+        self.lock = threading.Lock()
 
-    try:
-        explicit = engine_named("explicit").run(query, limits, poll, session)
-    except _Decided:
-        return smt[0]
-    if not smt and (explicit.verdict is Verdict.UNKNOWN or receiver.poll()):
+    def run(self) -> None:
         try:
-            _received(receiver, smt)
+            message = self.receiver.recv()
         except EOFError:
-            raise InternalError("the smt engine stopped without an answer") from None
-    if not smt:
+            return
+        except Exception as error:  # a message cut off by the child's end
+            self.failure = f"{type(error).__name__}: {error}"
+            return
+        with self.lock:
+            self.message = message
+            if self.armed and self.decided():
+                self.raised = True
+                _async_raise(self.racer, _Decided)
+
+    def arm(self) -> None:
+        """From now on the answer stops the explicit engine (at once if it is here)."""
+        with self.lock:
+            if self.decided():
+                raise _Decided()
+            self.armed = True
+
+    def decided(self) -> bool:
+        """Whether the message stops the explicit engine."""
+        message = self.message
+        return message is not None and (message[0] == "error"
+                                        or message[1].verdict is not Verdict.UNKNOWN)
+
+    def disarm(self) -> None:
+        """From now on nothing is raised; a `_Decided` raised but not yet delivered is
+        withdrawn (one delivered meanwhile is the racer's to catch)."""
+        with self.lock:
+            self.armed = False
+            if self.raised:
+                self.raised = False
+                _async_raise(self.racer, None)
+
+    def answer(self, wait: bool) -> EngineResult | None:
+        """The SMT engine's result (its error raised), waiting for it when `wait`;
+        None when there is none (yet)."""
+        if wait:
+            self.join()
+        if self.message is None:
+            if wait:
+                raise InternalError("the smt engine stopped without an answer"
+                                    + (f" ({self.failure})" if self.failure else ""))
+            return None
+        kind, payload = self.message
+        if kind == "error":
+            raise payload
+        return payload
+
+
+def _async_raise(thread: int, exception: type[BaseException] | None) -> None:
+    """Raise `exception` in `thread` at its next bytecode (None: withdraw a pending one)."""
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(
+        ctypes.c_ulong(thread), None if exception is None else ctypes.py_object(exception))
+
+
+def _race(query, limits: Limits, progress, session, watch: _Watch) -> EngineResult:
+    try:
+        try:
+            watch.arm()
+            explicit = engine_named("explicit").run(query, limits, progress, session)
+        finally:
+            watch.disarm()
+    except _Decided:
+        return watch.answer(wait=False)
+    smt = watch.answer(wait=explicit.verdict is Verdict.UNKNOWN)
+    if smt is None:
         return explicit
     if explicit.verdict is Verdict.UNKNOWN:
-        return smt[0] if smt[0].verdict is not Verdict.UNKNOWN else _combined(explicit, smt[0])
-    _agree(explicit, smt[0])
+        return smt if smt.verdict is not Verdict.UNKNOWN else _combined(explicit, smt)
+    _agree(explicit, smt)
     return explicit
-
-
-def _received(receiver, into: list[EngineResult]) -> EngineResult:
-    kind, payload = receiver.recv()
-    if kind == "error":
-        raise payload
-    into.append(payload)
-    return payload
 
 
 def _agree(a: EngineResult, b: EngineResult) -> None:

@@ -1,5 +1,8 @@
 """The SMT engine: Z3 on the symbolic system of a query (`engines.smt.symbolic`).
 
+A safety query is first taken one tick deep (a violation in the first tick, or a
+property that is 1-inductive: a few solver calls, where listing the reachable states
+may take long), then by the reachability search (`reach`), then depth by depth.
 Depth by depth (`_deepen`): bounded model checking (`bmc`; for a Büchi query, of
 lassos) finds a shortest counterexample; the completeness threshold (`diameter`), the
 k-induction step case (`induction`) and, in growing time slices, Spacer (`pdr`) try to
@@ -46,6 +49,9 @@ _PDR_SLICE_S = 2.0
 `_PDR_SLICE_S` seconds doubling each time (a Spacer that gave up is not an answer)."""
 
 
+_FIRST_TICK_SHARE = 0.1
+"""The share of the time left that the first tick of a safety query may take."""
+
 _REACH_STATES = 20_000
 _REACH_SHARE = 0.7
 _WIDE = 16
@@ -67,6 +73,14 @@ class _Clock:
         self.start = time.perf_counter()
         self.deadline = None if limits.timeout_s is None else self.start + limits.timeout_s
         self.reach_states = min(_REACH_STATES, limits.max_states or _REACH_STATES)
+
+    def sliced(self, share: float) -> "_Clock":
+        """This clock with its deadline at `share` of the time left (none without one)."""
+        out = _Clock(Limits())
+        out.start, out.reach_states = self.start, self.reach_states
+        left = self.left()
+        out.deadline = None if left is None else time.perf_counter() + share * left
+        return out
 
     def left(self) -> float | None:
         if self.deadline is None:
@@ -108,8 +122,20 @@ def _answer(answer, solver_reason) -> bool:
 
 
 def _safety(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> None:
-    if not _reachability(query, sym, clock, result):
-        _deepen(query, sym, SafetyBmc(sym), clock, result, "")
+    if _first_tick(query, sym, clock, result) or _reachability(query, sym, clock, result):
+        return
+    _deepen(query, sym, SafetyBmc(sym), clock, result, "")
+
+
+def _first_tick(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> bool:
+    """`_deepen` to depth 1 within `_FIRST_TICK_SHARE` of the time left; False when that
+    did not decide (Z3's unknown or the slice's end, in the search or in rebuilding a
+    counterexample, included: the other methods go on)."""
+    try:
+        return _deepen(query, sym, SafetyBmc(sym), clock.sliced(_FIRST_TICK_SHARE), result,
+                       "", until=1)
+    except (_Unknown, RebuildTimeout):
+        return False
 
 
 def _reachability(query: Query, sym: Symbolic, clock: _Clock, result: EngineResult) -> bool:
@@ -158,12 +184,13 @@ def _liveness(query: BuchiQuery, sym: Symbolic, clock: _Clock, result: EngineRes
 
 
 def _deepen(query: Query, safety: Symbolic, bmc, clock: _Clock, result: EngineResult,
-            prefix: str) -> None:
+            prefix: str, until: int | None = None) -> bool:
     """Depth by depth: a counterexample (`bmc`), the completeness threshold
     (`diameter`) and the k-induction step case of `safety`; from `_PDR_FROM` on, Spacer
     in rounds of growing time slices between depths. For a Büchi query `bmc` searches
     lassos and `safety` is its liveness-to-safety system, whose bad positions up to a
-    depth are exactly the lassos closing by then."""
+    depth are exactly the lassos closing by then. True once decided; False at depth
+    `until` undecided."""
     diameter, step = Diameter(safety), KInduction(safety)
     pdr_slice = _PDR_SLICE_S
     while True:
@@ -172,27 +199,31 @@ def _deepen(query: Query, safety: Symbolic, bmc, clock: _Clock, result: EngineRe
             _violated(query, bmc.sym, start, moves, getattr(bmc, "loop_start", None),
                       result, clock, "lasso bmc" if prefix else "bmc")
             result.statistics["depth"] = bmc.depth
-            return
+            return True
         depth = result.statistics["depth"] = bmc.depth
         while diameter.length < depth:
             if not _answer(diameter.extend(clock.left()), diameter.solver.reason_unknown):
-                return _proved(result, prefix + "bmc to the diameter", {"diameter": depth},
-                               Certificate.bounded(safety, "diameter", depth))
+                _proved(result, prefix + "bmc to the diameter", {"diameter": depth},
+                        Certificate.bounded(safety, "diameter", depth))
+                return True
         while step.k < depth - 1:
             step.grow()
         if step.k < depth and depth in _INDUCTION_AT:
             if not _answer(step.step(clock.left()), step.solver.reason_unknown):
-                return _proved(result, prefix + "k-induction", {"k": depth},
-                               Certificate.bounded(safety, "k-inductive", depth))
+                _proved(result, prefix + "k-induction", {"k": depth},
+                        Certificate.bounded(safety, "k-inductive", depth))
+                return True
         if depth >= _PDR_FROM and depth % _PDR_EVERY == 0:
             left = clock.left()
             outcome = spacer(safety, pdr_slice if left is None else min(pdr_slice, left))
             pdr_slice *= 2
             if outcome.answer == z3.unsat:
-                return _proved(result, prefix + "pdr",
-                               {"frames": outcome.proof.frames,
-                                "invariant size": outcome.proof.size},
-                               Certificate.inductive(safety, outcome.proof.invariant))
+                _proved(result, prefix + "pdr",
+                        {"frames": outcome.proof.frames, "invariant size": outcome.proof.size},
+                        Certificate.inductive(safety, outcome.proof.invariant))
+                return True
+        if until is not None and depth >= until:
+            return False
 
 
 def _proved(result: EngineResult, method: str, statistics: dict, certificate) -> None:
