@@ -34,6 +34,25 @@ def test_equality_is_pushed_through_constant_branches():
     assert evaluate(running, {"g": True, "x": "RUNNING"}) is False
 
 
+def test_equality_folds_through_ites_whose_branches_are_both_ites():
+    """A status that is never RUNNING on either side of an `ite` (a result chosen of
+    SUCCESS or FAILURE, or the state's status read as IDLE when it says RUNNING) is
+    never RUNNING: the equality folds to false; with one side that may be RUNNING it
+    does not, and means what it says."""
+    m = ExprManager()
+    status = EnumSort("st", ("IDLE", "RUNNING", "SUCCESS", "FAILURE"))
+    g, ok = m.var("g", BOOL), m.var("ok", BOOL)
+    x = m.var("x", status)
+    RUNNING, IDLE = m.const("RUNNING", status), m.const("IDLE", status)
+    result = m.ite(ok, m.const("SUCCESS", status), m.const("FAILURE", status))
+    clamped = m.ite(m.eq(x, RUNNING), IDLE, x)
+    assert m.eq(m.ite(g, result, clamped), RUNNING).is_false
+    maybe = m.eq(m.ite(g, result, m.ite(ok, x, IDLE)), RUNNING)
+    assert not maybe.is_false
+    assert evaluate(maybe, {"g": False, "ok": True, "x": "RUNNING"}) is True
+    assert evaluate(maybe, {"g": True, "ok": True, "x": "RUNNING"}) is False
+
+
 def test_intervals_decide_comparisons_and_overflow():
     m = ExprManager()
     i = m.var("i", IntSort(0, 3))

@@ -44,6 +44,7 @@ from typing import Iterable, Mapping
 
 from btverify import nodes
 from btverify.compiler.actions.models import ModelLeaf, havoc_model
+from btverify.compiler.calm import guessed_calm
 from btverify.compiler.compared import with_compared_domains
 from btverify.compiler.context import (
     ERROR_KINDS, RETURNED, STATUS, ErrorSite, NodeCompiler, TickContext,
@@ -83,14 +84,31 @@ def has_semantics(node_id: str, document: Document) -> bool:
 def compile_tree(tree: InstanceTree, env: Environment,
                  observations: Iterable[Variable] = ()) -> "Compilation":
     """The transition system of `tree` in `env`, declaring `observations` (see the module
-    docstring); InputError for what cannot be compiled."""
-    return _Tick(tree, env).compilation(tuple(observations))
+    docstring); InputError for what cannot be compiled.
+
+    Instances that are never RUNNING are found by compiling with a set of *calm*
+    instances, first those the outcome rules guess (`calm.guessed_calm`), whose status
+    a state says RUNNING is read as IDLE (`TickContext.declare_tree`), then without the
+    ones that were wrong, until no calm instance's next status can be RUNNING (the
+    next-state expression's equality with RUNNING folds to false). Then no calm
+    status is RUNNING in any reachable state (initially IDLE; never set RUNNING), so
+    the clamped reads change only unreachable states' transitions: the reachable runs
+    are those of the tree. What it saves: a node resets its children when it completes,
+    and each reset of a child that may be RUNNING halts its whole subtree, at every
+    ancestor (quadratic in depth); a calm child's halt folds away."""
+    calm = guessed_calm(tree, env)
+    while True:
+        tick = _Tick(tree, env, calm)
+        restless = tick.restless()
+        if not restless:
+            return tick.compilation(tuple(observations))
+        calm -= restless
 
 
 class _Tick:
     """The symbolic tick of a tree, built by the constructor and only read afterwards."""
 
-    def __init__(self, tree: InstanceTree, env: Environment):
+    def __init__(self, tree: InstanceTree, env: Environment, calm: frozenset[int]):
         self.tree = tree
         parsed = ParsedScripts()
         env = with_stored_strings(env, stored_strings(tree, parsed))
@@ -99,13 +117,20 @@ class _Tick:
         self.havoc_nodes: list[Instance] = []
         self._models: dict[int, NodeCompiler] = {}
         self._kinds: dict[str, NodeCompiler] = {}
-        c = TickContext(self.manager, self._model)
+        c = TickContext(self.manager, self._model, calm)
         self.context = c
         self.scripts = ScriptCompiler(c, tree, env, parsed)
         c.scripts = self.scripts
         self._declare_environment()
         c.declare_tree(tree.root)
         self._tick()
+
+    def restless(self) -> frozenset[int]:
+        """The calm instances whose status after this tick may be RUNNING."""
+        c = self.context
+        running = c.S("RUNNING")
+        return frozenset(uid for uid in c.calm
+                         if not self.manager.eq(c.cur[NodeStatus(uid).name], running).is_false)
 
     def compilation(self, observations: tuple[Variable, ...]) -> "Compilation":
         observations = tuple(dict.fromkeys(observations))

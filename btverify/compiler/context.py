@@ -95,9 +95,11 @@ class TickContext:
     tick. `models(inst)` gives the `NodeCompiler` of an instance; `meanings` holds the
     descriptor (`btverify.compiler.variables`) of every variable declared, by name."""
 
-    def __init__(self, manager: ExprManager, models: Callable[[Instance], NodeCompiler]):
+    def __init__(self, manager: ExprManager, models: Callable[[Instance], NodeCompiler],
+                 calm: frozenset[int] = frozenset()):
         self.m = manager
         self.models = models
+        self.calm = calm
         self.state_vars: dict[str, StateVar] = {}
         self.init: dict[str, Expr] = {}
         self.cur: dict[str, Expr] = {}
@@ -193,9 +195,17 @@ class TickContext:
 
     # ---- ticking, resetting, halting
     def declare_tree(self, root: Instance) -> None:
+        """Declare every instance's status and memory. The status of a `calm` instance
+        (one its compiler has shown never RUNNING) is read as IDLE in a state that says
+        RUNNING: such a state is unreachable, and reading it so lets every halt of the
+        instance, asked only while it is RUNNING, fold to nothing."""
+        m = self.m
         for inst in root.walk():
-            self.state(NodeStatus(inst.uid), STATUS, f"status of {inst.path}", "IDLE",
-                       inst.node.location)
+            status = self.state(NodeStatus(inst.uid), STATUS, f"status of {inst.path}",
+                                "IDLE", inst.node.location)
+            if inst.uid in self.calm:
+                self.cur[NodeStatus(inst.uid).name] = m.ite(
+                    m.eq(status, self.S("RUNNING")), self.S("IDLE"), status)
             f = self.m.FALSE
             self.events[inst.uid] = Events(f, f, f, self.S("IDLE"))
             self.models(inst).declare(self, inst)

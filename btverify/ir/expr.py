@@ -329,7 +329,7 @@ class ExprManager:
         if a.sort.__class__ is IntSort and b.sort.__class__ is IntSort:
             if a.sort.high < b.sort.low or b.sort.high < a.sort.low:
                 return self.FALSE
-        if b.op is Op.CONST and a.op is Op.ITE and _has_const_branch(a):
+        if b.op is Op.CONST and a.op is Op.ITE:
             return self._eq_through_ite(a, b)
         return self._eq_leaf(a, b)
 
@@ -346,36 +346,34 @@ class ExprManager:
         return self._make(Op.EQ, (first, second), BOOL)
 
     def _eq_through_ite(self, a: Expr, b: Expr) -> Expr:
-        """`ite(c, t, e) == b` as `ite(c, t == b, e == b)` for a constant `b`, down a
-        chain of `ite`s with a constant branch, iteratively (chains are as long as a
-        Sequence has children). Each result is remembered, so a chain that grows by one
-        `ite` at a time (a status set again and again) costs one step per new link."""
+        """`ite(c, t, e) == b` as `ite(c, t == b, e == b)` for a constant `b`, through
+        every `ite` below, iteratively (chains are as long as a Sequence has children).
+        Each result is remembered per (ite, constant): a chain that grows by one `ite` at
+        a time (a status set again and again) costs one step per new link, and an `ite`
+        shared by several branches is rewritten once."""
         memo = self._eq_const
-        spine = []
-        node = a
-        result = None
-        while True:
-            result = memo.get((node.uid, b.uid))
-            if result is not None or node.op is not Op.ITE or not _has_const_branch(node):
-                break
-            spine.append(node)
-            then, other = node.args[1], node.args[2]
-            if then.op is Op.CONST and other.op is Op.CONST:
-                node = None
-                break
-            node = other if then.op is Op.CONST else then
-        if result is None and node is not None:
-            result = self.eq(node, b)
-        for link in reversed(spine):
-            cond, then, other = link.args
-            if result is None:
-                result = self.ite(cond, self.eq(then, b), self.eq(other, b))
-            elif then.op is Op.CONST:
-                result = self.ite(cond, self.eq(then, b), result)
-            else:
-                result = self.ite(cond, result, self.eq(other, b))
-            memo[(link.uid, b.uid)] = result
-        return result
+        stack = [a]
+        while stack:
+            node = stack[-1]
+            if (node.uid, b.uid) in memo:
+                stack.pop()
+                continue
+            waiting = [x for x in node.args[1:]
+                       if x.op is Op.ITE and (x.uid, b.uid) not in memo]
+            if waiting:
+                stack.extend(waiting)
+                continue
+            stack.pop()
+            cond, then, other = node.args
+            memo[(node.uid, b.uid)] = self.ite(cond, self._eq_branch(then, b),
+                                               self._eq_branch(other, b))
+        return memo[(a.uid, b.uid)]
+
+    def _eq_branch(self, branch: Expr, b: Expr) -> Expr:
+        """`branch == b` for a branch of an `ite` `_eq_through_ite` has rewritten."""
+        if branch.op is Op.ITE:
+            return self._eq_const[(branch.uid, b.uid)]
+        return self.eq(branch, b)
 
     def ne(self, a: Expr, b: Expr) -> Expr:
         return self.not_(self.eq(a, b))
@@ -489,10 +487,6 @@ class ExprManager:
         for cond, value in reversed(list(cases)):
             result = self.ite(cond, value, result)
         return result
-
-
-def _has_const_branch(e: Expr) -> bool:
-    return e.args[1].op is Op.CONST or e.args[2].op is Op.CONST
 
 
 _FLATTEN_LIMIT = 4
