@@ -1,6 +1,6 @@
-"""An instance hashes in constant time: caches keyed by instances (the compiler's
-`may_skip`, a model's memory) stay linear on deep trees, such as the 252-deep nest of
-Fallbacks of BehaVerify's `bigger_fish_selector` benchmark."""
+"""An instance hashes in constant time: dicts and caches keyed by instances stay linear
+on deep trees, such as the 252-deep nest of Fallbacks of BehaVerify's
+`bigger_fish_selector` benchmark."""
 
 from btverify.expand import expand
 from btverify.loader import load

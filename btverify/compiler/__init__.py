@@ -54,6 +54,7 @@ from btverify.compiler.decorators.subtree import SUBTREE
 from btverify.compiler.domains import domain_sort, value_of
 from btverify.compiler.parsed import ParsedScripts
 from btverify.compiler.scripts import ScriptCompiler
+from btverify.compiler.skipping import skippable
 from btverify.compiler.stored_strings import stored_strings, with_stored_strings
 from btverify.compiler.variables import (
     EVENT_KINDS, Choice, Entry, ErrorFlag, FirstTick, NodeEvent, NodeReturned, NodeStatus,
@@ -117,7 +118,7 @@ class _Tick:
         self.havoc_nodes: list[Instance] = []
         self._models: dict[int, NodeCompiler] = {}
         self._kinds: dict[str, NodeCompiler] = {}
-        c = TickContext(self.manager, self._model, calm)
+        c = TickContext(self.manager, self._model, calm, skippable(tree))
         self.context = c
         self.scripts = ScriptCompiler(c, tree, env, parsed)
         c.scripts = self.scripts

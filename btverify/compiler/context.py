@@ -96,10 +96,12 @@ class TickContext:
     descriptor (`btverify.compiler.variables`) of every variable declared, by name."""
 
     def __init__(self, manager: ExprManager, models: Callable[[Instance], NodeCompiler],
-                 calm: frozenset[int] = frozenset()):
+                 calm: frozenset[int] = frozenset(),
+                 skippable: frozenset[int] = frozenset()):
         self.m = manager
         self.models = models
         self.calm = calm
+        self.skippable = skippable
         self.state_vars: dict[str, StateVar] = {}
         self.init: dict[str, Expr] = {}
         self.cur: dict[str, Expr] = {}
@@ -171,6 +173,10 @@ class TickContext:
         if len(statuses) == 1:
             return self.m.eq(value, self._statuses[statuses[0]])
         return self.m.or_(*(self.m.eq(value, self._statuses[s]) for s in statuses))
+
+    def may_skip(self, inst: Instance) -> bool:
+        """Whether `inst` may return SKIPPED (`compiler.skipping`)."""
+        return inst.uid in self.skippable
 
     def status(self, inst: Instance) -> Expr:
         return self.cur[NodeStatus(inst.uid).name]

@@ -10,17 +10,24 @@ does not absorb it, and every node the registry does not know).
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from btverify import nodes
-from btverify.instance import Instance
+from btverify.instance import Instance, InstanceTree
 from btverify.nodes.types import Skipping
 
 _UNKNOWN = Skipping()
 
 
-@lru_cache(maxsize=None)
-def may_skip(inst: Instance) -> bool:
+def skippable(tree: InstanceTree) -> frozenset[int]:
+    """The uids of the instances that may return SKIPPED, bottom-up (uids are in
+    pre-order: children come later)."""
+    may: set[int] = set()
+    for inst in reversed(tree.nodes):
+        if _may_skip(inst, any(child.uid in may for child in inst.children)):
+            may.add(inst.uid)
+    return frozenset(may)
+
+
+def _may_skip(inst: Instance, a_child_may: bool) -> bool:
     node = inst.node
     if node.condition("_skipIf") is not None or node.condition("_while") is not None:
         return True
@@ -31,7 +38,7 @@ def may_skip(inst: Instance) -> bool:
         return True
     if skipping.absorbs or not inst.children:
         return False
-    return any(may_skip(child) for child in inst.children)
+    return a_child_may
 
 
 def _skipping(inst: Instance) -> Skipping:

@@ -10,7 +10,6 @@ skipped in this activation, else SUCCESS.
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
-from btverify.compiler.skipping import may_skip
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 
@@ -25,7 +24,7 @@ class SequenceCompiler(NodeCompiler):
 
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.int_state(inst, "index", len(inst.children) - 1, "current child")
-        if any(may_skip(child) for child in inst.children):
+        if any(c.may_skip(child) for child in inst.children):
             c.bool_state(inst, "all_skipped", "all children skipped")
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:

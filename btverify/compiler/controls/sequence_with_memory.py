@@ -12,7 +12,6 @@ stays RUNNING, and a new all-skipped pass returns SKIPPED again.
 from __future__ import annotations
 
 from btverify.compiler.context import NodeCompiler, TickContext
-from btverify.compiler.skipping import may_skip
 from btverify.instance import Instance
 from btverify.ir.expr import Expr
 
@@ -22,7 +21,7 @@ class SequenceWithMemoryCompiler(NodeCompiler):
 
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.int_state(inst, "index", len(inst.children) - 1, "current child")
-        if any(may_skip(child) for child in inst.children):
+        if any(c.may_skip(child) for child in inst.children):
             c.int_state(inst, "skipped", len(inst.children) + 1, "children skipped")
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
