@@ -4,8 +4,9 @@ Nodes track "all children skipped" only when some child may skip, which keeps th
 memory out of the state of most trees. A node may skip when it has a `_skipIf` or
 `_while` attribute, when its kind returns SKIPPED by itself or is configured to (the
 registry's `Skipping` of the kind: RunOnce, SkipUnlessUpdated, a Loop or Precondition
-set to SKIPPED), or when it passes on a child's SKIPPED (every kind with children that
-does not absorb it, and every node the registry does not know).
+set to SKIPPED), when it passes on a child's SKIPPED (every kind with children that
+does not absorb it), and when the registry does not know it and it has children (a
+havoc control returns any status, SKIPPED included, whatever its children return).
 """
 
 from __future__ import annotations
@@ -13,9 +14,6 @@ from __future__ import annotations
 from btverify import nodes
 from btverify.instance import Instance, InstanceTree
 from btverify.nodes.types import Skipping
-
-_UNKNOWN = Skipping()
-
 
 def skippable(tree: InstanceTree) -> frozenset[int]:
     """The uids of the instances that may return SKIPPED, bottom-up (uids are in
@@ -32,6 +30,8 @@ def _may_skip(inst: Instance, a_child_may: bool) -> bool:
     if node.condition("_skipIf") is not None or node.condition("_while") is not None:
         return True
     skipping = _skipping(inst)
+    if skipping is None:
+        return bool(inst.children)
     if skipping.always:
         return True
     if skipping.port is not None and (node.port(skipping.port) or "").strip() == "SKIPPED":
@@ -41,10 +41,11 @@ def _may_skip(inst: Instance, a_child_may: bool) -> bool:
     return a_child_may
 
 
-def _skipping(inst: Instance) -> Skipping:
+def _skipping(inst: Instance) -> Skipping | None:
     """The kind's skipping, from the entry the compiler resolves for this node (any
-    format: the BT.CPP 4 entries and their v3 aliases skip alike)."""
+    format: the BT.CPP 4 entries and their v3 aliases skip alike); None for a node the
+    registry does not know."""
     node_type = nodes.resolve(inst.id, 4) or nodes.resolve(inst.id, 3)
     if node_type is None or node_type.kind is not inst.kind:
-        return _UNKNOWN
+        return None
     return node_type.skipping
