@@ -103,6 +103,8 @@ def check(code: str, condition: str) -> None:
     "n := 9007199254740993 + 0", "n := 2.5 & 1", "n := (m := 3) + 1", "1 := 2",
     "f := 'abc'", "f := '2.5x'", "b := '3'", "b := 'True'", "a := 'abc'", "a := '5.5'",
     "a := 'true'", "b := 7", "b := b + 1", "n := 'a' ? 1 : 2", "n := '42' ? 1 : 2",
+    "n := 1 - 2 + 3", "n := 12 / 3 * 2", "n := 1 - 2 * 3 - 4 / 2 - 1",
+    "n := 0 + '' + (0 & 0.5)", "n := 1 | 2 ^ 3", "n := (1 - 2) - 3",
 ])
 def test_known_corner_cases_agree(code):
     check(code, "true")

@@ -41,10 +41,15 @@ def test_names():
     assert parse_expression("é") == n("é")
 
 
-def test_arithmetic_precedence_and_left_associativity():
+def test_arithmetic_precedence_and_grouping_from_the_right():
+    """BT.CPP 4.8.2 groups `+ -` and `* /` chains from the right (`1 - 2 + 3` is -4 in the
+    engine), the bitwise ones from the left."""
     assert parse_expression("1 + 2 * 3") == Binary("+", Literal(1),
                                                    Binary("*", Literal(2), Literal(3)))
-    assert parse_expression("a - b - c") == Binary("-", Binary("-", n("a"), n("b")), n("c"))
+    assert parse_expression("a - b - c") == Binary("-", n("a"), Binary("-", n("b"), n("c")))
+    assert parse_expression("a * b / c - d") == Binary(
+        "-", Binary("*", n("a"), Binary("/", n("b"), n("c"))), n("d"))
+    assert parse_expression("a | b ^ c") == Binary("^", Binary("|", n("a"), n("b")), n("c"))
     assert parse_expression("-a * b") == Binary("*", Unary("-", n("a")), n("b"))
     assert parse_expression("--4") == Unary("-", Unary("-", Literal(4)))
 
@@ -194,7 +199,8 @@ def test_names_read_and_written():
 
 
 def test_unparse_examples():
-    for text in ("x := (1 + 2) & 3", "a - (b - c)", "(a + b) * c", "!a == (-b)",
+    for text in ("x := (1 + 2) & 3", "(a - b) - c", "a - b - c", "(a + b) * c", "!a == (-b)",
+                 "a / b * c", "(a / b) * c", "a | (b ^ c)", "a | b ^ c",
                  "c ? y := 2 : 3", "(x := 1) + 2", "a || (b || c)", "-(a + b)", "-(!a)",
                  "(a < b) == c", "@k .. 'x'"):
         assert unparse(parse_expression(text)) == text

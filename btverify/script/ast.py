@@ -72,7 +72,8 @@ class Unary:
 
 @dataclass(frozen=True)
 class Binary:
-    """`left op right`, with `op` one of `BINARY_OPERATORS` (left-associative)."""
+    """`left op right`, with `op` one of `BINARY_OPERATORS` (`btverify.script.parser`
+    says how chains group)."""
 
     op: str
     left: Expr

@@ -197,15 +197,21 @@ class _Evaluator:
         raise ScriptRuntimeError("ExprUnaryArithmetic: undefined")
 
     def binary(self, node: ast.Binary) -> Typed:
-        spine = []
-        while isinstance(node, ast.Binary):
-            spine.append(node)
-            node = node.left
-        value = self.eval(node)[0]
-        for step in reversed(spine):
-            right = self.eval(step.right)[0]
-            value = self.apply_binary(step.op, value, right)
-        return value, None
+        """Both operands, left first, then the operator, for binary nodes nested either
+        way (`+ -` and `* /` chains group from the right), by an explicit stack: chains
+        of thousands of operators do not recurse."""
+        values: list[MaybeValue] = []
+        stack: list[tuple[ast.Expr, bool]] = [(node, False)]
+        while stack:
+            current, operands_done = stack.pop()
+            if operands_done:
+                right = values.pop()
+                values.append(self.apply_binary(current.op, values.pop(), right))
+            elif isinstance(current, ast.Binary):
+                stack += [(current, True), (current.right, False), (current.left, False)]
+            else:
+                values.append(self.eval(current)[0])
+        return values[0], None
 
     @staticmethod
     def apply_binary(op: str, left: MaybeValue, right: MaybeValue) -> MaybeValue:

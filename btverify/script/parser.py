@@ -8,7 +8,10 @@ From the loosest to the tightest binding (`Precedence`):
 3. logical `||` and `&&`: ONE level, left-associative (`a || b && c` is `(a || b) && c`);
 4. comparison `== != < > <= >=`: a chain (`a < b < c`) -> one `Comparison`;
 5. an operand of a comparison: arithmetic (`+ -` over `* /` over prefix `-`), bitwise
-   (`| ^` over `&` over prefix `! ~`) or concatenation (`..`);
+   (`| ^` over `&` over prefix `! ~`) or concatenation (`..`). BT.CPP 4.8.2 groups a
+   chain of `+ -`, and one of `* /`, from the right: `1 - 2 + 3` is `1 - (2 + 3)`, -4,
+   and `12 / 3 * 2` is 2 (recorded from the engine: `tests/test_script_btcpp.py`); the
+   bitwise and concatenation chains from the left;
 6. an atom: `( expression )`, `true`/`false`, a name, a number or a string (a `+`
    directly before a number is part of the literal: `+5` is the integer 5).
 
@@ -63,6 +66,8 @@ _BINARY_LEVEL = {
     "..": (_Group.CONCAT, 1),
 }
 _PREFIX_GROUP = {"-": _Group.ARITHMETIC, "!": _Group.BITWISE, "~": _Group.BITWISE}
+_FROM_THE_RIGHT = frozenset({"+", "-", "*", "/"})
+"""The binary operators whose chains BT.CPP groups from the right."""
 
 
 class TokenStream:
@@ -312,11 +317,29 @@ class _GroupParser:
         left = self.prefixed()
         while (found := self.at_binary(min_level)) is not None:
             token, level = found
+            if token.text in _FROM_THE_RIGHT:
+                left = self.from_the_right(left, level)
+                continue
             self.commit(token, _BINARY_LEVEL[token.text][0])
             self.stream.next()
             right = self.parse(level + 1)
             left = ast.Binary(token.text, left, right, _offset(left))
         return left
+
+    def from_the_right(self, first: ast.Expr, level: int) -> ast.Expr:
+        """`first op a op b ...`, the operators of one `level`, grouped from the right
+        (`first op (a op b)`), by a loop: a long chain does not recurse."""
+        operands, operators = [first], []
+        while (found := self.at_binary(level)) is not None and found[1] == level:
+            token = found[0]
+            self.commit(token, _BINARY_LEVEL[token.text][0])
+            self.stream.next()
+            operators.append(token.text)
+            operands.append(self.parse(level + 1))
+        grouped = operands[-1]
+        for op, operand in zip(reversed(operators), reversed(operands[:-1])):
+            grouped = ast.Binary(op, operand, grouped, _offset(operand))
+        return grouped
 
     def prefixed(self) -> ast.Expr:
         stream = self.stream

@@ -1,7 +1,8 @@
 """Script syntax trees back to text that parses to the same tree.
 
 Parentheses go where the grammar needs them: a looser operator inside a tighter one, a
-right-nested chain, a comparison inside a comparison, and any operator of a second
+chain nested against its grouping (a left-nested `+ -` or `* /` chain, a right-nested
+chain of the other operators), a comparison inside a comparison, and any operator of a second
 operator group within one expression (BT.CPP lets one expression use only one of the
 arithmetic, bitwise and concatenation groups; see `btverify.script.parser`). Text is
 produced left to right, tracking the group the expression has committed to, as the
@@ -11,7 +12,7 @@ parser does.
 from __future__ import annotations
 
 from btverify.script import ast
-from btverify.script.parser import Precedence
+from btverify.script.parser import _FROM_THE_RIGHT, Precedence
 
 _LEVEL = {"..": 1, "+": 1, "-": 1, "*": 2, "/": 2, "|": 1, "^": 1, "&": 2}
 _GROUP = {"..": "concat", "+": "math", "-": "math", "*": "math", "/": "math",
@@ -122,10 +123,13 @@ class _Unparser:
         raise TypeError(f"not a script syntax node: {node!r}")
 
     def binary(self, node: ast.Binary) -> str:
-        """A left-associative chain of one level, written without recursion on the left."""
+        """A chain of one level, written without recursion along it: from the right for
+        the operators the parser groups so (`+ - * /`), else from the left."""
         same_level = (ast.LOGICAL_OPERATORS if node.op in ast.LOGICAL_OPERATORS else
                       tuple(op for op in _LEVEL
                             if _LEVEL[op] == _LEVEL[node.op] and _GROUP[op] == _GROUP[node.op]))
+        if node.op in _FROM_THE_RIGHT:
+            return self.right_chain(node, same_level)
         spine = [node]
         leftmost = node.left
         while isinstance(leftmost, ast.Binary) and leftmost.op in same_level:
@@ -140,4 +144,13 @@ class _Unparser:
         parts = [self.at(leftmost, Precedence.OPERAND, level)]
         for step in reversed(spine):
             parts += [step.op, self.at(step.right, Precedence.OPERAND, level + 1)]
+        return " ".join(parts)
+
+    def right_chain(self, node: ast.Binary, same_level: tuple[str, ...]) -> str:
+        level = _LEVEL[node.op]
+        parts = []
+        while isinstance(node, ast.Binary) and node.op in same_level:
+            parts += [self.at(node.left, Precedence.OPERAND, level + 1), node.op]
+            node = node.right
+        parts.append(self.at(node, Precedence.OPERAND, level))
         return " ".join(parts)
