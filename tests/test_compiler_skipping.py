@@ -32,3 +32,15 @@ def test_a_skip_condition_skips_and_a_decorator_that_absorbs_stops_it(tmp_path):
     assert _skippable(tmp_path, '<Sequence name="s"><KeepRunningUntilFailure name="k">'
                                 '<Act name="a" _skipIf="true"/></KeepRunningUntilFailure>'
                                 '</Sequence>') == {"a"}
+
+
+def test_a_subtree_skips_only_when_its_tree_may(tmp_path):
+    path = tmp_path / "t.xml"
+    path.write_text('<root BTCPP_format="4" main_tree_to_execute="T">'
+                    '<BehaviorTree ID="T"><Sequence name="s"><SubTree ID="U" name="u"/>'
+                    '<SubTree ID="V" name="v"/></Sequence></BehaviorTree>'
+                    '<BehaviorTree ID="U"><Act name="a"/></BehaviorTree>'
+                    '<BehaviorTree ID="V"><Act name="b" _skipIf="true"/></BehaviorTree>'
+                    '<TreeNodesModel><Action ID="Act"/></TreeNodesModel></root>')
+    tree = expand(load(str(path)))
+    assert {tree.by_uid(uid).name for uid in skippable(tree)} == {"s", "v", "b"}

@@ -5,13 +5,15 @@ memory out of the state of most trees. A node may skip when it has a `_skipIf` o
 `_while` attribute, when its kind returns SKIPPED by itself or is configured to (the
 registry's `Skipping` of the kind: RunOnce, SkipUnlessUpdated, a Loop or Precondition
 set to SKIPPED), when it passes on a child's SKIPPED (every kind with children that
-does not absorb it), and when the registry does not know it and it has children (a
-havoc control returns any status, SKIPPED included, whatever its children return).
+does not absorb it, and a SubTree), and when the registry does not know it and it has
+children (a havoc control returns any status, SKIPPED included, whatever its children
+return).
 """
 
 from __future__ import annotations
 
 from btverify import nodes
+from btverify.document import NodeKind
 from btverify.instance import Instance, InstanceTree
 from btverify.nodes.types import Skipping
 
@@ -29,6 +31,8 @@ def _may_skip(inst: Instance, a_child_may: bool) -> bool:
     node = inst.node
     if node.condition("_skipIf") is not None or node.condition("_while") is not None:
         return True
+    if inst.kind is NodeKind.SUBTREE:
+        return a_child_may
     skipping = _skipping(inst)
     if skipping is None:
         return bool(inst.children)
