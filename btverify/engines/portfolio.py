@@ -13,9 +13,9 @@ is stopped. A thread of this process receives the SMT engine's answer; a conclus
 stops the explicit engine at once, wherever it is (inside the listing of one state's
 millions of successors too): the thread raises `_Decided` in the thread running the
 race (`PyThreadState_SetAsyncExc`, as the command line raises its limits), only while
-the race is armed, and a pending one is cleared when it is disarmed. When both have answered conclusively they must agree: a disagreement
-is an `InternalError` naming both answers. Neither conclusive: UNKNOWN, with both
-reasons.
+the race is armed, and a pending one is withdrawn when it is disarmed. When both have
+answered conclusively they must agree: a disagreement is an `InternalError` naming both
+answers. Neither conclusive: UNKNOWN, with both reasons.
 """
 
 from __future__ import annotations

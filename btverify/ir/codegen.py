@@ -511,8 +511,9 @@ def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()
             -> list[tuple[bytes, int, tuple[int, ...]]]
 
     lists each distinct (successor, bit mask of `labels`) once, with the input codes of
-    one transition to it; past `most` distinct ones it raises `TooManyPaths`. `labels` are over the state *before* the tick and the inputs
-    (not substituted, unlike `compile_system`'s).
+    one transition to it; past `most` distinct ones it raises `TooManyPaths`. `labels`
+    are over the state *before* the tick and the inputs (not substituted, unlike
+    `compile_system`'s).
 
     The inputs are enumerated as a decision tree: the function is evaluated with the
     inputs read so far held at their codes, and an input not held yet is, at its first
