@@ -45,7 +45,7 @@ SIZES = {
     "enum values": (10, 1_000, 100_000, 300_000),
     "properties": (10, 100, 1_000, 10_000),
     "import chain": (4, 16, 64, 256),
-    "sensors read in one tick (check --timeout 5)": (4, 8, 12, 16, 20, 22, 24),
+    "sensors read in one tick (check --engine explicit --timeout 5)": (4, 8, 12, 16, 20, 22, 24),
 }
 WALL_S = 60
 ADDRESS_SPACE = 3 * 1024 ** 3

@@ -492,7 +492,7 @@ FAMILIES: dict[str, Callable[[int], Case]] = {
     "enum values": enum_values,
     "properties": properties,
     "import chain": import_chain,
-    "sensors read in one tick (check --timeout 5)": sensors_in_one_tick,
+    "sensors read in one tick (check --engine explicit --timeout 5)": sensors_in_one_tick,
 }
 """The families `benchmarks/hostile.py` grows, by the size each takes."""
 
