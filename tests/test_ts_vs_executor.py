@@ -353,6 +353,26 @@ def test_a_leaf_writing_an_entry_that_holds_no_value_is_a_run_time_error(
                     [0, 1]) == ending
 
 
+@pytest.mark.parametrize("writer", [
+    '<GoalUpdater output_goals="{s0}"><AlwaysSuccess/></GoalUpdater>',
+    '<ForceSuccess><Locate pose="{s0}"/></ForceSuccess>',
+])
+def test_a_write_through_a_typed_port_types_the_entry(tmp_path, writer):
+    """`s0` holds the string 'a' from outside (untyped). Nav2's GoalUpdater writes its
+    `output_goals` (`nav_msgs::msg::Goals`), a condition its `pose` port declared
+    `geometry_msgs::msg::PoseStamped`: `setOutput` writes with the port's type, so the
+    entry is of that type and SetBlackboard's string "a" cannot be converted to it. BT.CPP
+    throws; the system must too (it wrote with the value's type, a string, and ran on)."""
+    path = tmp_path / "tree.xml"
+    path.write_text(
+        '<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree ID="Main">'
+        f'<Sequence>{writer}<SetBlackboard output_key="s0" value="a"/></Sequence>'
+        '</BehaviorTree><TreeNodesModel><Condition ID="Locate">'
+        '<output_port name="pose" type="geometry_msgs::msg::PoseStamped"/></Condition>'
+        '</TreeNodesModel></root>')
+    assert run_case(expand(load(str(path))), environment({}), [0], ("Locate",)) == "error"
+
+
 @pytest.mark.parametrize("picks", [[0, 0, 0], [1, 2, 3], [9999, 17, 4242]])
 def test_a_string_the_tree_writes_is_not_matched_as_an_unknown_string(tmp_path, picks):
     """`s0` (open domain a, b, c) starts as 'a'; the Switch's default branch writes 'd',

@@ -171,6 +171,12 @@ class ScriptCompiler:
         key = pointer_key(key_text) or key_text.strip()
         return key.startswith("@") or entry == (inst.scope, key)
 
+    def written_type(self, inst: Instance, port: str, value) -> str:
+        """The C++ type `setOutput` of port `port` of `inst` writes `value` with: the
+        port's declared type when it has one (the executor's `set_output`), else the
+        value's (`cpp_type_of`)."""
+        return self.port_type(inst, port) or self.cpp_type_of(value)
+
     def cpp_type_of(self, value) -> str:
         """The C++ type `set_output` writes a leaf model's value with (a Python bool,
         int or str in the executor)."""

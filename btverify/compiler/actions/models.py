@@ -105,7 +105,8 @@ class ModelLeaf(NodeCompiler):
             else:
                 with c.scripts.leaf_ports(inst):
                     written = c.scripts.value_source(inst.scope, value, g)
-            c.scripts.stores.cpp_store(entry, written, c.scripts.cpp_type_of(written),
+            c.scripts.stores.cpp_store(entry, written,
+                                       c.scripts.written_type(inst, port, written),
                                        c.scripts.is_local(inst, text, entry), g,
                                        inst.node.location)
 

@@ -29,7 +29,7 @@ class GoalUpdaterCompiler(NodeCompiler):
             sort = scripts.entries.variable(entry, inst.node.location).sort
             written = c.input(PortWrite(inst.uid, port), sort,
                               f"goal {inst.path} writes to {port}", g)
-            scripts.stores.cpp_store(entry, written, scripts.cpp_type_of(written),
+            scripts.stores.cpp_store(entry, written, scripts.written_type(inst, port, written),
                                      scripts.is_local(inst, text, entry), g,
                                      inst.node.location)
         return c.tick(inst.children[0], g)
