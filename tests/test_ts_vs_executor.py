@@ -373,6 +373,18 @@ def test_a_write_through_a_typed_port_types_the_entry(tmp_path, writer):
     assert run_case(expand(load(str(path))), environment({}), [0], ("Locate",)) == "error"
 
 
+@pytest.mark.parametrize("picks", [[0], [1, 2], [9999, 17, 4242]])
+def test_a_typed_write_after_an_untyped_one_into_one_entry_agrees(tmp_path, picks):
+    """Job's untyped `out` and GoalUpdater's `output_goal` (`geometry_msgs::msg::
+    PoseStamped`) write the same entry: the type of a port that created no entry must
+    still be one the entry's declared type can take (it was an input error)."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document('<Sequence><Job out="{s0}"/><GoalUpdater output_goal="{s0}">'
+                             '<AlwaysSuccess/></GoalUpdater></Sequence>'))
+    assert run_case(expand(load(str(path))), environment({}), picks, ("Job",)) in (
+        "end", "error")
+
+
 @pytest.mark.parametrize("picks", [[0, 0, 0], [1, 2, 3], [9999, 17, 4242]])
 def test_a_string_the_tree_writes_is_not_matched_as_an_unknown_string(tmp_path, picks):
     """`s0` (open domain a, b, c) starts as 'a'; the Switch's default branch writes 'd',

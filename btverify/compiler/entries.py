@@ -95,17 +95,21 @@ class Watcher:
 class Entries:
     """The blackboard entries of one compilation. `resolve(scope, key, root, where)` is
     the remapping (`ScriptCompiler.resolve`); `port_entries` and `removable` are the
-    entries created by ports at build time and those an UnsetBlackboard can remove."""
+    entries created by ports at build time and those an UnsetBlackboard can remove;
+    `port_types` the C++ types of the tree's ports, which a write through a port gives
+    the entry it writes."""
 
     def __init__(self, c: TickContext, env: Environment, port_entries: dict[EntryKey, str],
-                 removable: set[EntryKey], clearable: set[EntryKey] = frozenset()):
+                 removable: set[EntryKey], clearable: set[EntryKey] = frozenset(),
+                 port_types: frozenset[str] = frozenset()):
         self.c = c
         self.env = env
         self.port_entries = port_entries
         self.removable = removable
         self.clearable = clearable
         self.declared_sort = EnumSort("declared type", tuple(dict.fromkeys(
-            FIXED_DECLARED + tuple(declared_of(t) for t in port_entries.values()))))
+            FIXED_DECLARED + tuple(declared_of(t) for t in port_entries.values())
+            + tuple(sorted(declared_of(t) for t in port_types)))))
         self.watchers: dict[EntryKey, list[Watcher]] = {}
         self.watcher_of: dict[int, Watcher] = {}  # by uid of the watching node
 

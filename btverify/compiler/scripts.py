@@ -118,10 +118,20 @@ class ScriptCompiler:
         clearable = {target for inst in tree.nodes if inst.id == "SetBlackboard"
                      and isinstance(target := self.target(inst, inst.node.port("output_key")
                                                           or ""), tuple)}
+        port_types = frozenset(self._output_types(tree))
         self.entries = Entries(
             c, env, entries_created_by_ports(tree.nodes, self.resolve, self.port_type),
-            removable, clearable)
+            removable, clearable, port_types)
         self.stores = Stores(self)
+
+    def _output_types(self, tree: InstanceTree):
+        """The declared C++ types of the output and inout ports the tree uses."""
+        for inst in tree.nodes:
+            manifest = manifest_of(tree.document, inst)
+            for port, _ in inst.node.ports:
+                info = manifest.get(port) if manifest is not None else None
+                if info is not None and info.type is not None and info.direction != "input":
+                    yield info.type
 
     def port_type(self, inst: Instance, port: str) -> str | None:
         """The C++ type BT.CPP gives port `port` of `inst`, None when untyped: the ports

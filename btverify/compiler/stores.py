@@ -77,6 +77,10 @@ class Stores:
         except ConversionError as error:
             self.c.error(message(str(error)), g, where)
             return None
+        if not isinstance(value, (bool, int, float, str)):
+            self.c.error(f"{entry[1]} would hold a {cpp_type}, which the verifier does not "
+                         "model", g, where, kind="range")
+            return None
         if isinstance(value, float):
             if not value.is_integer():
                 self.c.error(f"{entry[1]} would hold {value}, not an integer", g, where,
