@@ -24,7 +24,6 @@ printed goes through `errors.printable`.
 from __future__ import annotations
 
 import argparse
-import ctypes
 import importlib
 import io
 import os
@@ -38,7 +37,7 @@ from typing import Iterable
 from btverify import __version__
 from btverify.errors import InputError, InternalError, printable
 from btverify.limits import (Budget, LimitReached, UsageError, die_with_parent, parse_memory,
-                             parse_timeout, resident_bytes)
+                             parse_timeout, raise_in, resident_bytes)
 
 SUBCOMMANDS = ("check", "lint", "tree", "run", "replay", "show", "mutate", "monitor",
                "certify")
@@ -336,8 +335,7 @@ def _raise_in(worker: threading.Thread, exception: type[BaseException],
     if arguments:
         exception = type(base.__name__, (base,),
                          {"__init__": lambda self: base.__init__(self, *arguments)})
-    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
-                                               ctypes.py_object(exception))
+    raise_in(worker.ident, exception)
 
 
 def _run(args: argparse.Namespace) -> int:

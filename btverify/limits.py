@@ -116,6 +116,14 @@ def die_with_parent(parent: int) -> None:
         os._exit(128 + signal.SIGKILL)
 
 
+def raise_in(thread: int, exception: type[BaseException] | None) -> None:
+    """Raise `exception` in the thread of ident `thread` at its next bytecode (None:
+    withdraw one raised so and not yet delivered). A thread inside a long C call gets it
+    only when the call returns."""
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(
+        ctypes.c_ulong(thread), None if exception is None else ctypes.py_object(exception))
+
+
 def default_memory() -> int:
     """Half the physical memory, within what an address-space limit in force leaves."""
     try:

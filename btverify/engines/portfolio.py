@@ -20,7 +20,6 @@ answers. Neither conclusive: UNKNOWN, with both reasons.
 
 from __future__ import annotations
 
-import ctypes
 import multiprocessing
 import os
 import threading
@@ -29,7 +28,7 @@ import time
 from btverify.engines import EngineResult, Limits, Progress, Query, Session, Verdict
 from btverify.engines.registry import engine_named
 from btverify.errors import InternalError
-from btverify.limits import die_with_parent
+from btverify.limits import die_with_parent, raise_in
 
 _SOLO_STATES = 200_000
 HEAD_START_S = 2.0
@@ -160,7 +159,7 @@ class _Watch(threading.Thread):
             self.message = message
             if self.armed and self.decided():
                 self.raised = True
-                _async_raise(self.racer, _Decided)
+                raise_in(self.racer, _Decided)
 
     def arm(self) -> None:
         """From now on the answer stops the explicit engine (at once if it is here)."""
@@ -182,7 +181,7 @@ class _Watch(threading.Thread):
             self.armed = False
             if self.raised:
                 self.raised = False
-                _async_raise(self.racer, None)
+                raise_in(self.racer, None)
 
     def answer(self, wait: bool) -> EngineResult | None:
         """The SMT engine's result (its error raised), waiting for it when `wait`;
@@ -198,12 +197,6 @@ class _Watch(threading.Thread):
         if kind == "error":
             raise payload
         return payload
-
-
-def _async_raise(thread: int, exception: type[BaseException] | None) -> None:
-    """Raise `exception` in `thread` at its next bytecode (None: withdraw a pending one)."""
-    ctypes.pythonapi.PyThreadState_SetAsyncExc(
-        ctypes.c_ulong(thread), None if exception is None else ctypes.py_object(exception))
 
 
 def _race(query, limits: Limits, progress, session, watch: _Watch) -> EngineResult:

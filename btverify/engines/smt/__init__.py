@@ -16,6 +16,7 @@ of the slice, rebuilt on the full system by `engines.rebuild`.
 
 from __future__ import annotations
 
+import copy
 import time
 
 import z3
@@ -76,9 +77,8 @@ class _Clock:
 
     def sliced(self, share: float) -> "_Clock":
         """This clock with its deadline at `share` of the time left (none without one)."""
-        out = _Clock(Limits())
-        out.start, out.reach_states = self.start, self.reach_states
         left = self.left()
+        out = copy.copy(self)
         out.deadline = None if left is None else time.perf_counter() + share * left
         return out
 
