@@ -47,6 +47,7 @@ from btverify.ir.codegen import (
 )
 from btverify.ir.coi import Slice, cone_of_influence
 from btverify.ir.image import compile_image
+from btverify.ir.regional import compile_regional
 from btverify.ir.expr import Expr, evaluate_all, free_vars, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
@@ -280,9 +281,12 @@ class _OnDemand:
 
 
 class _CoreSuccessors(_Core):
-    """A `_Core` with the generated enumeration of its slice's successors, and the
-    distinct successors (next drivers and outputs, input codes) of the states expanded
-    so far, kept for the session's next query over the same slice. A state with
+    """A `_Core` with the generated enumeration of its slice's successors (for a slice
+    of `_REGIONAL_FROM` state variables or more, the regional function of
+    `btverify.ir.regional`, which lists the same successors evaluating only what the
+    tick touches), and the distinct successors (next drivers and outputs, input codes)
+    of the states expanded so far, kept for the session's next query over the same
+    slice. A state with
     `_LAYERED_FROM` input valuations or more has its successors from the slice's
     layered image (`btverify.ir.image`) instead: the same list, without walking every
     valuation. Once the layers took less CPU time for such a state than its first
@@ -291,12 +295,19 @@ class _CoreSuccessors(_Core):
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
         system = self.system
-        self._order = _sensors_last(system)
-        if self._order is not None:
-            system = TransitionSystem(
-                system.manager, system.state_vars, tuple(system.inputs[k] for k in self._order),
-                system.init, system.next, system.input_constraint)
-        self.compiled = compile_system(system)
+        self._order = None
+        self.regional = (compile_regional(system)
+                         if len(system.state_vars) >= _REGIONAL_FROM else None)
+        if self.regional is not None:
+            self.compiled = self.regional
+        else:
+            self._order = _sensors_last(system)
+            if self._order is not None:
+                system = TransitionSystem(
+                    system.manager, system.state_vars,
+                    tuple(system.inputs[k] for k in self._order),
+                    system.init, system.next, system.input_constraint)
+            self.compiled = compile_system(system)
         self.layers: CompiledSystem | None = None
         self.layered_only = False
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
@@ -337,8 +348,11 @@ class _CoreSuccessors(_Core):
     def _enumerated(self, state: bytes) -> list[tuple[bytes, tuple]]:
         """The distinct successors of `state` by the enumeration, each with its first
         input valuation in the slice's order; `TooManyPaths` past `_LAYERED_FROM`
-        valuations."""
+        valuations (paths, for the regional function)."""
         compiled = self.compiled
+        if self.regional is not None:
+            return compiled.successors(state + self._pad, compiled.limits, self.deadline,
+                                       _LAYERED_FROM)
         found = compiled.successors(state + self._pad, compiled.limits, self.deadline,
                                     _LAYERED_FROM)
         if self._order is not None:
@@ -390,6 +404,14 @@ each input, not the valuations: far less where a tick retries (Nav2's through-po
 tree), but more where a state has few valuations and the slice many inputs (twenty
 times more on the generated 500-node tree, 1.5 to 2 times on the SHAPES trees; see
 benchmarks/README.md)."""
+
+_REGIONAL_FROM = 2000
+"""State variables of a core from which its successors come from the regional function
+(`btverify.ir.regional`): its code takes about twice as long to generate as the
+enumeration's, and each successor costs what the tick touches rather than the whole
+tick. On the generated Sequence/Fallback trees (benchmarks/large_trees.py): at 1,221
+variables 2.9 s of generation and 0.2 s of search against 1.3 s and 1.2 s; at 4,905
+variables 13.9 s and 1.3 s against 6.0 s and 21.6 s."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are
