@@ -165,7 +165,7 @@ def test_a_path_evaluates_what_the_tick_touches(tmp_path):
     evaluated: list[dict] = []
     generator = regional._Regional(system)
     total = len(generator.local)
-    source = generator.source().replace(
+    source = "".join(generator.pieces()).replace(
         "        while True:\n",
         "        while True:\n            tally.append(K)\n", 1)
     namespace = {"reader": regional._lazy_reader(system), "least_codes": lambda x: x[1],

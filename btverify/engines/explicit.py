@@ -282,11 +282,11 @@ class _OnDemand:
 
 class _CoreSuccessors(_Core):
     """A `_Core` with the generated enumeration of its slice's successors (for a slice
-    of `_REGIONAL_FROM` state variables or more, the regional function of
-    `btverify.ir.regional`, which lists the same successors evaluating only what the
-    tick touches), and the distinct successors (next drivers and outputs, input codes)
-    of the states expanded so far, kept for the session's next query over the same
-    slice. A state with
+    of `_REGIONAL_FROM` state variables or more with few sensor samples, the regional
+    function of `btverify.ir.regional`, which lists the same successors evaluating
+    only what the tick touches), and the distinct successors (next drivers and
+    outputs, input codes) of the states expanded so far, kept for the session's next
+    query over the same slice. A state with
     `_LAYERED_FROM` input valuations or more has its successors from the slice's
     layered image (`btverify.ir.image`) instead: the same list, without walking every
     valuation. Once the layers took less CPU time for such a state than its first
@@ -297,7 +297,8 @@ class _CoreSuccessors(_Core):
         system = self.system
         self._order = None
         self.regional = (compile_regional(system)
-                         if len(system.state_vars) >= _REGIONAL_FROM else None)
+                         if len(system.state_vars) >= _REGIONAL_FROM
+                         and _free_choices(system) <= _REGIONAL_FREE_CHOICES else None)
         if self.regional is not None:
             self.compiled = self.regional
         else:
@@ -412,6 +413,13 @@ enumeration's, and each successor costs what the tick touches rather than the wh
 tick. On the generated Sequence/Fallback trees (benchmarks/large_trees.py): at 1,221
 variables 2.9 s of generation and 0.2 s of search against 1.3 s and 1.2 s; at 4,905
 variables 13.9 s and 1.3 s against 6.0 s and 21.6 s."""
+
+_REGIONAL_FREE_CHOICES = 8
+"""Most valuations of the always-active inputs (sensor samples) of a core taking the
+regional function: it evaluates each path of the inputs from the start, where the
+enumeration recomputes only what follows the input that changed (on the SHAPES
+look-for-user tree at 50 ms, about 20 paths per state, the regional function took 2.7
+times as long)."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are

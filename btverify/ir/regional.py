@@ -50,9 +50,9 @@ when its guard holds, released when the paths below it are done; the least valua
 a successor is the least of its paths' (an input no value on a path reads is at code 0).
 
 Locals. A node used by several statements (or by several nodes) and larger than
-`_COPY_UP_TO` operators is a *local*: a function `fN(X)` that computes it at its first
-use on a path and remembers it in the path's dict `K` (`X` holds the state `S`, `K`,
-the inputs read `C` and their reader `R`); a smaller one is copied into each user. So
+`_COPY_UP_TO` operators is a *local*: a function `fN(X, K)` that computes it at its first
+use on a path and remembers it in the path's dict `K` (`X` holds the state `S`, the
+inputs read `C` and their reader `R`); a smaller one is copied into each user. So
 only what the path's statements and tests actually reach is evaluated, and each node at
 most once per path. A local reading others calls them: a system whose locals nest
 deeper than `_MOST_NESTED` calls gets no regional function (`compile_regional` returns
@@ -88,6 +88,10 @@ takes no C stack, so the limit is only a count."""
 _ENGINE_FRAMES = 1000
 """Frames left for the caller of a successor function."""
 
+_PIECE = 2000
+"""Functions compiled at once (the compiler's syntax tree of a whole large system would
+take gigabytes)."""
+
 _DEEPEST = 48
 """Most nested `if` blocks (CPython's tokenizer allows 100 indentation levels)."""
 
@@ -101,11 +105,14 @@ def compile_regional(system: TransitionSystem) -> CompiledSystem | None:
     needed = generator.nesting + _ENGINE_FRAMES
     if sys.getrecursionlimit() < needed:
         sys.setrecursionlimit(needed)
-    source = generator.source()
     namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
                        "TooManyPaths": TooManyPaths, "reader": _lazy_reader(system),
                        "least_codes": operator.itemgetter(1)}
-    exec(compile(source, "<btverify regional successors>", "exec"), namespace)
+    pieces = []
+    for piece in generator.pieces():  # one at a time: a compiler's tree is large
+        exec(compile(piece, "<btverify regional successors>", "exec"), namespace)
+        pieces.append(piece)
+    source = "".join(pieces)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
 
@@ -381,7 +388,7 @@ class _Regional(_Generator):
             return self._state(k) if k is not None else self._input(self.inputs[node.uid])
         if node.uid in self.defined:
             return self.names[node.uid]
-        return f"f{node.uid}(X)"
+        return f"f{node.uid}(X, K)"
 
     def _state(self, k: int) -> str:
         sort, at = self.system.state_vars[k].sort, self.offsets_[k]
@@ -402,25 +409,31 @@ class _Regional(_Generator):
         return self.ref(e) if self.is_leaf(e) else self.inline(e, lines, pad)
 
     # ---- the functions
-    def source(self) -> str:
-        lines = []
+    def pieces(self):
+        """The source, in pieces of about `_PIECE` functions: the locals' functions,
+        then `successors`."""
+        lines: list[str] = []
+        functions = 0
         for node in self.order:
             if node.uid in self.local:
                 lines += self.function(node)
+                functions += 1
+                if functions % _PIECE == 0:
+                    yield "\n".join(lines) + "\n"
+                    lines = []
         lines += self.successors()
-        return "\n".join(lines) + "\n"
+        yield "\n".join(lines) + "\n"
 
     def function(self, node: Expr) -> list[str]:
-        """`fN(X)`: local N's value, remembered in `K` (the path's known values) for
-        the rest of the path; `X` is (S, K, C, R): the state, the known values, the
-        inputs read so far, their reader."""
+        """`fN(X, K)`: local N's value, remembered in `K` (the path's known values)
+        for the rest of the path; `X` is (S, C, R): the state, the inputs read so far,
+        their reader."""
         self.defined = set()
-        lines = [f"def f{node.uid}(X):",
-                 "    S, K, C, R = X",
-                 f"    v = K.get({node.uid})",
-                 "    if v is None:"]
-        value = self.inline(node, lines, "        ")
-        lines += [f"        K[{node.uid}] = v = {value}", "    return v"]
+        lines = [f"def f{node.uid}(X, K):",
+                 f"    if {node.uid} in K: return K[{node.uid}]",
+                 "    S, C, R = X"]
+        value = self.inline(node, lines, "    ")
+        lines += [f"    K[{node.uid}] = v = {value}", "    return v"]
         return lines
 
     def successors(self) -> list[str]:
@@ -435,7 +448,7 @@ class _Regional(_Generator):
                  "        K = {}",
                  f"        C = [None] * {count}",
                  "        R = reader(ch, held, trail, C)",
-                 "        X = (S, K, C, R)",
+                 "        X = (S, C, R)",
                  "        new = bytearray(S)",
                  "        while True:"]
         self.emit_block(self.root, " " * 12, lines)
