@@ -35,6 +35,8 @@ DIFFERENTIAL_TESTS = (
     "test_expand_differential.py",
     "test_properties_automaton.py",
     "test_ir_codegen.py",
+    "test_engine_layered_image.py",
+    "test_ir_regional.py",
 )
 
 
