@@ -28,21 +28,21 @@ already holds it). Statements run in the order of the uids of the nodes they com
 first and the last one standing is the outermost case that holds, as in the function.
 Statements of different variables need no order: they write different bytes.
 
-Anchors. A boolean node A *anchors* a condition c when c implies A by its syntax: c
-itself; for `and`, an anchor of a conjunct; for `or` (a boolean `ite`), an anchor
-common to every disjunct (branch); for `not y`, a node that y false implies (`y` of a
-`not`, an anchor of one disjunct of an `or`, one common to every conjunct of an `and`).
-Every node keeps its deepest anchor other than itself as its parent, so anchors form a
-tree whose chains are chains of implications. A statement is placed under the chain of
-its condition's anchors (a write "if not c" under what c false implies; a conjunct of
-the input constraint, whose failure rejects the path, under what its failure implies),
-and consecutive statements under the same anchors share one `if A:` block: when A is
-false every statement inside would do nothing, so the block is skipped whole. A block
-holding only one block is that block (the inner anchor implies the outer); a block
-holding one statement is that statement (it tests its own condition); blocks nested
-deeper than `_DEEPEST` have their statements moved up (each still tests its
-condition). Nothing here relies on the compiler's shape: any placement is exact, the
-anchors only decide how much is skipped.
+Blocks. An *atom* is a boolean node that is not a conjunction (a comparison, a
+variable, a disjunction, a negation). A condition implies atoms by its syntax alone
+(`_Implied`): a conjunction those of its conjuncts, a disjunction itself and those
+common to all its disjuncts, and so on; a write "if not c" acts only where what c false
+implies holds, a conjunct of the input constraint rejects a path only where what its
+failure implies holds. A statement is nested under `if A:` blocks, one per atom A its
+action implies, the atoms most statements share outermost; at each level it joins the
+last block of that atom unless an item after that block writes its variable (it would
+then run before that earlier write), so consecutive or independent statements share
+blocks, and a block whose atom is false, where every statement inside would do
+nothing, is skipped whole: on a tree, the subtrees a state does not tick. A block
+holding only one block is that block, a block holding one statement that statement (it
+tests its own condition), and blocks nested deeper than `_DEEPEST` give up their
+statements to the block above (each still tests its condition). Nothing relies on the
+compiler's shape: any nesting is exact, the atoms only decide how much is skipped.
 
 Inputs are read on demand (`codegen.compile_on_demand`): the function is evaluated once
 per path of the inputs' decision tree, an input held at its code from its first read
@@ -56,21 +56,22 @@ inputs read `C` and their reader `R`); a smaller one is copied into each user. S
 only what the path's statements and tests actually reach is evaluated, and each node at
 most once per path. A local reading others calls them: a system whose locals nest
 deeper than `_MOST_NESTED` calls gets no regional function (`compile_regional` returns
-None), and Python's recursion limit is raised to what the system needs. State-only values are not shared between paths (systems with few paths per
-state are the ones this function is for).
+None), and Python's recursion limit is raised to what the system needs. State-only
+values are not shared between paths (systems with few paths per state are the ones
+this function is for).
 """
 
 from __future__ import annotations
 
 import operator
 import sys
-from collections import Counter
 import time
+from collections import Counter
 from dataclasses import dataclass, field
 
 from btverify.ir.codegen import (
-    CompiledSystem, DeadlineReached, TooManyPaths, _CHECK_EVERY, _COPIED_SIZE, _Generator,
-    _reader, _runtime, width,
+    CompiledSystem, DeadlineReached, TooManyPaths, _CHECK_EVERY, _Generator, _reader,
+    _runtime, width,
 )
 from btverify.ir.expr import BOOL, Expr, IntSort, Op, postorder, sort_size
 from btverify.ir.system import TransitionSystem
@@ -141,9 +142,9 @@ class _Check:
 
 @dataclass
 class _Block:
-    """`if anchor:` around `items` (statements and blocks, in order)."""
+    """`if atom:` around `items` (statements and blocks, in order)."""
 
-    anchor: Expr | None
+    atom: Expr | None
     items: list = field(default_factory=list)
 
 
@@ -175,7 +176,7 @@ def _writes(k: int, var: Expr, nxt: Expr) -> list[_Write]:
     return out
 
 
-# --------------------------------------------------------------------------- anchors
+# --------------------------------------------------------------------------- blocks
 
 class _Implied:
     """The *atoms* each boolean node under some conditions implies by its syntax alone
@@ -230,29 +231,26 @@ class _Implied:
 
 
 def _blocks(statements: list, implied: _Implied) -> _Block:
-    """The statements (in order) nested under the atoms they imply; then simplified
-    (see the module docstring). A statement joins the last block of its atom at each
-    level unless an item after that block writes its variable (the statement would
-    then run before that earlier write): the writes of each variable keep their order,
-    the rest may move."""
+    """The statements (in order) nested under the atoms their action implies, then
+    simplified (see the module docstring): the writes of each variable keep their
+    order, the rest may move."""
     atoms = [implied.atoms(s) for s in statements]
     counts = Counter(uid for held in atoms for uid in held)
     root = _Block(None)
-    joinable: dict[int, dict[int, int]] = {id(root): {}}  # block -> anchor uid -> index
+    joinable: dict[int, dict[int, int]] = {id(root): {}}  # block -> atom uid -> index
     written: dict[int, dict[int, int]] = {id(root): {}}  # block -> var -> last index
     for statement, held in zip(statements, atoms):
         var = statement.var if isinstance(statement, _Write) else -1
         block = root
         for uid in sorted(held, key=lambda uid: (-counts[uid], uid)):
-            anchor = implied.nodes[uid]
             blocks, writes = joinable[id(block)], written[id(block)]
-            at = blocks.get(anchor.uid, -1)
+            at = blocks.get(uid, -1)
             if at < 0 or writes.get(var, -1) > at:
                 at = len(block.items)
-                inner = _Block(anchor)
+                inner = _Block(implied.nodes[uid])
                 block.items.append(inner)
                 joinable[id(inner)], written[id(inner)] = {}, {}
-                blocks[anchor.uid] = at
+                blocks[uid] = at
             writes[var] = at
             block = block.items[at]
         written[id(block)][var] = len(block.items)
@@ -300,7 +298,7 @@ class _Regional(_Generator):
     """The code of `compile_regional`: one function per local, evaluated at its first
     use on a path and remembered for the rest of it; statements in blocks."""
 
-    def __init__(self, system: TransitionSystem):  # the parents' analysis is not wanted
+    def __init__(self, system: TransitionSystem):  # not the parent's: its roots differ
         self.system = system
         self.labels: list[Expr] = []
         self.lazy = False
@@ -328,7 +326,7 @@ class _Regional(_Generator):
         self.nesting = self._nesting()
 
     def _roots(self) -> list[Expr]:
-        """What the items evaluate (anchors, conditions, values, conjuncts) and the
+        """What the items evaluate (atoms, conditions, values, conjuncts) and the
         inputs' guards."""
         roots: list[Expr] = list(self.guards)
         stack = [self.root]
@@ -336,7 +334,7 @@ class _Regional(_Generator):
             block = stack.pop()
             for item in block.items:
                 if isinstance(item, _Block):
-                    roots.append(item.anchor)
+                    roots.append(item.atom)
                     stack.append(item)
                 else:
                     roots += _evaluated(item)
@@ -468,7 +466,7 @@ class _Regional(_Generator):
                 continue
             self.defined = set()
             if isinstance(item, _Block):
-                lines.append(f"{pad}if {self.code(item.anchor, lines, pad)}:")
+                lines.append(f"{pad}if {self.code(item.atom, lines, pad)}:")
                 stack.append((iter(item.items), pad + "    "))
             elif isinstance(item, _Check):
                 lines.append(f"{pad}if not {self.code(item.conjunct, lines, pad)}: break")
@@ -509,10 +507,6 @@ def _conjuncts(e: Expr) -> list[Expr]:
     if e.is_true:
         return []
     return list(e.args) if e.op is Op.AND else [e]
-
-
-def _uid(node: Expr) -> int:
-    return node.uid
 
 
 def _time(statement) -> int:
