@@ -21,7 +21,7 @@ from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.ir import regional
 from btverify.ir.codegen import TooManyPaths, compile_system
-from btverify.ir.expr import BOOL, ExprManager
+from btverify.ir.expr import BOOL, ExprManager, IntSort
 from btverify.ir.regional import compile_regional
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.loader import load
@@ -204,3 +204,29 @@ def test_a_system_whose_locals_nest_too_deep_gets_no_regional_function(monkeypat
     assert compile_regional(system) is not None
     monkeypatch.setattr(regional, "_MOST_NESTED", 38)
     assert compile_regional(system) is None
+
+
+def test_blocks_nested_past_the_bound_still_list_the_enumerations_successors():
+    """Sixty counters, the k-th set when the first k inputs hold (each input guarded by
+    the one before): every write implies one more atom than the last, so the blocks
+    nest sixty deep, past `_DEEPEST`, and the deepest give up their writes."""
+    m = ExprManager()
+    sort = IntSort(0, 1)
+    count = 60
+    inputs, nexts, held = [], {}, m.TRUE
+    for k in range(count):
+        flag = m.var(f"i{k}", BOOL)
+        inputs.append(InputVar(f"i{k}", BOOL, "", held if k else m.TRUE))
+        held = m.and_(held, flag)
+        nexts[f"x{k}"] = m.ite(held, m.const(1, sort), m.var(f"x{k}", sort))
+    system = TransitionSystem(m, tuple(StateVar(f"x{k}", sort) for k in range(count)),
+                              tuple(inputs), {f"x{k}": m.const(0, sort) for k in range(count)},
+                              nexts, m.TRUE)
+    generator = regional._Regional(system)
+    depth, stack = 0, [(generator.root, 0)]
+    while stack:
+        block, at = stack.pop()
+        depth = max(depth, at)
+        stack += [(item, at + 1) for item in block.items if isinstance(item, regional._Block)]
+    assert depth == regional._DEEPEST
+    assert _compare_reachable(system, set(), explored=count + 1) == count + 1
