@@ -351,11 +351,10 @@ class _CoreSuccessors(_Core):
         input valuation in the slice's order; `TooManyPaths` past `_LAYERED_FROM`
         valuations (paths, for the regional function)."""
         compiled = self.compiled
-        if self.regional is not None:
-            return compiled.successors(state + self._pad, compiled.limits, self.deadline,
-                                       _LAYERED_FROM)
         found = compiled.successors(state + self._pad, compiled.limits, self.deadline,
                                     _LAYERED_FROM)
+        if self.regional is not None:  # already distinct, in order, with their codes
+            return found
         if self._order is not None:
             found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
