@@ -51,8 +51,9 @@ a successor is the least of its paths' (an input no value on a path reads is at 
 
 Locals. A node used by several statements (or by several nodes) and larger than
 `_COPY_UP_TO` operators is a *local*: a function `fN(X, K)` that computes it at its first
-use on a path and remembers it in the path's dict `K` (`X` holds the state `S`, the
-inputs read `C` and their reader `R`); a smaller one is copied into each user. So
+use on a path and remembers it in the path's dict `K` (`X` holds the state `S` and the
+path's reader `R` of the inputs, which remembers each input read in `C`); a smaller one
+is copied into each user. So
 only what the path's statements and tests actually reach is evaluated, and each node at
 most once per path. A local reading others calls them: a system whose locals nest
 deeper than `_MOST_NESTED` calls gets no regional function (`compile_regional` returns
@@ -323,6 +324,9 @@ class _Regional(_Generator):
         self.local.update(g.uid for g in self.guards
                           if g.op is not Op.CONST and g.op is not Op.VAR)
         self.defined: set[int] = set()
+        self.reads: set[str] = set()
+        """What the code emitted since the last function began reads: "S" the state,
+        "R" an input."""
         self.nesting = self._nesting()
 
     def _roots(self) -> list[Expr]:
@@ -389,6 +393,7 @@ class _Regional(_Generator):
         return f"f{node.uid}(X, K)"
 
     def _state(self, k: int) -> str:
+        self.reads.add("S")
         sort, at = self.system.state_vars[k].sort, self.offsets_[k]
         w = width(sort)
         code = f"S[{at}]" if w == 1 else f"int.from_bytes(S[{at}:{at + w}], 'little')"
@@ -401,7 +406,8 @@ class _Regional(_Generator):
         sort = self.system.inputs[k].sort
         if guard.is_false:
             return repr(_runtime(sort, sort.values()[0]))
-        return f"(C[{k}] if C[{k}] is not None else R({k}, {self.ref(guard)}))"
+        self.reads.add("R")
+        return f"R({k}, {self.ref(guard)})"
 
     def code(self, e: Expr, lines: list[str], pad: str) -> str:
         return self.ref(e) if self.is_leaf(e) else self.inline(e, lines, pad)
@@ -424,13 +430,16 @@ class _Regional(_Generator):
 
     def function(self, node: Expr) -> list[str]:
         """`fN(X, K)`: local N's value, remembered in `K` (the path's known values)
-        for the rest of the path; `X` is (S, C, R): the state, the inputs read so far,
-        their reader."""
+        for the rest of the path; `X` is (S, R): the state and the path's reader of
+        the inputs, unpacked as far as the body reads them."""
         self.defined = set()
+        self.reads = set()
         lines = [f"def f{node.uid}(X, K):",
-                 f"    if {node.uid} in K: return K[{node.uid}]",
-                 "    S, C, R = X"]
+                 f"    if {node.uid} in K: return K[{node.uid}]"]
         value = self.inline(node, lines, "    ")
+        unpacked = {frozenset(): [], frozenset("S"): ["    S = X[0]"],
+                    frozenset("R"): ["    R = X[1]"], frozenset("SR"): ["    S, R = X"]}
+        lines[2:2] = unpacked[frozenset(self.reads)]
         lines += [f"    K[{node.uid}] = v = {value}", "    return v"]
         return lines
 
@@ -446,7 +455,7 @@ class _Regional(_Generator):
                  "        K = {}",
                  f"        C = [None] * {count}",
                  "        R = reader(ch, held, trail, C)",
-                 "        X = (S, C, R)",
+                 "        X = (S, R)",
                  "        new = bytearray(S)",
                  "        while True:"]
         self.emit_block(self.root, " " * 12, lines)
@@ -489,15 +498,18 @@ class _Regional(_Generator):
 
 
 def _lazy_reader(system: TransitionSystem):
-    """`reader(ch, held, trail, chosen)`: the function `read(k, active)` of one path,
-    which also remembers the value read in `chosen[k]`."""
+    """`reader(ch, held, trail, chosen)`: the function `read(k, active)` of one path:
+    input k's value, read at the first call (`active`: its guard) and remembered in
+    `chosen[k]` for the rest of the path."""
     first = _reader(system)
 
     def reader(ch: list, held: list, trail: list, chosen: list):
         read = first(ch, held, trail)
 
         def remembered(k: int, active: bool):
-            chosen[k] = value = read(k, active)
+            value = chosen[k]
+            if value is None:
+                chosen[k] = value = read(k, active)
             return value
         return remembered
     return reader
