@@ -240,10 +240,14 @@ def _blocks(statements: list, implied: _Implied) -> _Block:
     root = _Block(None)
     joinable: dict[int, dict[int, int]] = {id(root): {}}  # block -> atom uid -> index
     written: dict[int, dict[int, int]] = {id(root): {}}  # block -> var -> last index
+    nestings: dict[frozenset[int], list[int]] = {}  # many statements share their atoms
     for statement, held in zip(statements, atoms):
         var = statement.var if isinstance(statement, _Write) else -1
         block = root
-        for uid in sorted(held, key=lambda uid: (-counts[uid], uid)):
+        nesting = nestings.get(held)
+        if nesting is None:
+            nesting = nestings[held] = sorted(held, key=lambda uid: (-counts[uid], uid))
+        for uid in nesting:
             blocks, writes = joinable[id(block)], written[id(block)]
             at = blocks.get(uid, -1)
             if at < 0 or writes.get(var, -1) > at:
