@@ -411,3 +411,18 @@ def _fixed_cases():
 def test_engine_trees_agree(tree_path, spec_path, picks):
     tree = expand(load(str(tree_path)))
     run_case(tree, load_spec(str(spec_path)), picks)
+
+
+@pytest.mark.parametrize("picks", [[0, 0, 0], [1, 2, 3], [9999, 17, 4242]])
+def test_a_loop_first_ticked_after_a_precondition_holds_no_queue(tmp_path, picks):
+    """The LoopInt's `_successIf` holds while it is IDLE: it returns SUCCESS without
+    `tick()`, so it never copied its static queue. WhileDoElse ticks its condition again
+    in the next tick without resetting it: not IDLE, the node does not copy the queue
+    now either, pops nothing and returns `if_empty` (BT.CPP's `current_queue_` is
+    still null). The system popped the first item (found by the check-level campaign,
+    `tests/campaign/regressions/loop_first_ticked_after_a_precondition_holds_no_queue.json`)."""
+    path = tmp_path / "tree.xml"
+    path.write_text(document(
+        '<WhileDoElse><LoopInt queue="3" value="{i0}" if_empty="FAILURE" _successIf="true">'
+        '<AlwaysSuccess/></LoopInt><Sleep msec="1000"/><AlwaysSuccess/></WhileDoElse>'))
+    assert run_case(expand(load(str(path))), environment({}), picks) == "end"

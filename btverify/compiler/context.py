@@ -184,12 +184,13 @@ class TickContext:
     def set_status(self, inst: Instance, status: Expr, g: Expr) -> None:
         self.set(NodeStatus(inst.uid).name, status, g)
 
-    def int_state(self, inst: Instance, what: str, high: int, label: str) -> str:
-        """Declare a per-instance counter (`NodeMemory` `what`) in 0..high, initially 0;
-        its name."""
+    def int_state(self, inst: Instance, what: str, high: int, label: str,
+                  init: int = 0) -> str:
+        """Declare a per-instance counter (`NodeMemory` `what`) in 0..high, initially
+        `init`; its name."""
         name = NodeMemory(inst.uid, what).name
         self.state(NodeMemory(inst.uid, what), IntSort(0, max(high, 0)),
-                   f"{label} of {inst.path}", 0, inst.node.location)
+                   f"{label} of {inst.path}", init, inst.node.location)
         return name
 
     def bool_state(self, inst: Instance, what: str, label: str, init: bool = False) -> str:

@@ -3,7 +3,11 @@ decorators/loop_node.h; ports `queue`, `value`, `if_empty` default SUCCESS).
 
 Only a static queue (`queue="1;2;3"`, read by `btverify.convert.from_string`) is
 compiled: it is copied each time the node is ticked while IDLE, which the state keeps
-as `popped.<uid>`, how many items of the copy have been popped. A `{key}` queue is the
+as `popped.<uid>`, how many items of the copy have been popped. Before its first tick
+from IDLE the node holds no copy (BT.CPP's `current_queue_` starts null): a node whose
+status a pre-condition set (`_successIf`, `_failureIf`: no `tick()`) and that its parent
+ticks again without resetting it pops nothing and returns `if_empty`, so `popped`
+starts at the queue's length, as if every item had been popped. A `{key}` queue is the
 blackboard's list, which the spec cannot give a domain to: an `InputError` (refused, not
 guessed). Each tick, if the child is not running, the next item is popped into the
 entry of `value`; with nothing popped and no running child the result is `if_empty`.
@@ -71,7 +75,8 @@ class LoopCompiler(NodeCompiler):
         return text
 
     def declare(self, c: TickContext, inst: Instance) -> None:
-        c.int_state(inst, "popped", len(self.items(inst)), "items popped from the queue")
+        items = len(self.items(inst))
+        c.int_state(inst, "popped", items, "items popped from the queue", init=items)
         c.bool_state(inst, "child_running", "child running")
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
