@@ -42,6 +42,7 @@ from btverify.loader import load
 from btverify.script.values import EMPTY
 from btverify.spec.load import load as load_spec
 from btverify.spec.model import LeafModel, Source
+from btcpp_oracle import run_btcpp
 from ts_strategies import HERE, Case, cases, document, environment
 
 DATA = Path(__file__).parent / "data" / "engine"
@@ -426,3 +427,23 @@ def test_a_loop_first_ticked_after_a_precondition_holds_no_queue(tmp_path, picks
         '<WhileDoElse><LoopInt queue="3" value="{i0}" if_empty="FAILURE" _successIf="true">'
         '<AlwaysSuccess/></LoopInt><Sleep msec="1000"/><AlwaysSuccess/></WhileDoElse>'))
     assert run_case(expand(load(str(path))), environment({}), picks) == "end"
+
+
+@pytest.mark.parametrize("parent", ["Sequence", "SequenceWithMemory", "Fallback",
+                                    "ReactiveSequence", "ReactiveFallback"])
+def test_a_control_a_precondition_completed_keeps_its_skip_memory(tmp_path, parent):
+    """The control's `_successIf` holds while it is IDLE: SUCCESS without `tick()`.
+    WhileDoElse ticks it again in the next tick without resetting it, so it does not
+    start a new activation: its memory of skipped children is the constructor's
+    (BT.CPP's Sequence and Fallback start with `all_skipped_` true), its only child is
+    skipped, it returns SKIPPED, and WhileDoElse then sets itself IDLE, which BT.CPP
+    refuses. The system had Sequence and Fallback return SUCCESS (their flag started
+    false) and ran on."""
+    body = (f'<WhileDoElse><{parent} _successIf="true"><AlwaysSuccess _skipIf="true"/>'
+            f'</{parent}><Sleep msec="1000"/><AlwaysFailure/></WhileDoElse>')
+    engine = run_btcpp(f'<root BTCPP_format="4" main_tree_to_execute="Main"><BehaviorTree '
+                       f'ID="Main">{body}</BehaviorTree></root>', {}, 2)
+    assert engine.steps[0].root == "RUNNING" and "IDLE" in engine.steps[1].error
+    path = tmp_path / "tree.xml"
+    path.write_text(document(body))
+    assert run_case(expand(load(str(path))), environment({}), [0, 1]) == "error"

@@ -4,7 +4,9 @@ Ticks children from the remembered index; a RUNNING child stops the tick (the in
 stays on it), a FAILURE resets every child and the index, SUCCESS or SKIPPED moves on.
 AsyncSequence yields (returns RUNNING) after a child completed synchronously with
 SUCCESS while children remain. After the last child: reset, SKIPPED if every child was
-skipped in this activation, else SUCCESS.
+skipped in this activation, else SUCCESS. "Every child skipped" is set when the node is
+ticked while IDLE and starts true (BT.CPP's constructor sets `all_skipped_(true)`): a
+node whose status a pre-condition set, ticked again without a reset, keeps it.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ class SequenceCompiler(NodeCompiler):
     def declare(self, c: TickContext, inst: Instance) -> None:
         c.int_state(inst, "index", len(inst.children) - 1, "current child")
         if any(c.may_skip(child) for child in inst.children):
-            c.bool_state(inst, "all_skipped", "all children skipped")
+            c.bool_state(inst, "all_skipped", "all children skipped", init=True)
 
     def tick(self, c: TickContext, inst: Instance, g: Expr) -> Expr:
         m = c.m
