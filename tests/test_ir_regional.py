@@ -8,15 +8,13 @@ tick, and a system whose locals nest deeper than the bound gets no regional func
 
 from __future__ import annotations
 
-import pathlib
 from collections import deque
 
 import pytest
 from hypothesis import HealthCheck, event, given, settings, strategies as st
 
 from btverify.compiler import compile_tree
-from btverify.compiler.context import STATUS
-from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, check, explicit
+from btverify.engines import Limits, check, explicit
 from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.ir import regional
@@ -25,10 +23,9 @@ from btverify.ir.expr import BOOL, ExprManager, IntSort
 from btverify.ir.regional import compile_regional
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from btverify.loader import load
+from test_engine_layered_image import _compiled, _query
 from ts_strategies import cases
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-STATUSES = ("IDLE", "RUNNING", "SUCCESS", "FAILURE")
 EXPLORED = 40
 """Reachable states compared per drawn tree."""
 MOST = 1 << 15
@@ -37,12 +34,6 @@ MOST = 1 << 15
 SETTINGS = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.function_scoped_fixture])
-
-
-def _compiled(case, tmp_path):
-    path = tmp_path / "tree.xml"
-    path.write_text(case.xml)
-    return compile_tree(expand(load(str(path))), case.env)
 
 
 def _first_of_each(found) -> list[tuple[bytes, tuple]]:
@@ -91,19 +82,6 @@ def test_regional_function_lists_the_enumerations_successors(case, frozen, tmp_p
     compared = _compare_reachable(comp.system, frozen)
     event(f"compared {EXPLORED} states" if compared == EXPLORED else
           f"compared fewer than {EXPLORED} states")
-
-
-def _query(comp, shape: str, picks: list[int]):
-    m = comp.manager
-    never = m.not_(comp.error())
-    nodes = comp.tree.nodes
-    status = [m.eq(comp.status(nodes[p % len(nodes)]), m.const(STATUSES[p % 4], STATUS))
-              for p in picks]
-    if shape == "safety":
-        return SafetyQuery(comp.system, m.and_(status[0], never))
-    waiting = m.and_(m.not_(status[0]), never)
-    return BuchiQuery(comp.system, Automaton(("q",), ("q",), (("q", waiting, "q"),),
-                                             (frozenset({"q"}),)))
 
 
 @SETTINGS

@@ -661,7 +661,9 @@ class _OnDemand(_Generator):
                 lines.append(f"{pad}if not {self.ref(c)}: break")
         lines += [pad + line for line in self.emit()]
         lines.append(pad + "break")
-        lines += ["        " + line for line in _BACKTRACK.format(every=_CHECK_EVERY).splitlines()]
+        done = "return [(u, bits, codes) for (u, bits), codes in out.items()]"
+        lines += ["        " + line for line in
+                  _BACKTRACK.format(every=_CHECK_EVERY, done=done).splitlines()]
         return "\n".join(lines) + "\n"
 
     def emit(self) -> list[str]:
@@ -685,6 +687,6 @@ while trail:
     held[k] = False
     trail.pop()
 else:
-    return [(u, bits, codes) for (u, bits), codes in out.items()]"""
-"""Grow the last held input that can grow, releasing the ones held after it; return
-when none can."""
+    {done}"""
+"""Grow the last held input that can grow, releasing the ones held after it; when none
+can, every path is done: `done` (the statement that returns what was found)."""

@@ -71,8 +71,8 @@ from collections import Counter
 from dataclasses import dataclass, field
 
 from btverify.ir.codegen import (
-    CompiledSystem, DeadlineReached, TooManyPaths, _CHECK_EVERY, _Generator, _reader,
-    _runtime, width,
+    CompiledSystem, DeadlineReached, TooManyPaths, _BACKTRACK, _CHECK_EVERY, _Generator,
+    _conjuncts, _reader, _runtime, width,
 )
 from btverify.ir.expr import BOOL, Expr, IntSort, Op, postorder, sort_size
 from btverify.ir.system import TransitionSystem
@@ -464,8 +464,11 @@ class _Regional(_Generator):
                  "        while True:"]
         self.emit_block(self.root, " " * 12, lines)
         lines += ["            " + line for line in _FOUND.splitlines()]
-        lines += ["        " + line for line in
-                  _NEXT_PATH.format(every=_CHECK_EVERY).splitlines()]
+        # `most` bounds the paths (this one is path count + 1), not the successors
+        lines.append("        if most is not None and count + 1 >= most: raise TooManyPaths()")
+        backtrack = _BACKTRACK.format(every=_CHECK_EVERY,
+                                      done="return sorted(out.items(), key=least_codes)")
+        lines += ["        " + line for line in backtrack.splitlines()]
         return lines
 
     def emit_block(self, root: _Block, pad: str, lines: list[str]) -> None:
@@ -519,12 +522,6 @@ def _lazy_reader(system: TransitionSystem):
     return reader
 
 
-def _conjuncts(e: Expr) -> list[Expr]:
-    if e.is_true:
-        return []
-    return list(e.args) if e.op is Op.AND else [e]
-
-
 def _time(statement) -> int:
     return statement.time
 
@@ -547,21 +544,3 @@ elif codes < known:
 break"""
 """The successor of the path evaluated, with the least codes reaching it so far."""
 
-_NEXT_PATH = """\
-count += 1
-if most is not None and count >= most:
-    raise TooManyPaths()
-if deadline is not None and not count % {every} and clock() > deadline:
-    raise DeadlineReached()
-while trail:
-    k = trail[-1]
-    if ch[k] < limits[k]:
-        ch[k] += 1
-        break
-    ch[k] = 0
-    held[k] = False
-    trail.pop()
-else:
-    return sorted(out.items(), key=least_codes)"""
-"""Grow the last held input that can grow, releasing the ones held after it; when none
-can, every path is done."""
