@@ -13,7 +13,11 @@ the inputs on demand, so an input the query does not need in a state (a sensor s
 no label reads there) is not enumerated. Nothing is kept across the queries of a
 `Session`.
 
-Safety: breadth-first search gives a shortest path to a `bad` state. Büchi: a product
+Safety: breadth-first search gives a shortest path to a `bad` state. The safety
+queries of a `Session` without monitors over one system have the core's states as
+their search states: the first one asked searches for all of them at once
+(`_searched_together`), each label's answer the path and figures its own search would
+have found, since the states are explored in the same order. Büchi: a product
 state's *marks* are the accepting sets of its automaton state and the fairness
 expressions true in its state; the reachable graph is stored (state ids, successor
 lists), its strongly connected components computed (iterative Tarjan), and a component
@@ -125,7 +129,12 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
                                  targets[len(labels):], targets[:len(labels)])
     search = _Search(core, successors, budget)
     try:
-        _search(query, core, search, product, budget, result, trace)
+        way = product
+        if product is None and not on_demand and not query.monitor:
+            way = _searched_together(session, query, cut, core, budget, limits)
+            if way is not None:
+                search.adopt(way)
+        _search(query, core, search, way, budget, result, trace)
     except (DeadlineReached, RebuildTimeout):
         budget.exceeded = f"timeout of {limits.timeout_s} s reached"
         result.verdict, result.trace, result.trace_init = Verdict.HOLDS, [], None
@@ -143,11 +152,15 @@ def check(query: Query, limits: Limits = Limits(), progress: Progress | None = N
     return result
 
 
-def _search(query: Query, core: "_Core", search: "_Search", product, budget: _Budget,
+def _search(query: Query, core: "_Core", search: "_Search", way, budget: _Budget,
             result: EngineResult, trace: bool) -> None:
-    """Search, and for a violation rebuild the counterexample into `result` (when
-    `trace`)."""
-    if product is None:
+    """Search (`way`: None for a safety query, its `_Product` for a Büchi one, or the
+    `_Reached` of a safety query already searched), and for a violation rebuild the
+    counterexample into `result` (when `trace`)."""
+    product = way if isinstance(way, _Product) else None
+    if isinstance(way, _Reached):
+        path, loop_start = way.path, None
+    elif product is None:
         path = search.reach_bad()
         loop_start = None
     else:
@@ -453,6 +466,45 @@ def _core(session: Session, system: TransitionSystem, cut: Slice) -> _CoreSucces
     return entry[1]
 
 
+def _searched_together(session: Session | None, query: SafetyQuery, cut: Slice,
+                       core: "_CoreSuccessors", budget: _Budget,
+                       limits: Limits) -> "_Reached | None":
+    """The answer to a safety query without monitors from one breadth-first search of
+    `core` for every such query of the session over the same system (their search
+    states are the core's states, so one search with all their labels finds what
+    each would, in the same order). The first of them asked runs it, within its
+    budget; None when it did not decide this query (the budget ran out, or the query
+    is not one of the session's) or decided it under another state limit."""
+    if session is None:
+        return None
+    answers = session.store.setdefault("explicit answers searched together", {})
+    searched = session.store.setdefault("explicit systems searched together", {})
+    entry = answers.get(id(query))
+    if entry is None or entry[0] is not query:
+        if searched.get(id(query.system)) is query.system:
+            return None
+        searched[id(query.system)] = query.system
+        group = [q for q in session.queries if isinstance(q, SafetyQuery)
+                 and q.system is query.system and not q.monitor]
+        if not any(q is query for q in group):
+            return None
+        shared = cone_of_influence(query.system, [q.bad for q in group]
+                                   + _shared(session, query))
+        if _names(shared.system) != _names(cut.system):
+            return None
+        labels = list(shared.targets[:len(group)])
+        search = _Search(core, _Enumerated(core, (), {}, [], labels), budget)
+        for q, reached in zip(group, search.reach_labels(len(group))):
+            answers[id(q)] = (q, reached, limits.max_states)
+        entry = answers[id(query)]
+    _, reached, most = entry
+    return reached if most == limits.max_states else None
+
+
+def _names(system: TransitionSystem) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    return (tuple(v.name for v in system.state_vars), tuple(i.name for i in system.inputs))
+
+
 class _Enumerated:
     """Successors of search states by the core's enumeration, each core successor
     passed through the *observer*: a system without inputs over the core variables
@@ -496,7 +548,7 @@ class _Enumerated:
                     seen[t] = item
                     self.cached += 1
             out.append(item)
-        return out
+        return list(dict.fromkeys(out))
 
     def moves(self, here: bytes, there: bytes):
         """The (move of the slice, label bits) of transitions from `here` to `there`."""
@@ -552,6 +604,18 @@ def _product(automaton: Automaton, fairness: int) -> _Product:
 
 
 # --------------------------------------------------------------------------- search
+
+@dataclass(frozen=True)
+class _Reached:
+    """A breadth-first search's answer for one label: a shortest path to a transition
+    carrying it (None: no reachable transition does) and the search's figures then."""
+
+    path: list[bytes] | None
+    states: int
+    transitions: int
+    depth: int
+    sample: bytes | None
+
 
 class _Search:
     """One query's exploration: search states are drivers + monitors (+ for Büchi the
@@ -609,33 +673,71 @@ class _Search:
     def reach_bad(self) -> list[bytes] | None:
         """Breadth-first: a shortest path (initial state first) whose last transition
         is labelled."""
+        reached = self.reach_labels(1)[0]
+        if reached is None:
+            return None
+        self.adopt(reached)
+        return reached.path
+
+    def adopt(self, reached: "_Reached") -> None:
+        """Take the figures of a search that decided this query."""
+        self.states, self.transitions, self.depth = \
+            reached.states, reached.transitions, reached.depth
+        self.sample = reached.sample
+
+    def reach_labels(self, count: int) -> list["_Reached | None"]:
+        """Breadth-first, for each of `count` label bits: a shortest path whose last
+        transition carries it, with the figures of the search when it was found (those
+        of a search for that label alone, which stops there: the states are explored
+        in the same order), or no path and the figures of the whole reachable graph;
+        None for the labels still open when the budget runs out (the figures so far
+        are then this search's)."""
         parent: dict[bytes, bytes | None] = {}
         frontier = []
         for s in self._initial():
             parent[s] = None
             frontier.append(s)
-        self.sample = frontier[0] if frontier else None
+        self.sample = sample = frontier[0] if frontier else None
+        reached: list[_Reached | None] = [None] * count
+        open_bits = (1 << count) - 1
         budget = self.budget
-        while frontier:
+        transitions = 0
+        while frontier and open_bits:
             self.depth += 1
             following = []
             for s in frontier:
-                for t, bad in self._observed(s):
-                    self.transitions += 1
-                    if bad:  # of the transition: t forgets the outputs `bad` may read
+                for t, bits in self._observed(s):
+                    transitions += 1
+                    hit = bits & open_bits
+                    if hit:  # t forgets the outputs the labels may read
+                        new = t not in parent
                         parent.setdefault(t, s)
-                        self.states = len(parent)
-                        return _path(parent, s) + [t]
-                    if t not in parent:
+                        path = _path(parent, s) + [t]
+                        for k in range(count):
+                            if hit >> k & 1:
+                                reached[k] = _Reached(path, len(parent), transitions,
+                                                      self.depth, sample)
+                        open_bits &= ~hit
+                        if new:
+                            following.append(t)
+                        if not open_bits:
+                            break
+                    elif t not in parent:
                         parent[t] = s
                         following.append(t)
+                if not open_bits:
+                    break
                 if not budget.check(len(parent), self.depth):
-                    self.states = len(parent)
-                    return None
+                    self.states, self.transitions = len(parent), transitions
+                    return reached
             frontier = following
-        self.states = len(parent)
-        self.depth -= 1
-        return None
+        self.states, self.transitions = len(parent), transitions
+        if open_bits:
+            self.depth -= 1
+            for k in range(count):
+                if open_bits >> k & 1:
+                    reached[k] = _Reached(None, len(parent), transitions, self.depth, sample)
+        return reached
 
     def fair_lasso(self, product: _Product) -> tuple[list[bytes] | None, int | None]:
         """The reachable product graph, its SCCs, and a lasso through a fair one. A

@@ -37,6 +37,7 @@ DIFFERENTIAL_TESTS = (
     "test_ir_codegen.py",
     "test_engine_layered_image.py",
     "test_ir_regional.py",
+    "test_engine_safety_together.py",
 )
 
 
