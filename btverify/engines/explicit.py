@@ -52,6 +52,7 @@ from btverify.ir.codegen import (
 from btverify.ir.coi import Slice, cone_of_influence
 from btverify.ir.image import compile_image
 from btverify.ir.regional import compile_regional
+from btverify.ir.relevance import Samples
 from btverify.ir.expr import Expr, evaluate_all, free_vars, sort_size, substitute_all
 from btverify.ir.system import StateVar, TransitionSystem
 
@@ -309,6 +310,7 @@ class _CoreSuccessors(_Core):
         super().__init__(cut)
         system = self.system
         self._order = None
+        self.samples: Samples | None = None
         self.regional = (compile_regional(system)
                          if len(system.state_vars) >= _REGIONAL_FROM
                          and _free_choices(system) <= _REGIONAL_FREE_CHOICES else None)
@@ -321,7 +323,8 @@ class _CoreSuccessors(_Core):
                     system.manager, system.state_vars,
                     tuple(system.inputs[k] for k in self._order),
                     system.init, system.next, system.input_constraint)
-            self.compiled = compile_system(system)
+            self.samples = Samples(system)
+            self.compiled = compile_system(system, relevance=self.samples.relevance)
         self.layers: CompiledSystem | None = None
         self.layered_only = False
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
@@ -368,9 +371,13 @@ class _CoreSuccessors(_Core):
                                     _LAYERED_FROM)
         if self.regional is not None:  # already distinct, in order, with their codes
             return found
+        if self.samples.relevance:
+            found = self.samples.filled(found)
         if self._order is not None:
             found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
+        elif self.samples.relevance:
+            found = sorted(((t, codes) for t, _, codes, _ in found), key=_by_codes)
         else:
             found = [(t, codes) for t, _, codes, _ in found]
         distinct: dict[bytes, tuple[bytes, tuple]] = {}

@@ -50,6 +50,18 @@ K), `iK` (input K) and `eN` (expression node N).
 `limits[k]` is the largest code input k may take (its sort size minus one); passing 0
 freezes input k at its first value (used when rebuilding traces on a full system).
 
+`relevance` (input index -> `btverify.ir.relevance.Relevance`) enumerates those inputs
+only where they matter: the odometer evaluates an input's condition at the end of each
+valuation of the subtree where the input is at its first value (lazily: until it holds
+once), and where a constraint conjunct rejects a valuation, the conjunct's own
+condition for the input. A subtree
+in which the condition never held is not enumerated for the input's other values: its
+items are returned with the input inactive (at code 0), each standing for every value
+of it, which the caller's condition guarantees changes nothing but what the caller
+left out of it (the sample outputs that copy the input, which the caller fills in). An
+input so skipped under another input's first value counts as that input mattering (the
+skipped valuations were not evaluated for it).
+
 `lazy=True` makes the function a generator of the same items, so that a caller looking
 for one particular successor can stop early (the explicit engine's fallback when
 rebuilding a trace on a full system).
@@ -64,12 +76,15 @@ from __future__ import annotations
 import functools
 import time
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import TYPE_CHECKING, Callable, Mapping, Sequence
 
 from btverify.ir.expr import (
     BoolSort, EnumSort, Expr, IntSort, Op, Sort, postorder, sort_size, substitute,
 )
 from btverify.ir.system import TransitionSystem
+
+if TYPE_CHECKING:
+    from btverify.ir.relevance import Relevance
 
 _MAX_INLINE_HEIGHT = 40
 """Taller inlined expressions are cut into locals (CPython's tokenizer accepts at most
@@ -190,16 +205,26 @@ def input_value(sort: Sort, code: str) -> tuple[str, str]:
 
 
 def compile_system(system: TransitionSystem, labels: Sequence[Expr] = (),
-                   lazy: bool = False) -> CompiledSystem:
+                   lazy: bool = False, relevance: Mapping[int, "Relevance"] | None = None
+                   ) -> CompiledSystem:
     """Generate the successor function of `system` (see the module docstring)."""
+    if lazy and relevance:
+        raise ValueError("the relevance of inputs needs the list of items, not a generator")
     next_of = {v.name: system.next[v.name] for v in system.state_vars}
     label_exprs = [substitute(label, next_of) for label in labels]
-    source = _Generator(system, label_exprs, lazy).source()
+    source = _Generator(system, label_exprs, lazy, relevance or {}).source()
     namespace: dict = {"clock": time.perf_counter, "DeadlineReached": DeadlineReached,
-                       "TooManyPaths": TooManyPaths}
+                       "TooManyPaths": TooManyPaths, "skipped": _skipped}
     exec(compile(source, "<btverify successors>", "exec"), namespace)
     limits = [sort_size(i.sort) - 1 for i in system.inputs]
     return CompiledSystem(system, namespace["successors"], limits, source)
+
+
+def _skipped(out: list, first: int, k: int) -> None:
+    """Mark input `k` inactive in the items `out[first:]` (a subtree it was skipped in)."""
+    for n in range(first, len(out)):
+        successor, bits, codes, active = out[n]
+        out[n] = (successor, bits, codes, active[:k] + (False,) + active[k + 1:])
 
 
 def _conjuncts(e: Expr) -> list[Expr]:
@@ -212,10 +237,12 @@ class _Generator:
     """One system's generated function. Analysis (levels, which nodes become locals)
     happens in the constructor, emission in `source`."""
 
-    def __init__(self, system: TransitionSystem, labels: list[Expr], lazy: bool):
+    def __init__(self, system: TransitionSystem, labels: list[Expr], lazy: bool,
+                 relevance: Mapping[int, "Relevance"] | None = None):
         self.system = system
         self.labels = labels
         self.lazy = lazy
+        self.relevance = dict(sorted((relevance or {}).items()))
         self.nexts = [system.next[v.name] for v in system.state_vars]
         self.constraint = _conjuncts(system.input_constraint)
         self.guards = [i.guard for i in system.inputs]
@@ -330,9 +357,14 @@ class _Generator:
         lines += ["    count = 0",
                   f"    ch = [0] * {len(inputs)}",
                   f"    act = [False] * {len(inputs)}",
-                  "    start = 0",
-                  "    while True:",
-                  f"        top = {len(inputs) - 1}",
+                  "    start = 0"]
+        lines += self.relevance_start()
+        lines.append("    while True:")
+        for k in self.relevance:
+            lines += [f"        if start < {k}:",
+                      f"            rel[{k}] = False",
+                      f"            first[{k}] = len(out)"]
+        lines += [f"        top = {len(inputs) - 1}",
                   "        while True:"]
         for k in range(len(inputs)):
             lines.append(f"            if start <= {k}:")
@@ -340,13 +372,57 @@ class _Generator:
             for node in by_level.get(k, []):
                 self.define(node, lines, " " * 16)
             for c in checks.get(k, []):
-                lines += [f"                if not {self.ref(c)}:",
-                          f"                    top = {k}",
+                lines.append(f"                if not {self.ref(c)}:")
+                for j, relevance in self.relevance.items():
+                    if c.uid in relevance.rejecting:
+                        lines += self.relevance_test(j, relevance.rejecting[c.uid], " " * 20)
+                lines += [f"                    top = {k}",
                           "                    break"]
+        for k, relevance in self.relevance.items():
+            lines += self.relevance_test(k, relevance.condition, " " * 12)
         lines += ["            " + line for line in self.emit()]
         lines.append("            break")
-        lines += ["        " + line for line in _ODOMETER.format(done=done, every=_CHECK_EVERY).splitlines()]
+        advance = _ADVANCE_IF_RELEVANT if self.relevance else _ADVANCE
+        lines += ["        " + line for line in _ODOMETER.format(
+            done=done, every=_CHECK_EVERY, advance=advance).splitlines()]
         return "\n".join(lines) + "\n"
+
+    def relevance_start(self) -> list[str]:
+        """`rel[k]`: whether input k has mattered in its current subtree (true for the
+        inputs always enumerated), `first[k]`: where that subtree's items start,
+        `outer[k]`: the inputs with a relevance condition before k."""
+        if not self.relevance:
+            return []
+        count = len(self.system.inputs)
+        outer = tuple(tuple(j for j in self.relevance if j < k) for k in range(count))
+        return [f"    rel = {[k not in self.relevance for k in range(count)]!r}",
+                f"    first = [0] * {count}",
+                f"    outer = {outer!r}"]
+
+    def relevance_test(self, k: int, condition: Expr, indent: str) -> list[str]:
+        """Unless input k has mattered in its subtree already, whether `condition`
+        says it does here; the nodes of the condition computed only there (so only
+        there marked defined)."""
+        block = [f"{indent}if not rel[{k}]:"]
+        defined = set(self.defined)
+        self.define_shared(condition, block, indent + "    ")
+        value = self.ref(condition) if self.is_leaf(condition) else \
+            self.inline(condition, block, indent + "    ")
+        block.append(f"{indent}    rel[{k}] = {value}")
+        self.defined = defined
+        return block
+
+    def define_shared(self, root: Expr, block: list[str], indent: str) -> None:
+        """Define as locals the nodes of `root`, not yet computed, that it uses more
+        than once (inlining them in each user could grow the code exponentially)."""
+        uses: dict[int, int] = {}
+        pending = [n for n in postorder([root]) if not self.is_leaf(n)]
+        for node in pending:
+            for a in node.args:
+                uses[a.uid] = uses.get(a.uid, 0) + 1
+        for node in pending:
+            if uses.get(node.uid, 0) > 1 and not self.is_leaf(node):
+                self.define(node, block, indent)
 
     def unpack(self) -> list[str]:
         """The state variables read, as `sK`: by one tuple unpacking of the state when
@@ -492,15 +568,29 @@ if not count % {every}:
 k = top
 while k >= 0:
     if act[k] and ch[k] < limits[k]:
-        ch[k] += 1
-        break
+{advance}
     ch[k] = 0
     k -= 1
 else:
     {done}
 start = k"""
 """Advance the choices from input `top` down (see the module docstring); `done` ends
-the function when every choice has been made."""
+the function when every choice has been made, `advance` grows input k."""
+
+_ADVANCE = """\
+        ch[k] += 1
+        break"""
+
+_ADVANCE_IF_RELEVANT = """\
+        if rel[k]:
+            ch[k] += 1
+            break
+        skipped(out, first[k], k)
+        for j in outer[k]:
+            rel[j] = True"""
+"""Grow input k only if it mattered in its subtree; else mark it inactive in the
+subtree's items, which counts as mattering to the inputs before it with a relevance
+condition."""
 
 
 def compile_on_demand(system: TransitionSystem, labels: Sequence[Expr] = ()

@@ -38,6 +38,7 @@ DIFFERENTIAL_TESTS = (
     "test_engine_layered_image.py",
     "test_ir_regional.py",
     "test_engine_safety_together.py",
+    "test_ir_relevance.py",
 )
 
 

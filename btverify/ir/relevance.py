@@ -1,0 +1,160 @@
+"""When an input can matter: the relevance condition of an input of a system.
+
+`relevance(roots, x)` is a boolean expression over the variables the roots read such
+that, at any valuation v of them where it is false, every root takes the same value
+at v and at v with `x` changed to any other value. The explicit engine's enumeration
+(`codegen.compile_system(relevance=...)`) uses it to enumerate a sensor sample only
+where the tick reads it: the roots are then every next-state function, guard and
+constraint conjunct of the system except the sample outputs that copy the input.
+
+The condition is the disjunction, over the occurrences of `x`, of the conditions under
+which the path from a root to it is *open*, built top-down from the roots (open
+always): the condition of an `ite` is open where the `ite` is, its first branch where
+the condition also holds, its other where it does not; an argument of `and` is open
+where no other argument is *stably false* (false whatever `x` is), of `or` where none
+is stably true; the arguments of the other operators where the node is. Stability is
+told by syntax, one level deep: an argument that does not read `x` is stably false
+where it is false, a conjunction where one of its arguments that do not read `x` is,
+a disjunction where all its arguments are (so never when one reads `x`), a negation
+where its argument is stably true (a negation is no level); and dually.
+
+Why it is exact enough to be sound. Say a node *moves* at v when changing `x` alone
+changes its value. A root that moves is open. A node that moves and is open has an
+argument that moves and is open: an `ite` whose condition moves opens its condition;
+one whose condition stays takes the branch its condition selects at v, which moves
+and is open; an `and` that moves has no stably false argument (it would be false
+throughout), so every argument is open, and one of them moves (else the node would
+stay); `or` alike; the other operators open every argument. Following moving open
+nodes down ends at `x`, open: so where the condition is false no root moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import product
+from typing import Mapping, Sequence
+
+from btverify.ir.codegen import _conjuncts, width
+from btverify.ir.expr import Expr, Op, postorder, sort_size
+from btverify.ir.system import TransitionSystem
+
+
+def relevance(roots: Sequence[Expr], x: Expr) -> Expr:
+    """The condition (see the module docstring) under which some of `roots` depends on
+    the variable `x`: false where every root has the same value whatever `x` is."""
+    m = x.manager
+    reading = x.support
+    roots = [r for r in roots if r.support & reading]
+    opened: dict[int, Expr] = {r.uid: m.TRUE for r in roots}
+    for node in reversed(postorder(roots)):
+        condition = opened.get(node.uid)
+        if condition is None or node.op is Op.VAR or not node.support & reading:
+            continue
+        for k, arg in enumerate(node.args):
+            if arg.support & reading:
+                path = m.and_(condition, _opens(node, k, reading))
+                earlier = opened.get(arg.uid)
+                opened[arg.uid] = path if earlier is None else m.or_(earlier, path)
+    return opened.get(x.uid, m.FALSE)
+
+
+@dataclass(frozen=True)
+class Relevance:
+    """Where an input of a system matters: `condition` for a valuation of the tick
+    (over every root of the system but the input's copies), `rejecting[uid]` for the
+    constraint conjunct of that uid (reading the input) failing."""
+
+    condition: Expr
+    rejecting: Mapping[int, Expr]
+
+
+class Samples:
+    """The always-active inputs of a system (guard true: sensor samples) whose values
+    the enumeration may leave out where they do not matter, with their conditions
+    (`relevance`, for `codegen.compile_system(relevance=...)`), and the filling in of
+    what such an item stands for (`filled`). The *copies* of an input are the state
+    variables of its sort whose next value is the input itself (the sample outputs);
+    its condition covers every other next-state function, every guard and every
+    constraint conjunct, so an item where it is inactive stands for one item per value
+    of it, the same but for the copies and its code."""
+
+    def __init__(self, system: TransitionSystem):
+        m = system.manager
+        offsets, at = {}, 0
+        for v in system.state_vars:
+            offsets[v.name] = (at, width(v.sort))
+            at += offsets[v.name][1]
+        conjuncts = _conjuncts(system.input_constraint)
+        self.relevance: dict[int, Relevance] = {}
+        self.copies: dict[int, tuple[tuple[int, int], ...]] = {}
+        self.sizes: dict[int, int] = {}
+        for k, i in enumerate(system.inputs):
+            if not i.guard.is_true:
+                continue
+            x = m.var(i.name, i.sort)
+            copies = [v.name for v in system.state_vars
+                      if system.next[v.name] is x and v.sort == i.sort]
+            roots = [system.next[v.name] for v in system.state_vars if v.name not in copies]
+            roots += [j.guard for j in system.inputs] + conjuncts
+            condition = relevance(roots, x)
+            if not condition.is_true:
+                self.relevance[k] = Relevance(condition, {
+                    c.uid: relevance([c], x) for c in conjuncts if c.support & x.support})
+                self.copies[k] = tuple(offsets[name] for name in copies)
+                self.sizes[k] = sort_size(i.sort)
+
+    def filled(self, items: list[tuple]) -> list[tuple]:
+        """The items of the enumeration with each one where such an input is inactive
+        replaced by one per value of it (its code and its copies set to it)."""
+        out = []
+        for item in items:
+            successor, bits, codes, active = item
+            free = [k for k in self.relevance if not active[k]]
+            if not free:
+                out.append(item)
+                continue
+            for values in product(*(range(self.sizes[k]) for k in free)):
+                state, chosen = bytearray(successor), list(codes)
+                for k, value in zip(free, values):
+                    chosen[k] = value
+                    for at, width in self.copies[k]:
+                        state[at:at + width] = value.to_bytes(width, "little")
+                out.append((bytes(state), bits, tuple(chosen), active))
+        return out
+
+
+def _opens(node: Expr, k: int, reading: int) -> Expr:
+    """Where argument `k` of `node` is open, given that `node` is."""
+    m = node.manager
+    args = node.args
+    if node.op is Op.ITE:
+        return m.TRUE if k == 0 else args[0] if k == 1 else m.not_(args[0])
+    if node.op is Op.AND:
+        return m.and_(*(m.not_(_stably(a, False, reading)) for j, a in enumerate(args)
+                        if j != k))
+    if node.op is Op.OR:
+        return m.and_(*(m.not_(_stably(a, True, reading)) for j, a in enumerate(args)
+                        if j != k))
+    return m.TRUE
+
+
+def _stably(node: Expr, value: bool, reading: int) -> Expr:
+    """A condition under which boolean `node` is `value` whatever the variables of
+    `reading` are (one level deep; false where it cannot tell)."""
+    m = node.manager
+    if not node.support & reading:
+        return node if value else m.not_(node)
+    if node.op is Op.NOT:
+        return _stably(node.args[0], not value, reading)
+    if node.op is Op.AND or node.op is Op.OR:
+        parts = [_fixed(a, value, reading) for a in node.args]
+        return m.or_(*parts) if (node.op is Op.AND) != value else m.and_(*parts)
+    return m.FALSE
+
+
+def _fixed(node: Expr, value: bool, reading: int) -> Expr:
+    """`node` is `value` and reads none of `reading` (false when it reads one)."""
+    m = node.manager
+    if node.support & reading:
+        return m.FALSE
+    return node if value else m.not_(node)
