@@ -21,7 +21,7 @@ from btverify.engines import Limits, check, explicit
 from btverify.errors import InputError
 from btverify.ir.codegen import TooManyPaths, _conjuncts, compile_system
 from btverify.ir.expr import BOOL, ExprManager, evaluate_all, postorder, sort_size
-from btverify.ir.relevance import Samples, _stably, relevance
+from btverify.ir.relevance import Samples, _Stability, relevance
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from test_engine_layered_image import _compiled, _query
 from test_ir_codegen import systems
@@ -102,14 +102,16 @@ def test_where_a_drawn_systems_input_is_not_relevant_no_root_depends_on_it(syste
 @settings(max_examples=200, deadline=None)
 @given(system=sampled_systems(), seed=st.integers(0, 1 << 30))
 def test_a_node_told_stable_has_that_value_whatever_the_input(system, seed):
-    """`_stably(node, value, x)`, the stability the open paths rest on: where it holds,
-    the boolean node is `value` for every value of x."""
+    """`_Stability.stably(node, value, depth)`, the stability the open paths rest on:
+    where it holds, the boolean node is `value` for every value of x (three levels
+    deep, beyond what the analysis uses)."""
     m, draw = system.manager, random.Random(seed)
     roots = list(system.next.values()) + _conjuncts(system.input_constraint)
     nodes = [n for n in postorder(roots) if n.sort == BOOL]
     for i in system.inputs:
         x = m.var(i.name, i.sort)
-        told = [(n, value, _stably(n, value, x.support)) for n in nodes
+        stability = _Stability(x.support, 3)
+        told = [(n, value, stability.stably(n, value, 3)) for n in nodes
                 for value in (False, True)]
         for _ in range(20):
             values = {v.name: draw.choice(v.sort.values()) for v in system.state_vars}
@@ -119,6 +121,28 @@ def test_a_node_told_stable_has_that_value_whatever_the_input(system, seed):
                 if stable:
                     for other in i.sort.values():
                         assert evaluate_all([node], {**values, i.name: other})[0] == value
+
+
+def test_stability_of_each_operator_holds_at_every_valuation():
+    """Every shape the stability is told for (negation, conjunction, disjunction, an
+    `ite` with a condition that reads x or not), at every valuation of x, s, t."""
+    m = ExprManager()
+    x, s, t = (m.var(n, BOOL) for n in ("x", "s", "t"))
+    shapes = [m.ite(s, x, t), m.ite(s, t, x), m.ite(x, s, t), m.ite(s, m.and_(x, t), t),
+              m.not_(m.ite(s, x, t)), m.and_(s, m.or_(x, t)), m.or_(m.not_(s), m.and_(x, t)),
+              m.ite(s, m.or_(x, t), m.and_(x, t)), m.not_(m.and_(t, m.not_(m.or_(x, s))))]
+    stability = _Stability(x.support, 3)
+    for shape in shapes:
+        for node in postorder([shape]):
+            if node.sort != BOOL:
+                continue
+            for value in (False, True):
+                told = stability.stably(node, value, 3)
+                for s_value, t_value, x_value in itertools.product((False, True), repeat=3):
+                    at = {"s": s_value, "t": t_value}
+                    if evaluate_all([told], {**at, "x": x_value})[0]:
+                        assert {evaluate_all([node], {**at, "x": v})[0]
+                                for v in (False, True)} == {value}, (node, value, at)
 
 
 def _two_samples_system(constraint=None):

@@ -13,10 +13,14 @@ always): the condition of an `ite` is open where the `ite` is, its first branch 
 the condition also holds, its other where it does not; an argument of `and` is open
 where no other argument is *stably false* (false whatever `x` is), of `or` where none
 is stably true; the arguments of the other operators where the node is. Stability is
-told by syntax, one level deep: an argument that does not read `x` is stably false
-where it is false, a conjunction where one of its arguments that do not read `x` is,
-a disjunction where all its arguments are (so never when one reads `x`), a negation
-where its argument is stably true (a negation is no level); and dually.
+told by syntax, `_DEPTH` levels deep (a negation is no level): a node that does not
+read `x` is stably false where it is false; a conjunction where one of its arguments
+is, a disjunction where all are; an `ite` where both branches are, or, when its
+condition does not read `x`, where the branch it selects is; a negation where its
+argument is stably true; and dually; a node past the depth never. (Deeper stability
+was measured and not kept: on the SHAPES look-for-user tree at 50 ms, 3 levels skip
+no more valuations than 1, since what escapes the analysis there are paths whose
+moves cancel out, `a or b` with a and b both moving.)
 
 Why it is exact enough to be sound. Say a node *moves* at v when changing `x` alone
 changes its value. A root that moves is open. A node that moves and is open has an
@@ -35,8 +39,12 @@ from itertools import product
 from typing import Mapping, Sequence
 
 from btverify.ir.codegen import _conjuncts, width
-from btverify.ir.expr import Expr, Op, postorder, sort_size
+from btverify.ir.expr import BOOL, Expr, Op, postorder, sort_size
 from btverify.ir.system import TransitionSystem
+
+
+_DEPTH = 1
+"""Levels of syntax the stability of an argument is told by."""
 
 
 def relevance(roots: Sequence[Expr], x: Expr) -> Expr:
@@ -44,6 +52,7 @@ def relevance(roots: Sequence[Expr], x: Expr) -> Expr:
     the variable `x`: false where every root has the same value whatever `x` is."""
     m = x.manager
     reading = x.support
+    stability = _Stability(reading, _DEPTH)
     roots = [r for r in roots if r.support & reading]
     opened: dict[int, Expr] = {r.uid: m.TRUE for r in roots}
     for node in reversed(postorder(roots)):
@@ -52,7 +61,7 @@ def relevance(roots: Sequence[Expr], x: Expr) -> Expr:
             continue
         for k, arg in enumerate(node.args):
             if arg.support & reading:
-                path = m.and_(condition, _opens(node, k, reading))
+                path = m.and_(condition, stability.opens(node, k))
                 earlier = opened.get(arg.uid)
                 opened[arg.uid] = path if earlier is None else m.or_(earlier, path)
     return opened.get(x.uid, m.FALSE)
@@ -123,38 +132,55 @@ class Samples:
         return out
 
 
-def _opens(node: Expr, k: int, reading: int) -> Expr:
-    """Where argument `k` of `node` is open, given that `node` is."""
-    m = node.manager
-    args = node.args
-    if node.op is Op.ITE:
-        return m.TRUE if k == 0 else args[0] if k == 1 else m.not_(args[0])
-    if node.op is Op.AND:
-        return m.and_(*(m.not_(_stably(a, False, reading)) for j, a in enumerate(args)
-                        if j != k))
-    if node.op is Op.OR:
-        return m.and_(*(m.not_(_stably(a, True, reading)) for j, a in enumerate(args)
-                        if j != k))
-    return m.TRUE
+class _Stability:
+    """Where a boolean node keeps one value whatever the variables of `reading` are,
+    told by syntax `depth` levels deep (a negation is no level), remembered."""
 
+    def __init__(self, reading: int, depth: int):
+        self.reading = reading
+        self.depth = depth
+        self.known: dict[tuple[int, bool, int], Expr] = {}
 
-def _stably(node: Expr, value: bool, reading: int) -> Expr:
-    """A condition under which boolean `node` is `value` whatever the variables of
-    `reading` are (one level deep; false where it cannot tell)."""
-    m = node.manager
-    if not node.support & reading:
-        return node if value else m.not_(node)
-    if node.op is Op.NOT:
-        return _stably(node.args[0], not value, reading)
-    if node.op is Op.AND or node.op is Op.OR:
-        parts = [_fixed(a, value, reading) for a in node.args]
-        return m.or_(*parts) if (node.op is Op.AND) != value else m.and_(*parts)
-    return m.FALSE
+    def opens(self, node: Expr, k: int) -> Expr:
+        """Where argument `k` of `node` is open, given that `node` is."""
+        m = node.manager
+        args = node.args
+        if node.op is Op.ITE:
+            return m.TRUE if k == 0 else args[0] if k == 1 else m.not_(args[0])
+        if node.op is Op.AND or node.op is Op.OR:
+            closing = node.op is Op.OR  # the value of an argument that decides the node
+            return m.and_(*(m.not_(self.stably(a, closing, self.depth))
+                            for j, a in enumerate(args) if j != k))
+        return m.TRUE
 
+    def stably(self, node: Expr, value: bool, depth: int) -> Expr:
+        """A condition under which `node` is `value` whatever `reading` is (false
+        where it cannot tell)."""
+        m = node.manager
+        if not node.support & self.reading:
+            return node if value else m.not_(node)
+        if depth == 0 or node.sort is not BOOL or node.op is Op.VAR:
+            return m.FALSE
+        key = (node.uid, value, depth)
+        known = self.known.get(key)
+        if known is None:
+            known = self.known[key] = self._stably(node, value, depth)
+        return known
 
-def _fixed(node: Expr, value: bool, reading: int) -> Expr:
-    """`node` is `value` and reads none of `reading` (false when it reads one)."""
-    m = node.manager
-    if node.support & reading:
+    def _stably(self, node: Expr, value: bool, depth: int) -> Expr:
+        m = node.manager
+        args = node.args
+        if node.op is Op.NOT:
+            return self.stably(args[0], not value, depth)
+        below = depth - 1
+        if node.op is Op.AND or node.op is Op.OR:
+            parts = [self.stably(a, value, below) for a in args]
+            return m.or_(*parts) if (node.op is Op.AND) != value else m.and_(*parts)
+        if node.op is Op.ITE:
+            c, then, otherwise = args
+            both = m.and_(self.stably(then, value, below), self.stably(otherwise, value, below))
+            if c.support & self.reading:
+                return both
+            return m.or_(m.and_(c, self.stably(then, value, below)),
+                         m.and_(m.not_(c), self.stably(otherwise, value, below)), both)
         return m.FALSE
-    return node if value else m.not_(node)
