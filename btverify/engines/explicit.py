@@ -38,6 +38,7 @@ import sys
 import time
 from collections import deque
 from dataclasses import dataclass
+from operator import itemgetter
 
 from btverify.engines import (
     Automaton, BuchiQuery, EngineResult, Limits, Progress, Query, SafetyQuery, Session,
@@ -319,6 +320,11 @@ class _CoreSuccessors(_Core):
         else:
             self._order = _sensors_last(system)
             if self._order is not None:
+                inverse = [0] * len(self._order)
+                for at, k in enumerate(self._order):
+                    inverse[k] = at
+                self._unpermuted = itemgetter(*inverse)
+                """Input codes of the compiled (permuted) order in the slice's order."""
                 system = TransitionSystem(
                     system.manager, system.state_vars,
                     tuple(system.inputs[k] for k in self._order),
@@ -374,7 +380,8 @@ class _CoreSuccessors(_Core):
         if self.samples.relevance:
             found = self.samples.filled(found)
         if self._order is not None:
-            found = sorted(((t, self._unpermuted(codes)) for t, _, codes, _ in found),
+            unpermuted = self._unpermuted
+            found = sorted(((t, unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
         elif self.samples.relevance:
             found = sorted(((t, codes) for t, _, codes, _ in found), key=_by_codes)
@@ -385,13 +392,6 @@ class _CoreSuccessors(_Core):
             if t not in distinct:
                 distinct[t] = (t, codes)
         return list(distinct.values())
-
-    def _unpermuted(self, codes: tuple) -> tuple:
-        """Input codes of the compiled (permuted) order in the slice's order."""
-        out = [0] * len(codes)
-        for at, k in enumerate(self._order):
-            out[k] = codes[at]
-        return tuple(out)
 
 
 def _by_codes(item: tuple[bytes, tuple]) -> tuple:

@@ -47,12 +47,13 @@ _DEPTH = 1
 """Levels of syntax the stability of an argument is told by."""
 
 
-def relevance(roots: Sequence[Expr], x: Expr) -> Expr:
+def relevance(roots: Sequence[Expr], x: Expr, paths: "_Stability | None" = None) -> Expr:
     """The condition (see the module docstring) under which some of `roots` depends on
-    the variable `x`: false where every root has the same value whatever `x` is."""
+    the variable `x`: false where every root has the same value whatever `x` is.
+    `paths` (a `_Stability` of `x`) shares what it knows between calls for one x."""
     m = x.manager
     reading = x.support
-    stability = _Stability(reading, _DEPTH)
+    stability = paths or _Stability(reading, _DEPTH)
     roots = [r for r in roots if r.support & reading]
     opened: dict[int, Expr] = {r.uid: m.TRUE for r in roots}
     for node in reversed(postorder(roots)):
@@ -97,6 +98,7 @@ class Samples:
         self.relevance: dict[int, Relevance] = {}
         self.copies: dict[int, tuple[tuple[int, int], ...]] = {}
         self.sizes: dict[int, int] = {}
+        self._fillings: dict[tuple, list] = {}
         for k, i in enumerate(system.inputs):
             if not i.guard.is_true:
                 continue
@@ -105,10 +107,12 @@ class Samples:
                       if system.next[v.name] is x and v.sort == i.sort]
             roots = [system.next[v.name] for v in system.state_vars if v.name not in copies]
             roots += [j.guard for j in system.inputs] + conjuncts
-            condition = relevance(roots, x)
+            paths = _Stability(x.support, _DEPTH)
+            condition = relevance(roots, x, paths)
             if not condition.is_true:
                 self.relevance[k] = Relevance(condition, {
-                    c.uid: relevance([c], x) for c in conjuncts if c.support & x.support})
+                    c.uid: relevance([c], x, paths) for c in conjuncts
+                    if c.support & x.support})
                 self.copies[k] = tuple(offsets[name] for name in copies)
                 self.sizes[k] = sort_size(i.sort)
 
@@ -116,19 +120,39 @@ class Samples:
         """The items of the enumeration with each one where such an input is inactive
         replaced by one per value of it (its code and its copies set to it)."""
         out = []
+        fillings = self._fillings
         for item in items:
-            successor, bits, codes, active = item
-            free = [k for k in self.relevance if not active[k]]
-            if not free:
+            active = item[3]
+            filling = fillings.get(active)
+            if filling is None:
+                filling = fillings[active] = self._filling(active)
+            if not filling:
                 out.append(item)
                 continue
-            for values in product(*(range(self.sizes[k]) for k in free)):
-                state, chosen = bytearray(successor), list(codes)
-                for k, value in zip(free, values):
-                    chosen[k] = value
-                    for at, width in self.copies[k]:
-                        state[at:at + width] = value.to_bytes(width, "little")
-                out.append((bytes(state), bits, tuple(chosen), active))
+            successor, bits, codes = item[0], item[1], item[2]
+            for writes, chosen in filling:
+                state = successor
+                for at, end, raw in writes:
+                    state = state[:at] + raw + state[end:]
+                out.append((state, bits, tuple(c if new is None else new
+                                               for c, new in zip(codes, chosen)), active))
+        return out
+
+    def _filling(self, active: tuple) -> list[tuple[tuple, tuple]]:
+        """For an item with these inputs active: per valuation of the inputs it leaves
+        out, the writes to its copies (offset, end, bytes) and the new code of each
+        input (None: kept)."""
+        free = [k for k in self.relevance if not active[k]]
+        if not free:
+            return []
+        out = []
+        for values in product(*(range(self.sizes[k]) for k in free)):
+            writes, chosen = [], [None] * len(active)
+            for k, value in zip(free, values):
+                chosen[k] = value
+                writes += [(at, at + width, value.to_bytes(width, "little"))
+                           for at, width in self.copies[k]]
+            out.append((tuple(writes), tuple(chosen)))
         return out
 
 
@@ -140,9 +164,17 @@ class _Stability:
         self.reading = reading
         self.depth = depth
         self.known: dict[tuple[int, bool, int], Expr] = {}
+        self.opened: dict[tuple[int, int], Expr] = {}
 
     def opens(self, node: Expr, k: int) -> Expr:
         """Where argument `k` of `node` is open, given that `node` is."""
+        key = (node.uid, k)
+        opened = self.opened.get(key)
+        if opened is None:
+            opened = self.opened[key] = self._opens(node, k)
+        return opened
+
+    def _opens(self, node: Expr, k: int) -> Expr:
         m = node.manager
         args = node.args
         if node.op is Op.ITE:
