@@ -305,7 +305,10 @@ class _CoreSuccessors(_Core):
     `_LAYERED_FROM` input valuations or more has its successors from the slice's
     layered image (`btverify.ir.image`) instead: the same list, without walking every
     valuation. Once the layers took less CPU time for such a state than its first
-    `_LAYERED_FROM` valuations had, every later state goes to the layers directly."""
+    `_LAYERED_FROM` valuations had, every later state goes to the layers directly.
+    From its `_RELEVANCE_FROM`th state, a core enumerates its sensor samples only
+    where they matter (`btverify.ir.relevance`), the skipped valuations filled in: the
+    same list."""
 
     def __init__(self, cut: TransitionSystem):
         super().__init__(cut)
@@ -329,8 +332,8 @@ class _CoreSuccessors(_Core):
                     system.manager, system.state_vars,
                     tuple(system.inputs[k] for k in self._order),
                     system.init, system.next, system.input_constraint)
-            self.samples = Samples(system)
-            self.compiled = compile_system(system, relevance=self.samples.relevance)
+            self.compiled = compile_system(system)
+        self.enumerated = 0
         self.layers: CompiledSystem | None = None
         self.layered_only = False
         self._pad = bytes(state_bytes([v.sort for v in self.system.state_vars]) - self.width)
@@ -372,18 +375,25 @@ class _CoreSuccessors(_Core):
         """The distinct successors of `state` by the enumeration, each with its first
         input valuation in the slice's order; `TooManyPaths` past `_LAYERED_FROM`
         valuations (paths, for the regional function)."""
+        self.enumerated += 1
+        if self.enumerated == _RELEVANCE_FROM and self.regional is None:
+            self.samples = Samples(self.compiled.system)
+            if self.samples.relevance:
+                self.compiled = compile_system(self.compiled.system,
+                                               relevance=self.samples.relevance)
         compiled = self.compiled
         found = compiled.successors(state + self._pad, compiled.limits, self.deadline,
                                     _LAYERED_FROM)
         if self.regional is not None:  # already distinct, in order, with their codes
             return found
-        if self.samples.relevance:
+        skipping = self.samples is not None and self.samples.relevance
+        if skipping:
             found = self.samples.filled(found)
         if self._order is not None:
             unpermuted = self._unpermuted
             found = sorted(((t, unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
-        elif self.samples.relevance:
+        elif skipping:
             found = sorted(((t, codes) for t, _, codes, _ in found), key=_by_codes)
         else:
             found = [(t, codes) for t, _, codes, _ in found]
@@ -439,6 +449,13 @@ regional function: it evaluates each path of the inputs from the start, where th
 enumeration recomputes only what follows the input that changed (on the SHAPES
 look-for-user tree at 50 ms, about 20 paths per state, the regional function took 2.7
 times as long)."""
+
+_RELEVANCE_FROM = 300
+"""States a core enumerates before it computes where its sensor samples matter
+(`btverify.ir.relevance.Samples`) and enumerates them only there: the analysis and its
+code take about 0.4 s on the SHAPES trees, which a core of a few hundred states does
+not win back (on the look-for-user tree at 50 ms, 2,655 states, the valuations go from
+54,301 to about 23,000)."""
 
 _CACHED_TRANSITIONS = 2_000_000
 """At most this many core transitions are kept in a session (beyond, successors are
