@@ -17,7 +17,8 @@ from collections import deque
 import pytest
 from hypothesis import HealthCheck, event, given, settings, strategies as st
 
-from btverify.engines import Limits, check, explicit
+from btverify.compiler.variables import SensorObserved
+from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, check, explicit
 from btverify.errors import InputError
 from btverify.ir.codegen import TooManyPaths, _conjuncts, compile_system
 from btverify.ir.expr import BOOL, ExprManager, evaluate_all, postorder, sort_size
@@ -259,18 +260,36 @@ def _without_relevance(self, system):
     self.relevance = {}
 
 
+def _sensing_query(comp, shape: str, picks: list[int], sensor: str):
+    """A query of `test_engine_layered_image` whose label also reads the last sample of
+    `sensor` (so its copy is a label's, and the filled-in values count)."""
+    comp = comp.observing([SensorObserved(name) for name in comp.env.sensors])
+    m = comp.manager
+    sample = comp.sensor(sensor)
+    seen = sample if sample.sort == BOOL else m.eq(sample, m.const(1, sample.sort))
+    query = _query(comp, shape, picks)
+    if shape == "safety":
+        return SafetyQuery(query.system, m.and_(query.bad, seen))
+    (source, waiting, target), = query.automaton.edges
+    return BuchiQuery(query.system, Automaton(
+        query.automaton.states, query.automaton.initial,
+        ((source, m.and_(waiting, m.not_(seen)), target),), query.automaton.accepting))
+
+
 @SETTINGS
 @given(case=cases(max_depth=3, nav2=True), shape=st.sampled_from(("safety", "liveness")),
-       picks=st.lists(st.integers(0, 1000), min_size=1, max_size=1))
+       picks=st.lists(st.integers(0, 1000), min_size=1, max_size=1),
+       sensor=st.sampled_from(("f", "n")))
 def test_explicit_engine_answers_the_same_skipping_irrelevant_samples(case, shape, picks,
-                                                                      tmp_path):
+                                                                      sensor, tmp_path):
     comp = _system(case, tmp_path)
     if comp is None:
         return
-    query = _query(comp, shape, picks)
+    query = _sensing_query(comp, shape, picks, sensor)
     limits = Limits(timeout_s=20)
-    skipping = check(query, limits, engine="explicit")
     with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(explicit, "_RELEVANCE_FROM", 1)  # from the first state
+        skipping = check(query, limits, engine="explicit")
         patch.setattr(explicit.Samples, "__init__", _without_relevance)
         plain = check(query, limits, engine="explicit")
     assert skipping.verdict is plain.verdict
