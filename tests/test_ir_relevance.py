@@ -22,6 +22,7 @@ from btverify.engines import Automaton, BuchiQuery, Limits, SafetyQuery, check, 
 from btverify.errors import InputError
 from btverify.ir.codegen import TooManyPaths, _conjuncts, compile_system
 from btverify.ir.expr import BOOL, ExprManager, evaluate_all, postorder, sort_size
+from btverify.ir import relevance as relevance_module
 from btverify.ir.relevance import Samples, _Stability, relevance
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
 from test_engine_layered_image import _compiled, _query
@@ -298,3 +299,12 @@ def test_explicit_engine_answers_the_same_skipping_irrelevant_samples(case, shap
     assert skipping.trace_init == plain.trace_init
     assert skipping.loop_start == plain.loop_start
     event(f"{shape}: {plain.verdict.value}")
+
+
+def test_a_system_past_the_analysis_bound_enumerates_every_sample(monkeypatch):
+    """Past `_MOST_WORK` no input gets a condition, so none is skipped."""
+    system = _two_samples_system()
+    assert Samples(system).relevance
+    monkeypatch.setattr(relevance_module, "_MOST_WORK", 0)
+    assert Samples(system).relevance == {}
+    assert _all_listed(system) == 0

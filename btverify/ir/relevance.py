@@ -99,6 +99,8 @@ class Samples:
         self.copies: dict[int, tuple[tuple[int, int], ...]] = {}
         self.sizes: dict[int, int] = {}
         self._fillings: dict[tuple, list] = {}
+        if _work(system, conjuncts) > _MOST_WORK:
+            return
         for k, i in enumerate(system.inputs):
             if not i.guard.is_true:
                 continue
@@ -154,6 +156,24 @@ class Samples:
                            for at, width in self.copies[k]]
             out.append((tuple(writes), tuple(chosen)))
         return out
+
+
+_MOST_WORK = 1_000_000
+"""Node visits the analysis of a system may take, about (nodes of the next-state
+functions, guards and conjuncts) x (1 + conjuncts reading the input) summed over its
+always-active inputs; beyond, no input gets a condition and all are enumerated. The
+SHAPES look-for-user core at 50 ms: 58,708, analysed in about 0.2 s."""
+
+
+def _work(system: TransitionSystem, conjuncts: list[Expr]) -> int:
+    """The estimate `_MOST_WORK` bounds."""
+    m = system.manager
+    sampled = [m.var(i.name, i.sort).support for i in system.inputs if i.guard.is_true]
+    if not sampled:
+        return 0
+    nodes = len(postorder(list(system.next.values()) + [i.guard for i in system.inputs]
+                          + conjuncts))
+    return sum(nodes * (1 + sum(1 for c in conjuncts if c.support & x)) for x in sampled)
 
 
 class _Stability:
