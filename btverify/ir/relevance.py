@@ -4,8 +4,10 @@
 that, at any valuation v of them where it is false, every root takes the same value
 at v and at v with `x` changed to any other value. The explicit engine's enumeration
 (`codegen.compile_system(relevance=...)`) uses it to enumerate a sensor sample only
-where the tick reads it: the roots are then every next-state function, guard and
-constraint conjunct of the system except the sample outputs that copy the input.
+where the tick reads it: `Samples` gives each always-active input of a system its
+condition over every next-state function, guard and constraint conjunct except the
+sample outputs that copy the input (and each conjunct's own, for the valuations it
+rejects), and fills in what an item where the input was left out stands for.
 
 The condition is the disjunction, over the occurrences of `x`, of the conditions under
 which the path from a root to it is *open*, built top-down from the roots (open
@@ -20,7 +22,10 @@ condition does not read `x`, where the branch it selects is; a negation where it
 argument is stably true; and dually; a node past the depth never. (Deeper stability
 was measured and not kept: on the SHAPES look-for-user tree at 50 ms, 3 levels skip
 no more valuations than 1, since what escapes the analysis there are paths whose
-moves cancel out, `a or b` with a and b both moving.)
+moves cancel out, `a or b` with a and b both moving. The same disjunction built
+bottom-up, one condition per node shared by every root, was measured too: as many
+valuations skipped, but each condition evaluated costs about twice as much, a node of
+its own per node reading `x`.)
 
 Why it is exact enough to be sound. Say a node *moves* at v when changing `x` alone
 changes its value. A root that moves is open. A node that moves and is open has an
@@ -47,13 +52,14 @@ _DEPTH = 1
 """Levels of syntax the stability of an argument is told by."""
 
 
-def relevance(roots: Sequence[Expr], x: Expr, paths: "_Stability | None" = None) -> Expr:
+def relevance(roots: Sequence[Expr], x: Expr, stability: "_Stability | None" = None
+              ) -> Expr:
     """The condition (see the module docstring) under which some of `roots` depends on
     the variable `x`: false where every root has the same value whatever `x` is.
-    `paths` (a `_Stability` of `x`) shares what it knows between calls for one x."""
+    `stability` (a `_Stability` of `x`) shares what it knows between calls for one x."""
     m = x.manager
     reading = x.support
-    stability = paths or _Stability(reading, _DEPTH)
+    stability = stability or _Stability(reading, _DEPTH)
     roots = [r for r in roots if r.support & reading]
     opened: dict[int, Expr] = {r.uid: m.TRUE for r in roots}
     for node in reversed(postorder(roots)):
@@ -109,11 +115,11 @@ class Samples:
                       if system.next[v.name] is x and v.sort == i.sort]
             roots = [system.next[v.name] for v in system.state_vars if v.name not in copies]
             roots += [j.guard for j in system.inputs] + conjuncts
-            paths = _Stability(x.support, _DEPTH)
-            condition = relevance(roots, x, paths)
+            stability = _Stability(x.support, _DEPTH)
+            condition = relevance(roots, x, stability)
             if not condition.is_true:
                 self.relevance[k] = Relevance(condition, {
-                    c.uid: relevance([c], x, paths) for c in conjuncts
+                    c.uid: relevance([c], x, stability) for c in conjuncts
                     if c.support & x.support})
                 self.copies[k] = tuple(offsets[name] for name in copies)
                 self.sizes[k] = sort_size(i.sort)
@@ -177,8 +183,10 @@ def _work(system: TransitionSystem, conjuncts: list[Expr]) -> int:
 
 
 class _Stability:
-    """Where a boolean node keeps one value whatever the variables of `reading` are,
-    told by syntax `depth` levels deep (a negation is no level), remembered."""
+    """Where a boolean node keeps one value whatever the variables of `reading` are
+    (`stably`, told by syntax `depth` levels deep, a negation being no level), and
+    where the step from a node to an argument is open (`opens`, which rests on it);
+    both remembered per node."""
 
     def __init__(self, reading: int, depth: int):
         self.reading = reading
