@@ -1,8 +1,9 @@
 """Safety queries without monitors over one system, asked in one `Session`, are
 answered by one breadth-first search of their shared core: each gets the verdict, the
-states and depth, and the counterexample that its own search over that core gives, on random trees
-(every builtin and the Nav2 pack), with and without a state limit; a query asked under
-another state limit than the one the shared search ran with gets its own search."""
+states and depth, and the counterexample that its own search over that core gives, on
+random trees (every builtin and the Nav2 pack), with and without a state limit; a
+query asked under another state limit than the one the shared search ran with gets
+its own search; a shared search cut by its budget runs again for the next query."""
 
 from __future__ import annotations
 
@@ -18,6 +19,14 @@ from btverify.loader import load
 from ts_strategies import cases, environment
 
 STATUSES = ("IDLE", "RUNNING", "SUCCESS", "FAILURE")
+DELAYED = """<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <AlwaysSuccess/>
+      <Delay delay_msec="1000"><AlwaysSuccess/></Delay>
+    </Sequence>
+  </BehaviorTree>
+</root>"""
 SETTINGS = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.function_scoped_fixture])
@@ -88,16 +97,8 @@ def test_safety_queries_searched_together_get_their_own_answers(case, picks, mos
 
 
 def test_a_query_under_another_state_limit_is_searched_alone(tmp_path):
-    case_xml = """<root BTCPP_format="4" main_tree_to_execute="Main">
-  <BehaviorTree ID="Main">
-    <Sequence>
-      <AlwaysSuccess/>
-      <Delay delay_msec="1000"><AlwaysSuccess/></Delay>
-    </Sequence>
-  </BehaviorTree>
-</root>"""
     path = tmp_path / "tree.xml"
-    path.write_text(case_xml)
+    path.write_text(DELAYED)
     comp = compile_tree(expand(load(str(path))), environment({}))
     queries = _queries(comp, [3, 7])
     session = Session(queries)
@@ -112,3 +113,24 @@ def test_a_query_under_another_state_limit_is_searched_alone(tmp_path):
         own = explicit.check(queries[1], Limits(max_states=2), session=Session(queries))
     assert _answer(limited) == _answer(own)
     assert limited.verdict is Verdict.UNKNOWN
+
+
+def test_a_shared_search_cut_by_its_budget_runs_again_for_the_next_query(tmp_path):
+    """The first query's shared search stops at its state limit; the next query, under
+    no limit, runs it again and it answers every query, so the third asks nothing."""
+    path = tmp_path / "tree.xml"
+    path.write_text(DELAYED)
+    comp = compile_tree(expand(load(str(path))), environment({}))
+    queries = _queries(comp, [3, 7, 11])
+    session = Session(queries)
+    with pytest.MonkeyPatch.context() as patch:
+        calls = _searches(patch)
+        cut = explicit.check(queries[0], Limits(max_states=2), session=session)
+        assert calls == [3, 1] and cut.verdict is Verdict.UNKNOWN  # shared, then its own
+        answers = [explicit.check(q, Limits(), session=session) for q in queries[1:]]
+        assert calls == [3, 1, 3]  # the shared search again, for both
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(explicit, "_searched_together", _not_together)
+        alone = Session(queries)
+        assert [_answer(a) for a in answers] == \
+            [_answer(explicit.check(q, Limits(), session=alone)) for q in queries[1:]]

@@ -497,8 +497,9 @@ def _searched_together(session: Session | None, query: SafetyQuery, cut: Slice,
     `core` for every such query of the session over the same system (their search
     states are the core's states, so one search with all their labels finds what
     each would, in the same order). The first of them asked runs it, within its
-    budget; None when it did not decide this query (the budget ran out, or the query
-    is not one of the session's) or decided it under another state limit."""
+    budget, and again the next one not answered while a search ran out of budget;
+    None when it did not decide this query (the budget ran out, or the query is not
+    one of the session's) or decided it under another state limit."""
     if session is None:
         return None
     answers = session.store.setdefault("explicit answers searched together", {})
@@ -507,7 +508,6 @@ def _searched_together(session: Session | None, query: SafetyQuery, cut: Slice,
     if entry is None or entry[0] is not query:
         if searched.get(id(query.system)) is query.system:
             return None
-        searched[id(query.system)] = query.system
         group = [q for q in session.queries if isinstance(q, SafetyQuery)
                  and q.system is query.system and not q.monitor]
         if not any(q is query for q in group):
@@ -515,12 +515,19 @@ def _searched_together(session: Session | None, query: SafetyQuery, cut: Slice,
         shared = cone_of_influence(query.system, [q.bad for q in group]
                                    + _shared(session, query))
         if _names(shared.system) != _names(cut.system):
+            searched[id(query.system)] = query.system
             return None
         labels = list(shared.targets[:len(group)])
         search = _Search(core, _Enumerated(core, (), {}, [], labels), budget)
-        for q, reached in zip(group, search.reach_labels(len(group))):
-            answers[id(q)] = (q, reached, limits.max_states)
-        entry = answers[id(query)]
+        found = search.reach_labels(len(group))
+        for q, reached in zip(group, found):
+            if reached is not None:
+                answers[id(q)] = (q, reached, limits.max_states)
+        if all(reached is not None for reached in found):
+            searched[id(query.system)] = query.system
+        entry = answers.get(id(query))
+        if entry is None:
+            return None
     _, reached, most = entry
     return reached if most == limits.max_states else None
 
