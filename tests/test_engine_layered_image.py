@@ -114,6 +114,15 @@ def _query(comp, shape: str, picks: list[int]):
                                              (frozenset({"q"}),)))
 
 
+def assert_same_answer(result, expected) -> None:
+    """The same verdict, statistics and counterexample."""
+    assert result.verdict is expected.verdict
+    assert result.statistics == expected.statistics
+    assert result.trace == expected.trace
+    assert result.trace_init == expected.trace_init
+    assert result.loop_start == expected.loop_start
+
+
 def _always_layered(self, state):
     raise TooManyPaths()
 
@@ -133,11 +142,7 @@ def test_explicit_engine_answers_the_same_by_layers(case, shape, picks, tmp_path
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(explicit._CoreSuccessors, "_enumerated", _always_layered)
         layered = check(query, limits, engine="explicit")
-    assert layered.verdict is enumerated.verdict
-    assert layered.statistics == enumerated.statistics
-    assert layered.trace == enumerated.trace
-    assert layered.trace_init == enumerated.trace_init
-    assert layered.loop_start == enumerated.loop_start
+    assert_same_answer(layered, enumerated)
     event(f"{shape}: {enumerated.verdict.value}")
 
 

@@ -16,6 +16,7 @@ from btverify.engines import Limits, SafetyQuery, Session, Verdict, explicit
 from btverify.errors import InputError
 from btverify.expand import expand
 from btverify.loader import load
+from test_engine_layered_image import _compiled
 from ts_strategies import cases, environment
 
 STATUSES = ("IDLE", "RUNNING", "SUCCESS", "FAILURE")
@@ -30,12 +31,6 @@ DELAYED = """<root BTCPP_format="4" main_tree_to_execute="Main">
 SETTINGS = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.function_scoped_fixture])
-
-
-def _compiled(case, tmp_path):
-    path = tmp_path / "tree.xml"
-    path.write_text(case.xml)
-    return compile_tree(expand(load(str(path))), case.env)
 
 
 def _queries(comp, picks: list[int]) -> list[SafetyQuery]:

@@ -25,7 +25,7 @@ from btverify.ir.expr import BOOL, ExprManager, evaluate_all, postorder, sort_si
 from btverify.ir import relevance as relevance_module
 from btverify.ir.relevance import Samples, _Stability, relevance
 from btverify.ir.system import InputVar, StateVar, TransitionSystem
-from test_engine_layered_image import _compiled, _query
+from test_engine_layered_image import _compiled, _query, assert_same_answer
 from test_ir_codegen import systems
 from ts_strategies import cases
 
@@ -293,11 +293,7 @@ def test_explicit_engine_answers_the_same_skipping_irrelevant_samples(case, shap
         skipping = check(query, limits, engine="explicit")
         patch.setattr(explicit.Samples, "__init__", _without_relevance)
         plain = check(query, limits, engine="explicit")
-    assert skipping.verdict is plain.verdict
-    assert skipping.statistics == plain.statistics
-    assert skipping.trace == plain.trace
-    assert skipping.trace_init == plain.trace_init
-    assert skipping.loop_start == plain.loop_start
+    assert_same_answer(skipping, plain)
     event(f"{shape}: {plain.verdict.value}")
 
 

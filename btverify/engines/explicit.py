@@ -314,6 +314,9 @@ class _CoreSuccessors(_Core):
         super().__init__(cut)
         system = self.system
         self._order = None
+        self._unpermuted = _same
+        """Input codes of the compiled order in the slice's order (the compiled
+        order can put the sensors last)."""
         self.samples: Samples | None = None
         self.regional = (compile_regional(system)
                          if len(system.state_vars) >= _REGIONAL_FROM
@@ -327,7 +330,6 @@ class _CoreSuccessors(_Core):
                 for at, k in enumerate(self._order):
                     inverse[k] = at
                 self._unpermuted = itemgetter(*inverse)
-                """Input codes of the compiled (permuted) order in the slice's order."""
                 system = TransitionSystem(
                     system.manager, system.state_vars,
                     tuple(system.inputs[k] for k in self._order),
@@ -389,12 +391,10 @@ class _CoreSuccessors(_Core):
         skipping = self.samples is not None and self.samples.relevance
         if skipping:
             found = self.samples.filled(found)
-        if self._order is not None:
+        if self._order is not None or skipping:  # filled items come out of order
             unpermuted = self._unpermuted
             found = sorted(((t, unpermuted(codes)) for t, _, codes, _ in found),
                            key=_by_codes)
-        elif skipping:
-            found = sorted(((t, codes) for t, _, codes, _ in found), key=_by_codes)
         else:
             found = [(t, codes) for t, _, codes, _ in found]
         distinct: dict[bytes, tuple[bytes, tuple]] = {}
@@ -402,6 +402,10 @@ class _CoreSuccessors(_Core):
             if t not in distinct:
                 distinct[t] = (t, codes)
         return list(distinct.values())
+
+
+def _same(codes: tuple) -> tuple:
+    return codes
 
 
 def _by_codes(item: tuple[bytes, tuple]) -> tuple:

@@ -123,6 +123,15 @@ def unpack(sorts: Sequence[Sort], state: bytes) -> list[int]:
     return codes
 
 
+def offsets(sorts: Sequence[Sort]) -> list[int]:
+    """The byte offset of each code in a state of variables of these sorts."""
+    out, at = [], 0
+    for sort in sorts:
+        out.append(at)
+        at += width(sort)
+    return out
+
+
 def state_bytes(sorts: Sequence[Sort]) -> int:
     """The bytes of a state of variables of these sorts."""
     return sum(width(s) for s in sorts)
@@ -473,11 +482,7 @@ class _Generator:
 
     def offsets(self) -> list[int]:
         """The byte offset of each state variable in a state."""
-        out, at = [], 0
-        for v in self.system.state_vars:
-            out.append(at)
-            at += width(v.sort)
-        return out
+        return offsets([v.sort for v in self.system.state_vars])
 
     def read_input(self, k: int) -> list[str]:
         """`act[k] = guard; ik = ch[k] (as a value) if act[k] else the first value`."""

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 from itertools import product
 from typing import Mapping, Sequence
 
-from btverify.ir.codegen import _conjuncts, width
+from btverify.ir.codegen import _conjuncts, offsets, width
 from btverify.ir.expr import BOOL, Expr, Op, postorder, sort_size
 from btverify.ir.system import TransitionSystem
 
@@ -96,10 +96,8 @@ class Samples:
 
     def __init__(self, system: TransitionSystem):
         m = system.manager
-        offsets, at = {}, 0
-        for v in system.state_vars:
-            offsets[v.name] = (at, width(v.sort))
-            at += offsets[v.name][1]
+        placed = {v.name: (at, width(v.sort)) for v, at in
+                  zip(system.state_vars, offsets([v.sort for v in system.state_vars]))}
         conjuncts = _conjuncts(system.input_constraint)
         self.relevance: dict[int, Relevance] = {}
         self.copies: dict[int, tuple[tuple[int, int], ...]] = {}
@@ -121,7 +119,7 @@ class Samples:
                 self.relevance[k] = Relevance(condition, {
                     c.uid: relevance([c], x, stability) for c in conjuncts
                     if c.support & x.support})
-                self.copies[k] = tuple(offsets[name] for name in copies)
+                self.copies[k] = tuple(placed[name] for name in copies)
                 self.sizes[k] = sort_size(i.sort)
 
     def filled(self, items: list[tuple]) -> list[tuple]:
